@@ -19,8 +19,8 @@ use fuzzyavoid::{Controller, Mode, Params};
 use scenes::*;
 use std::hint::black_box;
 
-fn controller(mode: Mode, iterations: usize) {
-    let scan = full_scan(&paper_42(), CORRIDOR_POSE, 1440);
+fn controller(mode: Mode, iterations: usize, noise: f64) {
+    let scan = noisy(&full_scan(&paper_42(), CORRIDOR_POSE, 1440), noise);
     let goal = goal_in_robot(CORRIDOR_GOAL, CORRIDOR_POSE);
     let p = Params {
         mode,
@@ -71,17 +71,22 @@ fn main() {
     let benching = std::env::args().any(|a| a == "--bench") || !args.is_empty();
     if !benching {
         // test mode: make sure it runs
-        controller(Mode::Paper, 2);
-        controller(Mode::Default, 2);
+        controller(Mode::Paper, 2, 0.0);
+        controller(Mode::Default, 2, 0.0);
+        controller(Mode::Paper, 2, 0.02);
         simulator(2);
         return;
     }
     let what = args.first().map(String::as_str).unwrap_or("paper");
     let n: usize = args.get(1).and_then(|s| s.parse().ok()).unwrap_or(1000);
     match what {
-        "paper" => controller(Mode::Paper, n),
-        "default" => controller(Mode::Default, n),
+        "paper" => controller(Mode::Paper, n, 0.0),
+        "default" => controller(Mode::Default, n, 0.0),
+        "paper-noisy" => controller(Mode::Paper, n, 0.02),
+        "default-noisy" => controller(Mode::Default, n, 0.02),
         "sim" => simulator(n),
-        other => panic!("unknown target {other:?}: paper, default or sim"),
+        other => {
+            panic!("unknown target {other:?}: paper, default, paper-noisy, default-noisy or sim")
+        }
     }
 }

@@ -24,6 +24,57 @@ pub fn wrap_half(a: f64) -> f64 {
     }
 }
 
+/// Largest error [rad] of [`atan2_fast`] (measured: 1.6e-10 over [0, 1] for the polynomial,
+/// see the test `atan2_fast_error`); callers that decide bins from it keep a margin far above.
+pub(crate) const ATAN2_FAST_ERROR: f64 = 2e-10;
+
+/// Coefficients of `atan(x) / x` as a polynomial in `x^2` on `[0, 1]` (least squares on
+/// Chebyshev nodes, degree 10).
+const ATAN_POLY: [f64; 11] = [
+    0.9999999962073864,
+    -0.3333329867991556,
+    0.19999056162344225,
+    -0.14273702893207005,
+    0.110246813212364,
+    -0.08700869879034023,
+    0.06514733965994826,
+    -0.04174302958192705,
+    0.020193828326896646,
+    -0.006272996747882999,
+    0.0009143653367479897,
+];
+
+/// `atan2(y, x)` to within [`ATAN2_FAST_ERROR`], in `[-pi, pi]`, with one division, no
+/// library call and no branch (so that loops over points vectorise); `(0, 0)` gives 0. An
+/// estimate for locating bins, never a result: the exact `atan2` decides whatever lies within
+/// the error of an edge.
+#[inline(always)]
+pub(crate) fn atan2_fast(y: f64, x: f64) -> f64 {
+    let (ax, ay) = (x.abs(), y.abs());
+    let swap = ay > ax;
+    let num = if swap { ax } else { ay };
+    let den = if swap { ay } else { ax };
+    let r = num / den.max(f64::MIN_POSITIVE);
+    let z = r * r;
+    // Estrin's scheme: a short dependency chain
+    let c = &ATAN_POLY;
+    let z2 = z * z;
+    let z4 = z2 * z2;
+    let z8 = z4 * z4;
+    let b0 = (c[0] + c[1] * z) + (c[2] + c[3] * z) * z2;
+    let b1 = (c[4] + c[5] * z) + (c[6] + c[7] * z) * z2;
+    let b2 = (c[8] + c[9] * z) + c[10] * z2;
+    let p = (b0 + b1 * z4) + b2 * z8;
+    let a = r * p;
+    let a = if swap { FRAC_PI_2 - a } else { a };
+    let a = if x < 0.0 { PI - a } else { a };
+    if y < 0.0 {
+        -a
+    } else {
+        a
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -53,5 +104,34 @@ mod tests {
             assert!((-FRAC_PI_2..FRAC_PI_2).contains(&w));
             assert!(((a - w) / PI - ((a - w) / PI).round()).abs() < 1e-9);
         }
+    }
+
+    #[test]
+    fn atan2_fast_error() {
+        let mut worst = 0.0f64;
+        let steps = 200_000;
+        for i in 0..=steps {
+            let t = -PI + TAU * i as f64 / steps as f64;
+            for r in [1e-6, 0.3, 1.0, 7.5, 1e6] {
+                let (y, x) = (r * t.sin(), r * t.cos());
+                let e = (atan2_fast(y, x) - y.atan2(x)).abs();
+                // +-pi are the same direction
+                let e = e.min((e - TAU).abs());
+                worst = worst.max(e);
+            }
+        }
+        for &(y, x) in &[
+            (0.0, 1.0),
+            (1.0, 0.0),
+            (0.0, -1.0),
+            (-1.0, 0.0),
+            (1.0, 1.0),
+            (-2.0, -2.0),
+        ] {
+            let e = (atan2_fast(y, x) - f64::atan2(y, x)).abs();
+            worst = worst.max(e.min((e - TAU).abs()));
+        }
+        assert!(worst <= ATAN2_FAST_ERROR, "worst error {worst:e}");
+        assert_eq!(atan2_fast(0.0, 0.0), 0.0);
     }
 }

@@ -6,7 +6,7 @@
 use crate::error::{finite, Error, Result};
 use crate::footprint::{Circle, Footprint, FootprintTables};
 use crate::gaps::{is_movable, Gap, GapFinder, Runs};
-use crate::grid::{DirectionGrid, MinPainter};
+use crate::grid::{ArcMinimum, DirectionGrid};
 use crate::params::Params;
 use crate::scan::{validate_points, LaserScan};
 use crate::{rotational, translational};
@@ -124,7 +124,12 @@ pub struct Controller {
     gaps: Vec<Gap>,
     movable: Vec<Gap>,
     grades: Vec<f64>,
-    painter: MinPainter,
+    /// Interval minima of eq. 4 and eq. 15.
+    arcs: ArcMinimum,
+    /// Free distance `D(alpha)` of eq. 15 on the grid.
+    free: Vec<f64>,
+    /// Estimated window edges of one circle for every point (scratch of eq. 4 and eq. 15).
+    edges: Vec<f64>,
     // memory of the default mode (D7): the last heading relative to the target direction, and
     // the committed side; unused in paper mode
     last_heading: Option<f64>,
@@ -163,7 +168,9 @@ impl Controller {
             gaps: Vec::new(),
             movable: Vec::new(),
             grades: Vec::new(),
-            painter: MinPainter::default(),
+            arcs: ArcMinimum::default(),
+            free: Vec::new(),
+            edges: Vec::new(),
             last_heading: None,
             side: 0,
         })
@@ -406,9 +413,6 @@ impl Controller {
         self.near_r.clear();
         self.ring.clear();
         self.pts_d.clear();
-        // the runs of the sweeps hold every point within t_l_th; only a larger r_l_th needs
-        // the list sorted by range (for the painter of eq. 15)
-        let need_r = p.r_threshold > p.t_threshold;
         for &q in &self.pts {
             let d = q[0].hypot(q[1]);
             self.pts_d.push(d);
@@ -417,13 +421,8 @@ impl Controller {
             }
             if d < p.r_threshold {
                 self.ring.push(q);
-                if need_r {
-                    self.near_r.push((d, q));
-                }
+                self.near_r.push((d, q));
             }
-        }
-        if need_r {
-            self.near_r.sort_unstable_by(|a, b| a.0.total_cmp(&b.0));
         }
     }
 
@@ -439,7 +438,8 @@ impl Controller {
         self.near_tv.clear();
         self.near_tv.extend_from_slice(&self.near_t);
         self.runs.clear();
-        let use_runs = true;
+        // the runs serve D1 and D4 only
+        let use_runs = dep.travel_distance || (dep.rotation_check && p.rotation);
         if use_runs {
             for (&q, &d) in self.pts.iter().zip(&self.pts_d) {
                 if d < p.t_threshold {
@@ -513,13 +513,14 @@ impl Controller {
                 &mut self.mf.t_mu_o,
             );
         } else {
-            translational::nearest_in_windows(
+            translational::nearest_in_point_windows(
                 &self.grid,
                 circles,
                 p.safe_distance,
-                &self.runs,
+                &self.near_tv,
                 p.t_threshold,
-                true,
+                &mut self.arcs,
+                &mut self.edges,
                 &mut self.scratch,
             );
             translational::obstacle_mf_from_nearest(
@@ -635,31 +636,21 @@ impl Controller {
             );
             // eq. 15
             let h = t.w_min / 2.0 + d_s;
-            if p.r_threshold <= p.t_threshold {
-                // the runs hold every point within t_l_th
-                let band = [Circle {
-                    center: [0.0, 0.0],
-                    radius: h,
-                }];
-                translational::nearest_in_windows(
-                    &self.grid,
-                    &band,
-                    0.0,
-                    &self.runs,
-                    p.r_threshold,
-                    false,
-                    &mut self.painter.value,
-                );
-            } else {
-                rotational::free_distance(
-                    &self.grid,
-                    &self.near_r,
-                    h,
-                    p.r_threshold,
-                    &mut self.painter,
-                );
-            }
-            rotational::environment_width(&self.grid, &self.painter.value, &mut self.mf.w_e);
+            let band = [Circle {
+                center: [0.0, 0.0],
+                radius: h,
+            }];
+            translational::nearest_in_point_windows(
+                &self.grid,
+                &band,
+                0.0,
+                &self.near_r,
+                p.r_threshold,
+                &mut self.arcs,
+                &mut self.edges,
+                &mut self.free,
+            );
+            rotational::environment_width(&self.grid, &self.free, &mut self.mf.w_e);
             rotational::environment_mf(&self.grid, t, &self.mf.w_e, d_s, &mut self.mf.r_mu_e);
             // eq. 16
             for k in 0..n {

@@ -310,6 +310,116 @@ impl MinPainter {
     }
 }
 
+/// Interval minimum on the circular grid without sorting (eq. 4 and eq. 15): each arc
+/// `(first, count)` with its value is recorded in O(1) as two overlapping power-of-two blocks
+/// of a sparse table over the doubled grid (`2 N` cells, so that an arc crossing bin 0 is one
+/// block range); [`ArcMinimum::finish`] pushes the blocks down level by level, O(N log N) with
+/// simple loops, and leaves the table ready for the next cycle. The result does not depend on
+/// the order of the arcs.
+#[derive(Debug, Clone, Default)]
+pub struct ArcMinimum {
+    n: usize,
+    /// `levels` rows of `2 n` cells; row `l` holds blocks of `2^l` cells.
+    table: Vec<f64>,
+    levels: usize,
+    /// One more than the highest row written since the last `finish`.
+    top: usize,
+    /// The smallest value of an arc that covers every bin.
+    full: f64,
+}
+
+impl ArcMinimum {
+    /// Prepare for a grid of `n` bins (allocates only when `n` changes).
+    pub fn reset(&mut self, n: usize) {
+        if self.n != n || self.table.is_empty() {
+            self.n = n;
+            self.levels = (usize::BITS - n.leading_zeros()) as usize;
+            self.table.clear();
+            self.table.resize(self.levels * 2 * n, f64::INFINITY);
+        }
+        self.top = 0;
+        self.full = f64::INFINITY;
+    }
+
+    /// Record the arc of `count` bins starting at bin `first` (`first < N`) with value `v`.
+    #[inline(always)]
+    pub fn paint(&mut self, first: usize, count: usize, v: f64) {
+        let n = self.n;
+        debug_assert!(first < n);
+        if count == 0 {
+            return;
+        }
+        if count >= n {
+            if v < self.full {
+                self.full = v;
+            }
+            return;
+        }
+        let l = (usize::BITS - 1 - count.leading_zeros()) as usize;
+        let row = l * 2 * n;
+        let a = row + first;
+        let b = row + first + count - (1 << l);
+        // no branch on the values (they are unpredictable)
+        let va = self.table[a];
+        self.table[a] = if v < va { v } else { va };
+        let vb = self.table[b];
+        self.table[b] = if v < vb { v } else { vb };
+        self.top = self.top.max(l + 1);
+    }
+
+    /// Record an [`Arc`] with value `v`.
+    pub fn paint_arc(&mut self, arc: &Arc, v: f64) {
+        let n = self.n;
+        if arc.a.0 >= arc.a.1 {
+            if arc.b.0 < arc.b.1 {
+                self.paint(arc.b.0, arc.b.1 - arc.b.0, v);
+            }
+        } else if arc.b.0 < arc.b.1 {
+            // `a` ends at bin N - 1 and `b` starts at bin 0
+            debug_assert!(arc.a.1 == n && arc.b.0 == 0);
+            self.paint(arc.a.0, arc.a.1 - arc.a.0 + arc.b.1, v);
+        } else {
+            self.paint(arc.a.0, arc.a.1 - arc.a.0, v);
+        }
+    }
+
+    /// `out[k] = min(limit, values of the arcs covering bin k)`; clears the table.
+    pub fn finish(&mut self, limit: f64, out: &mut Vec<f64>) {
+        let n = self.n;
+        let w = 2 * n;
+        for l in (1..self.top).rev() {
+            let h = 1usize << (l - 1);
+            let width = w + 1 - (1 << l);
+            let (lower, upper) = self.table.split_at_mut(l * w);
+            let below = &mut lower[(l - 1) * w..];
+            let this = &mut upper[..width];
+            // three plain loops over disjoint slices (they vectorise)
+            for (b, &v) in below[..width].iter_mut().zip(this.iter()) {
+                *b = if v < *b { v } else { *b };
+            }
+            for (b, &v) in below[h..h + width].iter_mut().zip(this.iter()) {
+                *b = if v < *b { v } else { *b };
+            }
+            this.fill(f64::INFINITY);
+        }
+        let base = limit.min(self.full);
+        out.clear();
+        let (first, second) = self.table[..w].split_at_mut(n);
+        out.extend(first.iter().zip(second.iter()).map(|(&a, &b)| {
+            let v = if a < base { a } else { base };
+            if b < v {
+                b
+            } else {
+                v
+            }
+        }));
+        first.fill(f64::INFINITY);
+        second.fill(f64::INFINITY);
+        self.top = 0;
+        self.full = f64::INFINITY;
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -439,5 +549,65 @@ mod tests {
             g.argmax_with_ties(|k| if k == 3 || k == 5 { 1.0 } else { 0.0 }, 0.0),
             3
         );
+    }
+
+    #[test]
+    fn arc_minimum_equals_bruteforce() {
+        // random arcs (some crossing bin 0, some full) against a per-bin minimum
+        let mut seed = 0x2545_f491_4f6c_dd1du64;
+        let mut rnd = move || {
+            seed ^= seed << 13;
+            seed ^= seed >> 7;
+            seed ^= seed << 17;
+            seed
+        };
+        let mut t = ArcMinimum::default();
+        let mut out = Vec::new();
+        for &n in &[8usize, 12, 360, 720, 1000] {
+            for round in 0..20 {
+                t.reset(n);
+                let mut want = vec![5.0f64; n];
+                let arcs = (rnd() % 200) as usize;
+                for _ in 0..arcs {
+                    let first = (rnd() % n as u64) as usize;
+                    let count = match rnd() % 10 {
+                        0 => n + (rnd() % 3) as usize,
+                        1 => 0,
+                        _ => 1 + (rnd() % n as u64) as usize,
+                    };
+                    let v = (rnd() % 1000) as f64 / 100.0;
+                    t.paint(first, count, v);
+                    for j in 0..count.min(n) {
+                        let k = (first + j) % n;
+                        want[k] = want[k].min(v);
+                    }
+                }
+                t.finish(5.0, &mut out);
+                assert_eq!(out, want, "n {n} round {round}");
+            }
+        }
+        // the table is clean after finish: nothing painted gives the limit
+        t.reset(720);
+        t.finish(2.0, &mut out);
+        assert!(out.iter().all(|&v| v == 2.0));
+    }
+
+    #[test]
+    fn arc_minimum_takes_grid_arcs() {
+        let g = DirectionGrid::new(360).unwrap();
+        let mut t = ArcMinimum::default();
+        let mut out = Vec::new();
+        t.reset(360);
+        let arcs = [(3.0, 0.4, 1.0), (-3.1, 0.2, 0.5), (0.0, FRAC_PI_2, 3.0)];
+        let mut want = vec![9.0f64; 360];
+        for &(c, h, v) in &arcs {
+            let arc = g.arc(c, h);
+            t.paint_arc(&arc, v);
+            for k in arc.bins() {
+                want[k] = want[k].min(v);
+            }
+        }
+        t.finish(9.0, &mut out);
+        assert_eq!(out, want);
     }
 }

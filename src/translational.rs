@@ -1,11 +1,11 @@
 //! Translational motion (paper section 3.1, SPEC section 3): collision windows and the
 //! obstacle MF (eq. 3, 4), the goal MF (eq. 5, 6), mixing and defuzzification (eq. 7-9).
 
-use crate::angle::wrap;
+use crate::angle::{atan2_fast, wrap, ATAN2_FAST_ERROR};
 use crate::footprint::{Circle, FootprintTables};
 use crate::gaps::{segment_distance, Run, Runs};
-use crate::grid::{wrap_near, DirectionGrid, MinPainter};
-use std::f64::consts::{FRAC_PI_2, PI};
+use crate::grid::{wrap_near, ArcMinimum, DirectionGrid, MinPainter};
+use std::f64::consts::{FRAC_PI_2, PI, TAU};
 
 /// The collision window of one footprint circle for point `p` (eq. 3, SPEC 3): the travel
 /// directions `phi` with `|wrap(phi - center)| < half` bring the circle, inflated by `d_s`,
@@ -121,6 +121,153 @@ pub(crate) fn window_decides(ci: &Circle, p: [f64; 2], big_r: f64, c: f64, s: f6
     }
 }
 
+/// Margin [rad] of [`window_span`]: a window edge estimated at least this far from every bin
+/// is decided by the estimate (whose error is below 1e-9 rad: [`ATAN2_FAST_ERROR`] for each of
+/// the two angles plus the rounding of `sqrt(rho^2 - R^2)` outside the band `WINDOW_MARGIN`).
+const EDGE_MARGIN: f64 = 1e-7;
+const _: () = assert!(EDGE_MARGIN > 50.0 * (2.0 * ATAN2_FAST_ERROR + 1e-9));
+
+/// The window of eq. 3 (SPEC 3) of circle `ci` for point `p` as a span of bins
+/// `(first, count)`, `first < N`, cyclic: the same bins as
+/// `grid.arc(circle_window(ci, p, d_s))`. The edges `beta -+ half` are estimated with
+/// [`atan2_fast`] ([`window_edges`]); an edge within [`EDGE_MARGIN`] of a bin, or a point on
+/// the inflated circle, takes the exact path.
+#[cfg(test)]
+pub(crate) fn window_span(
+    grid: &DirectionGrid,
+    bins_per_rad: f64,
+    ci: &Circle,
+    p: [f64; 2],
+    d_s: f64,
+) -> (usize, usize) {
+    let n = grid.len();
+    let (t1, t2) = window_edges(bins_per_rad, n as f64, ci, p, d_s);
+    span_of_edges(t1, t2, EDGE_MARGIN * bins_per_rad, n)
+        .unwrap_or_else(|| window_span_exact(grid, ci, p, d_s))
+}
+
+/// The estimated edges of [`window_span`] in bins, plus one turn (`N`) so that both are
+/// positive: bin k sits at `-pi + k / bins_per_rad`, and the window holds the bins strictly
+/// between the edges. `half = atan2(R, sqrt(rho^2 - R^2)) = asin(R / rho)` outside the
+/// margin, `pi/2` inside it; NaN for a point on the inflated circle (within `WINDOW_MARGIN`)
+/// or at its centre, where only the exact path decides. No branch.
+#[inline(always)]
+pub(crate) fn window_edges(
+    bins_per_rad: f64,
+    nf: f64,
+    ci: &Circle,
+    p: [f64; 2],
+    d_s: f64,
+) -> (f64, f64) {
+    let qx = p[0] - ci.center[0];
+    let qy = p[1] - ci.center[1];
+    let big_r = ci.radius + d_s;
+    let rho2 = qx * qx + qy * qy;
+    let r2 = big_r * big_r;
+    let outside = rho2 > r2 * (1.0 + WINDOW_MARGIN);
+    let inside = rho2 < r2 * (1.0 - WINDOW_MARGIN) && rho2 > r2 * 1e-20;
+    let s = (rho2 - r2).max(0.0).sqrt();
+    let tangent = atan2_fast(big_r, s);
+    let half = if outside {
+        tangent
+    } else if inside {
+        FRAC_PI_2
+    } else {
+        f64::NAN
+    };
+    let beta = atan2_fast(qy, qx);
+    let t1 = (beta - half + PI) * bins_per_rad + nf;
+    let t2 = (beta + half + PI) * bins_per_rad + nf;
+    (t1, t2)
+}
+
+/// The span of bins strictly between the estimated edges `t1 < t2` of [`window_edges`], or
+/// `None` when an edge lies within `margin` bins of a bin (or is NaN).
+#[inline(always)]
+pub(crate) fn span_of_edges(t1: f64, t2: f64, margin: f64, n: usize) -> Option<(usize, usize)> {
+    // NaN fails these tests
+    if !(t1 >= 0.0 && t2 >= 0.0) {
+        return None;
+    }
+    // both are below 3 N (positive): truncation is the floor
+    let i1 = t1 as i64;
+    let i2 = t2 as i64;
+    let f1 = t1 - i1 as f64;
+    let f2 = t2 - i2 as f64;
+    if f1 < margin || f1 > 1.0 - margin || f2 < margin || f2 > 1.0 - margin {
+        return None;
+    }
+    let mut first = (i1 + 1) as usize;
+    let i2 = i2 as usize;
+    if i2 < first {
+        return Some((0, 0));
+    }
+    let count = i2 + 1 - first;
+    // first < 3 N; no loop (the number of turns is unpredictable)
+    first -= n * (first >= n) as usize;
+    first -= n * (first >= n) as usize;
+    Some((first, count))
+}
+
+/// The exact path of [`window_span`].
+#[inline(never)]
+fn window_span_exact(grid: &DirectionGrid, ci: &Circle, p: [f64; 2], d_s: f64) -> (usize, usize) {
+    let (beta, half) = circle_window(ci, p, d_s);
+    let arc = grid.arc(beta, half);
+    let n = grid.len();
+    match (arc.a.0 < arc.a.1, arc.b.0 < arc.b.1) {
+        (false, false) => (0, 0),
+        (false, true) => (arc.b.0, arc.b.1 - arc.b.0),
+        (true, false) => (arc.a.0, arc.a.1 - arc.a.0),
+        (true, true) => {
+            debug_assert!(arc.a.1 == n && arc.b.0 == 0);
+            (arc.a.0, arc.a.1 - arc.a.0 + arc.b.1)
+        }
+    }
+}
+
+/// Interval minimum of eq. 4 (and of eq. 15's free distance, with one circle of radius
+/// `w_min / 2 + d_s` at the origin and `d_s = 0`): `out[k]` = the smallest `|P_j|` among the
+/// points `near` (`(|P|, P)`) whose window (union over `circles`, SPEC 3) holds bin k, or
+/// `limit` where none does (points at `limit` or farther are skipped). Each window is located
+/// in O(1) ([`window_span`]) and recorded in O(1) ([`ArcMinimum`]); no sorting.
+#[allow(clippy::too_many_arguments)]
+#[inline(never)]
+pub(crate) fn nearest_in_point_windows(
+    grid: &DirectionGrid,
+    circles: &[Circle],
+    d_s: f64,
+    near: &[(f64, [f64; 2])],
+    limit: f64,
+    table: &mut ArcMinimum,
+    edges: &mut Vec<f64>,
+    out: &mut Vec<f64>,
+) {
+    let n = grid.len();
+    let nf = n as f64;
+    table.reset(n);
+    let bins_per_rad = nf / TAU;
+    let margin = EDGE_MARGIN * bins_per_rad;
+    for ci in circles {
+        // the estimates first, in a loop without branches (vectorised), then the spans
+        edges.clear();
+        edges.resize(2 * near.len(), 0.0);
+        let (e1, e2) = edges.split_at_mut(near.len());
+        for ((o1, o2), &(_, p)) in e1.iter_mut().zip(e2.iter_mut()).zip(near) {
+            (*o1, *o2) = window_edges(bins_per_rad, nf, ci, p, d_s);
+        }
+        for ((&(d, p), &t1), &t2) in near.iter().zip(e1.iter()).zip(e2.iter()) {
+            if d >= limit {
+                continue;
+            }
+            let (first, count) = span_of_edges(t1, t2, margin, n)
+                .unwrap_or_else(|| window_span_exact(grid, ci, p, d_s));
+            table.paint(first, count, d);
+        }
+    }
+    table.finish(limit, out);
+}
+
 /// Whether some circle's window of eq. 3 for `p` holds bin `k` (the test `blocks` makes on the
 /// grid, decided exactly as `grid.arc` decides it); circle `first` is tried first.
 #[inline(never)]
@@ -156,30 +303,6 @@ fn window_holds(
         })
 }
 
-/// Whether bin `k` lies in the window of eq. 3 of the one circle `ci` for `p`, decided as
-/// `grid.arc(circle_window(ci, p, d_s)).contains(k)` decides it (the fast test of
-/// [`window_decides`], the exact path on the window's edge).
-#[inline(always)]
-fn circle_window_holds(grid: &DirectionGrid, ci: &Circle, p: [f64; 2], d_s: f64, k: usize) -> bool {
-    match window_decides(ci, p, ci.radius + d_s, grid.cos(k), grid.sin(k)) {
-        Some(inside) => inside,
-        None => circle_window_holds_exact(grid, ci, p, d_s, k),
-    }
-}
-
-/// The exact path of [`circle_window_holds`] (the bin is on the window's edge).
-#[inline(never)]
-fn circle_window_holds_exact(
-    grid: &DirectionGrid,
-    ci: &Circle,
-    p: [f64; 2],
-    d_s: f64,
-    k: usize,
-) -> bool {
-    let (beta, half) = circle_window(ci, p, d_s);
-    grid.arc(beta, half).contains(k)
-}
-
 /// The bins (first bin, count; cyclic) of the directions from `c` that meet the segment of
 /// `run` inflated by `rad`, with two bins to spare on each side; every bin when `c` lies
 /// within `rad` of the segment.
@@ -207,49 +330,6 @@ fn capsule_bins(grid: &DirectionGrid, run: &Run, c: [f64; 2], rad: f64) -> (isiz
     (k_lo, ((k_hi - k_lo + 1).max(0) as usize).min(n))
 }
 
-/// The interval of positions `x` along `run` where a member can lie in the window of eq. 3 of
-/// a circle (centre `c`, inflated radius `rp` = radius + d_s + the run's deviation) for the
-/// bin direction `(cs, sn)`: `|b(x)| <= rp` and `a(x) > -e`, with `a`, `b` the coordinates of
-/// the run's line point relative to `c` along and across the direction. Returns
-/// `(lo, hi, alpha, beta, a0, b0)` (`a(x) = a0 + alpha x`, `b(x) = b0 + beta x`), or `None`.
-#[inline]
-fn reach_interval(
-    run: &Run,
-    c: [f64; 2],
-    rp: f64,
-    cs: f64,
-    sn: f64,
-) -> Option<(f64, f64, f64, f64, f64, f64)> {
-    let ac = [run.a[0] - c[0], run.a[1] - c[1]];
-    let alpha = run.d[0] * cs + run.d[1] * sn;
-    let beta = run.d[0] * sn - run.d[1] * cs;
-    let a0 = ac[0] * cs + ac[1] * sn;
-    let b0 = ac[0] * sn - ac[1] * cs;
-    let (mut lo, mut hi) = (run.x_lo, run.x_hi);
-    let slack = 1e-9 * (1.0 + lo.abs().max(hi.abs()));
-    if beta.abs() > 1e-12 {
-        let inv = 1.0 / beta;
-        let x1 = (-rp - b0) * inv;
-        let x2 = (rp - b0) * inv;
-        lo = lo.max(x1.min(x2) - slack);
-        hi = hi.min(x1.max(x2) + slack);
-    } else if b0.abs() > rp * (1.0 + 1e-9) {
-        return None;
-    }
-    let ea = run.e * (1.0 + 1e-9) + 1e-12;
-    if alpha.abs() > 1e-12 {
-        let xa = (-ea - a0) / alpha;
-        if alpha > 0.0 {
-            lo = lo.max(xa - slack);
-        } else {
-            hi = hi.min(xa + slack);
-        }
-    } else if a0 < -ea - 1e-9 {
-        return None;
-    }
-    (lo <= hi).then_some((lo, hi, alpha, beta, a0, b0))
-}
-
 /// The first index of `members` (sorted by `x`) whose `x` is not below `xc`, i.e.
 /// `members.partition_point(|e| e.0 < xc)`, found by stepping from `cur` (the answer for a
 /// nearby `xc`, as from the previous bin) and falling back to the binary search after a few
@@ -273,108 +353,7 @@ fn track_position(members: &[(f64, u32)], cur: usize, xc: f64) -> usize {
     members.partition_point(|e| e.0 < xc)
 }
 
-/// The interval minimum of eq. 4 (and of the free distance of eq. 15) on runs: for every bin,
-/// the smallest range `|P|` among the members of `runs` with `|P| < limit` (real points only
-/// unless `virtual_points`) whose window of eq. 3 (union over `circles`, inflated by `d_s`)
-/// holds the bin; `limit` where none does. The same values, bit for bit, as painting every
-/// window in ascending order of range: for each run, circle and bin, members are visited
-/// outward from the run's point nearest the robot, within the positions that can lie in the
-/// window, until the run's line (less its deviation) is farther than the best range.
-/// Each circle's walk tests the members against that circle's window only (the union is
-/// the union of the walks).
-#[allow(clippy::too_many_arguments)]
-pub(crate) fn nearest_in_windows(
-    grid: &DirectionGrid,
-    circles: &[Circle],
-    d_s: f64,
-    runs: &Runs,
-    limit: f64,
-    virtual_points: bool,
-    out: &mut Vec<f64>,
-) {
-    let n = grid.len();
-    out.clear();
-    out.resize(n, limit);
-    for run in &runs.runs {
-        if run.virtual_points && !virtual_points {
-            continue;
-        }
-        let members = &runs.order[run.start as usize..run.end as usize];
-        let line2s = &runs.line2[run.start as usize..run.end as usize];
-        // |A + x d| is smallest at x0
-        let x0 = -(run.a[0] * run.d[0] + run.a[1] * run.d[1]);
-        let pos0 = members.partition_point(|e| e.0 < x0);
-        let line2 = |x: f64| {
-            let (px, py) = (run.a[0] + x * run.d[0], run.a[1] + x * run.d[1]);
-            px * px + py * py
-        };
-        // members whose line point is at least this far (squared) cannot beat `best`
-        let limit2 = |best: f64| {
-            let l = best + run.e;
-            l * l * (1.0 + 1e-9) + 1e-12
-        };
-        for ci in circles {
-            let big_r = ci.radius + d_s;
-            let rp = big_r + run.e;
-            let (k0, count) = capsule_bins(grid, run, ci.center, rp);
-            let mut cur = pos0;
-            let mut k = k0.rem_euclid(n as isize) as usize;
-            for _ in 0..count {
-                let kk = k;
-                k += 1;
-                if k == n {
-                    k = 0;
-                }
-                let mut best = out[kk];
-                if run.near >= best {
-                    continue;
-                }
-                let (cs, sn) = (grid.cos(kk), grid.sin(kk));
-                let Some((lo, hi, ..)) = reach_interval(run, ci.center, rp, cs, sn) else {
-                    continue;
-                };
-                let xc = x0.clamp(lo, hi);
-                let mut lim = limit2(best);
-                if line2(xc) >= lim {
-                    continue;
-                }
-                let pos = if xc == x0 {
-                    pos0
-                } else {
-                    cur = track_position(members, cur, xc);
-                    cur
-                };
-                // this circle's window only: a member held by another circle's window lies
-                // in that circle's reach interval and bins and is found by that circle's walk
-                for j in pos..members.len() {
-                    let (x, m) = members[j];
-                    if x > hi || line2s[j] >= lim {
-                        break;
-                    }
-                    let d = runs.dist[m as usize];
-                    if d < best && circle_window_holds(grid, ci, runs.pts[m as usize], d_s, kk) {
-                        best = d;
-                        lim = limit2(d);
-                    }
-                }
-                for j in (0..pos).rev() {
-                    let (x, m) = members[j];
-                    if x < lo || line2s[j] >= lim {
-                        break;
-                    }
-                    let d = runs.dist[m as usize];
-                    if d < best && circle_window_holds(grid, ci, runs.pts[m as usize], d_s, kk) {
-                        best = d;
-                        lim = limit2(d);
-                    }
-                }
-                out[kk] = best;
-            }
-        }
-    }
-}
-
-/// Paper-mode obstacle MF (eq. 3, 4) from the interval minimum of [`nearest_in_windows`]
+/// Paper-mode obstacle MF (eq. 3, 4) from the interval minimum of [`nearest_in_point_windows`]
 /// (`nearest[k]` = the smallest `|P_j|` whose window holds bin k, `t_threshold` where none).
 pub(crate) fn obstacle_mf_from_nearest(
     tables: &FootprintTables,
@@ -922,7 +901,19 @@ mod tests {
                 &mut want,
             );
             let mut nearest = Vec::new();
-            nearest_in_windows(&g, &circles, d_s, &runs, t_th, true, &mut nearest);
+            let (mut table, mut edges) = (ArcMinimum::default(), Vec::new());
+            // any order of the points gives the same minimum
+            let shuffled: Vec<_> = near.iter().rev().copied().collect();
+            nearest_in_point_windows(
+                &g,
+                &circles,
+                d_s,
+                &shuffled,
+                t_th,
+                &mut table,
+                &mut edges,
+                &mut nearest,
+            );
             let mut got = vec![0.0; n];
             obstacle_mf_from_nearest(&tables, &nearest, d_s, t_th, &mut got);
             for k in 0..n {
@@ -973,7 +964,16 @@ mod tests {
                 center: [0.0, 0.0],
                 radius: h,
             }];
-            nearest_in_windows(&g, &band, 0.0, &runs, r_th, false, &mut nearest);
+            nearest_in_point_windows(
+                &g,
+                &band,
+                0.0,
+                &real,
+                r_th,
+                &mut table,
+                &mut edges,
+                &mut nearest,
+            );
             for k in 0..n {
                 assert_eq!(
                     nearest[k].to_bits(),
@@ -1004,5 +1004,64 @@ mod tests {
             );
             assert_eq!(got, want, "case {case} D4");
         }
+    }
+
+    #[test]
+    fn window_spans_equal_the_exact_arcs() {
+        // random points and circles, points on the inflated circle, at its centre, on the
+        // bisector of two bins, and windows just touching a bin
+        let mut seed = 0x1234_5678_9abc_def1u64;
+        let mut rnd = move || {
+            seed ^= seed << 13;
+            seed ^= seed >> 7;
+            seed ^= seed << 17;
+            (seed >> 11) as f64 / (1u64 << 53) as f64
+        };
+        let (mut fast, mut generic) = (0usize, 0usize);
+        for &n in &[8usize, 12, 360, 720, 4096] {
+            let g = DirectionGrid::new(n).unwrap();
+            let bins_per_rad = n as f64 / TAU;
+            for case in 0..4000 {
+                let ci = Circle {
+                    center: [rnd() - 0.5, rnd() - 0.5],
+                    radius: 0.05 + 0.4 * rnd(),
+                };
+                let d_s = [0.0, 0.2][case % 2];
+                let big_r = ci.radius + d_s;
+                let a = TAU * rnd();
+                let rho = match case % 6 {
+                    0 => big_r,
+                    1 => big_r * (1.0 + 1e-8 * (rnd() - 0.5)),
+                    2 => 0.0,
+                    3 => big_r * rnd(),
+                    // the edge exactly on a bin: beta = phi_k + half
+                    4 => big_r / (0.5 + 0.5 * rnd()),
+                    _ => big_r + 3.0 * rnd(),
+                };
+                let a = if case % 6 == 4 {
+                    let half = (big_r / rho).asin();
+                    g.phi((rnd() * n as f64) as usize % n) + half
+                } else {
+                    a
+                };
+                let p = [ci.center[0] + rho * a.cos(), ci.center[1] + rho * a.sin()];
+                let want = window_span_exact(&g, &ci, p, d_s);
+                let got = window_span(&g, bins_per_rad, &ci, p, d_s);
+                let (t1, t2) = window_edges(bins_per_rad, n as f64, &ci, p, d_s);
+                if matches!(case % 6, 3 | 5) {
+                    generic += 1;
+                    if span_of_edges(t1, t2, EDGE_MARGIN * bins_per_rad, n).is_some() {
+                        fast += 1;
+                    }
+                }
+                let norm = |s: (usize, usize)| if s.1 == 0 { (0, 0) } else { s };
+                assert_eq!(norm(got), norm(want), "n {n} case {case} p {p:?} {ci:?}");
+            }
+        }
+        // nearly every window away from the special cases is located by the estimate
+        assert!(
+            100 * fast >= 99 * generic,
+            "{fast} of {generic} by the estimate"
+        );
     }
 }

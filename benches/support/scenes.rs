@@ -170,6 +170,31 @@ pub fn full_scan(world: &World, pose: [f64; 3], beams: usize) -> Scan {
     scan(world, pose, beams, TAU, 4.0)
 }
 
+/// `scan` with every finite range moved by a deterministic pseudo-random amount in
+/// `[-amplitude, amplitude]` m (range noise: the scan's straight walls break into short runs).
+pub fn noisy(scan: &Scan, amplitude: f64) -> Scan {
+    let mut state = 0x9e37_79b9_7f4a_7c15u64;
+    let ranges = scan
+        .ranges
+        .iter()
+        .map(|&r| {
+            state ^= state << 13;
+            state ^= state >> 7;
+            state ^= state << 17;
+            let u = (state >> 11) as f64 / (1u64 << 53) as f64;
+            if r.is_finite() {
+                r + amplitude * (2.0 * u - 1.0)
+            } else {
+                r
+            }
+        })
+        .collect();
+    Scan {
+        ranges,
+        ..scan.clone()
+    }
+}
+
 /// A polar scan and its layout.
 #[derive(Debug, Clone)]
 pub struct Scan {
