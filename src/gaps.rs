@@ -67,34 +67,32 @@ fn nearest_in(
     none: [f64; 2],
 ) -> ([f64; 2], f64) {
     let m = pts.len();
-    let sq = |c: [f64; 2]| {
+    let sq = |c: &[f64; 2]| {
         let (dx, dy) = (from[0] - c[0], from[1] - c[1]);
         dx * dx + dy * dy
     };
+    // the range as at most two slices, in order (no index wrap inside the loops)
+    let first = &pts[start..(start + len).min(m)];
+    let second = &pts[..(start + len).saturating_sub(m)];
     let mut best_sq = f64::INFINITY;
-    let mut i = start;
-    for _ in 0..len {
-        best_sq = best_sq.min(sq(pts[i]));
-        i += 1;
-        if i == m {
-            i = 0;
+    for part in [first, second] {
+        for c in part {
+            let v = sq(c);
+            // no NaN here; a plain comparison vectorises
+            best_sq = if v < best_sq { v } else { best_sq };
         }
     }
     let cut = best_sq * (1.0 + 1e-9);
     let (mut q, mut dq) = (none, f64::INFINITY);
-    let mut i = start;
-    for _ in 0..len {
-        let c = pts[i];
-        if sq(c) <= cut {
-            let d = dist(from, c);
-            if d < dq {
-                dq = d;
-                q = c;
+    for part in [first, second] {
+        for c in part {
+            if sq(c) <= cut {
+                let d = dist(from, *c);
+                if d < dq {
+                    dq = d;
+                    q = *c;
+                }
             }
-        }
-        i += 1;
-        if i == m {
-            i = 0;
         }
     }
     (q, dq)

@@ -60,9 +60,13 @@ pub fn free_distance(
 /// Environment width `w_E(theta) = D(theta + pi/2) + D(theta - pi/2)` (eq. 15).
 #[inline(never)]
 pub fn environment_width(grid: &DirectionGrid, free: &[f64], out: &mut [f64]) {
-    let q = (grid.len() / 4) as isize;
-    for (k, o) in out.iter_mut().enumerate() {
-        *o = free[grid.shift(k, q)] + free[grid.shift(k, -q)];
+    // free[k + q] + free[k - q] (indices modulo N), as slices without index arithmetic
+    let n = grid.len();
+    let q = n / 4;
+    for (k, o) in out[..n].iter_mut().enumerate() {
+        let plus = if k + q < n { k + q } else { k + q - n };
+        let minus = if k >= q { k - q } else { k + n - q };
+        *o = free[plus] + free[minus];
     }
 }
 
@@ -76,10 +80,12 @@ pub fn environment_mf(
     out: &mut [f64],
 ) {
     // phi_k + phi_star is bin k + k_star - N/2
-    let off = tables.k_star as isize - (grid.len() / 2) as isize;
+    let n = grid.len();
+    let off = grid.shift(0, tables.k_star as isize - (n / 2) as isize);
     let num = tables.w_min + 2.0 * d_s;
-    for (k, o) in out.iter_mut().enumerate() {
-        let w = w_e[grid.shift(k, off)];
+    for (k, o) in out[..n].iter_mut().enumerate() {
+        let j = if k + off < n { k + off } else { k + off - n };
+        let w = w_e[j];
         *o = if w > 0.0 { (num / w).min(1.0) } else { 1.0 };
     }
 }
