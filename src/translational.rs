@@ -121,6 +121,60 @@ pub(crate) fn window_decides(ci: &Circle, p: [f64; 2], big_r: f64, c: f64, s: f6
     }
 }
 
+/// [`window_edges`] for every point of `near` into `e1`, `e2`: a loop without branches that
+/// the compiler vectorises; on x86-64 CPUs with AVX2 (checked at run time) the same loop is
+/// compiled for 4 lanes instead of 2. The estimates only locate bins (see [`EDGE_MARGIN`]), so
+/// the results are the same on every CPU.
+#[inline]
+fn estimate_edges(
+    bins_per_rad: f64,
+    nf: f64,
+    ci: &Circle,
+    near: &[(f64, [f64; 2])],
+    d_s: f64,
+    e1: &mut [f64],
+    e2: &mut [f64],
+) {
+    #[cfg(target_arch = "x86_64")]
+    {
+        if std::arch::is_x86_feature_detected!("avx2") {
+            // SAFETY: the CPU supports AVX2 (checked just above).
+            unsafe { estimate_edges_avx2(bins_per_rad, nf, ci, near, d_s, e1, e2) };
+            return;
+        }
+    }
+    estimate_edges_loop(bins_per_rad, nf, ci, near, d_s, e1, e2);
+}
+
+#[cfg(target_arch = "x86_64")]
+#[target_feature(enable = "avx2")]
+fn estimate_edges_avx2(
+    bins_per_rad: f64,
+    nf: f64,
+    ci: &Circle,
+    near: &[(f64, [f64; 2])],
+    d_s: f64,
+    e1: &mut [f64],
+    e2: &mut [f64],
+) {
+    estimate_edges_loop(bins_per_rad, nf, ci, near, d_s, e1, e2);
+}
+
+#[inline(always)]
+fn estimate_edges_loop(
+    bins_per_rad: f64,
+    nf: f64,
+    ci: &Circle,
+    near: &[(f64, [f64; 2])],
+    d_s: f64,
+    e1: &mut [f64],
+    e2: &mut [f64],
+) {
+    for ((o1, o2), &(_, p)) in e1.iter_mut().zip(e2.iter_mut()).zip(near) {
+        (*o1, *o2) = window_edges(bins_per_rad, nf, ci, p, d_s);
+    }
+}
+
 /// Margin [rad] of [`window_span`]: a window edge estimated at least this far from every bin
 /// is decided by the estimate (whose error is below 1e-9 rad: [`ATAN2_FAST_ERROR`] for each of
 /// the two angles plus the rounding of `sqrt(rho^2 - R^2)` outside the band `WINDOW_MARGIN`).
@@ -253,9 +307,7 @@ pub(crate) fn nearest_in_point_windows(
         edges.clear();
         edges.resize(2 * near.len(), 0.0);
         let (e1, e2) = edges.split_at_mut(near.len());
-        for ((o1, o2), &(_, p)) in e1.iter_mut().zip(e2.iter_mut()).zip(near) {
-            (*o1, *o2) = window_edges(bins_per_rad, nf, ci, p, d_s);
-        }
+        estimate_edges(bins_per_rad, nf, ci, near, d_s, e1, e2);
         for ((&(d, p), &t1), &t2) in near.iter().zip(e1.iter()).zip(e2.iter()) {
             if d >= limit {
                 continue;
