@@ -312,14 +312,14 @@ impl MinPainter {
 
 /// Interval minimum on the circular grid without sorting (eq. 4 and eq. 15): each arc
 /// `(first, count)` with its value is recorded in O(1) as two overlapping power-of-two blocks
-/// of a sparse table over the doubled grid (`2 N` cells, so that an arc crossing bin 0 is one
-/// block range); [`ArcMinimum::finish`] pushes the blocks down level by level, O(N log N) with
-/// simple loops, and leaves the table ready for the next cycle. The result does not depend on
+/// of a sparse table (an arc across bin 0 as two ranges); [`ArcMinimum::finish`] pushes the
+/// blocks down level by level, O(N log N) with simple loops, and leaves the table ready for the
+/// next cycle. The result does not depend on
 /// the order of the arcs.
 #[derive(Debug, Clone, Default)]
 pub struct ArcMinimum {
     n: usize,
-    /// `levels` rows of `2 n` cells; row `l` holds blocks of `2^l` cells.
+    /// `levels` rows of `n` cells; row `l` holds blocks of `2^l` cells.
     table: Vec<f64>,
     levels: usize,
     /// One more than the highest row written since the last `finish`.
@@ -335,7 +335,7 @@ impl ArcMinimum {
             self.n = n;
             self.levels = (usize::BITS - n.leading_zeros()) as usize;
             self.table.clear();
-            self.table.resize(self.levels * 2 * n, f64::INFINITY);
+            self.table.resize(self.levels * n, f64::INFINITY);
         }
         self.top = 0;
         self.full = f64::INFINITY;
@@ -346,17 +346,28 @@ impl ArcMinimum {
     pub fn paint(&mut self, first: usize, count: usize, v: f64) {
         let n = self.n;
         debug_assert!(first < n);
-        if count == 0 {
-            return;
-        }
         if count >= n {
             if v < self.full {
                 self.full = v;
             }
+        } else if first + count <= n {
+            self.paint_range(first, count, v);
+        } else {
+            // across bin 0: two ranges
+            self.paint_range(first, n - first, v);
+            self.paint_range(0, first + count - n, v);
+        }
+    }
+
+    /// Record `[first, first + count)`, `0 < count`, `first + count <= N`.
+    #[inline(always)]
+    fn paint_range(&mut self, first: usize, count: usize, v: f64) {
+        if count == 0 {
             return;
         }
+        let n = self.n;
         let l = (usize::BITS - 1 - count.leading_zeros()) as usize;
-        let row = l * 2 * n;
+        let row = l * n;
         let a = row + first;
         let b = row + first + count - (1 << l);
         // no branch on the values (they are unpredictable)
@@ -386,12 +397,11 @@ impl ArcMinimum {
     /// `out[k] = min(limit, values of the arcs covering bin k)`; clears the table.
     pub fn finish(&mut self, limit: f64, out: &mut Vec<f64>) {
         let n = self.n;
-        let w = 2 * n;
         for l in (1..self.top).rev() {
             let h = 1usize << (l - 1);
-            let width = w + 1 - (1 << l);
-            let (lower, upper) = self.table.split_at_mut(l * w);
-            let below = &mut lower[(l - 1) * w..];
+            let width = n + 1 - (1 << l);
+            let (lower, upper) = self.table.split_at_mut(l * n);
+            let below = &mut lower[(l - 1) * n..];
             let this = &mut upper[..width];
             // three plain loops over disjoint slices (they vectorise)
             for (b, &v) in below[..width].iter_mut().zip(this.iter()) {
@@ -404,17 +414,9 @@ impl ArcMinimum {
         }
         let base = limit.min(self.full);
         out.clear();
-        let (first, second) = self.table[..w].split_at_mut(n);
-        out.extend(first.iter().zip(second.iter()).map(|(&a, &b)| {
-            let v = if a < base { a } else { base };
-            if b < v {
-                b
-            } else {
-                v
-            }
-        }));
-        first.fill(f64::INFINITY);
-        second.fill(f64::INFINITY);
+        let row0 = &mut self.table[..n];
+        out.extend(row0.iter().map(|&a| if a < base { a } else { base }));
+        row0.fill(f64::INFINITY);
         self.top = 0;
         self.full = f64::INFINITY;
     }
