@@ -7,7 +7,8 @@
 //!     target/release/deps/profile-HASH paper 200
 //! ```
 //!
-//! Arguments: `paper`, `default` or `sim` (one simulator cycle instead of a controller step),
+//! Arguments: `paper`, `default`, `paper-noisy`, `default-noisy` (the scan with +-2 cm of range
+//! noise) or `sim` (one simulator cycle instead of a controller step),
 //! then the number of iterations (default 1000). Run without `--bench` (as `cargo test
 //! --all-targets` does) it makes a few iterations of each and exits.
 

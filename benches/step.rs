@@ -38,8 +38,19 @@ fn step(c: &mut Criterion) {
         ("open", paper_42(), [0.0, 0.0, 0.0]),
         ("free", empty(), [0.0, 0.0, 0.0]),
     ];
-    for (name, world, pose) in &scenes {
+    for (i, (name, world, pose)) in scenes.iter().enumerate() {
         let scan = full_scan(world, *pose, 1440);
+        // the corridor once more with +-2 cm of range noise (its walls break into short runs)
+        let noisy_scan = (i == 0).then(|| noisy(&scan, 0.02));
+        if let Some(ns) = &noisy_scan {
+            let goal = goal_in_robot(CORRIDOR_GOAL, *pose);
+            for mode in MODES {
+                let mut ctrl = Controller::new(arm_robot(45.0, 45.0), params(mode, 720)).unwrap();
+                g.bench_function(format!("step_scan/{}/corridor-noisy", mode.as_str()), |b| {
+                    b.iter(|| ctrl.step_scan(black_box(&ns.laser()), black_box(goal)))
+                });
+            }
+        }
         let pts = scan.points();
         let goal = goal_in_robot(CORRIDOR_GOAL, *pose);
         for mode in MODES {
