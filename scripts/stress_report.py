@@ -42,9 +42,11 @@ def median(xs: list[float]) -> float:
 
 def table(results: dict[str, list[tuple[int, Result]]]) -> str:
     """The markdown summary table."""
-    head = ("| mode | episodes | reached | success rate | collisions | stuck | timeout "
-            "| median min clearance [m] | median total rotation [deg] "
-            "| median rotation, reached [deg] | median time, reached [s] |")
+    head = (
+        "| mode | episodes | reached | success rate | collisions | stuck | timeout "
+        "| median min clearance [m] | median total rotation [deg] "
+        "| median rotation, reached [deg] | median time, reached [s] |"
+    )
     lines = [head, "|" + "---|" * 11]
     for config in CONFIGS:
         rs = [r for _, r in results[config]]
@@ -66,8 +68,12 @@ def main(argv: list[str] | None = None) -> int:
     ap = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
     ap.add_argument("--count", type=int, default=500, help="number of scenarios (500)")
     ap.add_argument("--seed", type=int, default=1, help="base seed (1)")
-    ap.add_argument("--jobs", type=int, default=2, help="parallel episodes (2; the GIL is "
-                    "released while an episode runs)")
+    ap.add_argument(
+        "--jobs",
+        type=int,
+        default=2,
+        help="parallel episodes (2; the GIL is released while an episode runs)",
+    )
     ap.add_argument("--max-time", type=float, default=60.0, help="time limit per episode [s]")
     ap.add_argument("--dump", metavar="DIR", help="write every collided scenario as TOML here")
     args = ap.parse_args(argv)
@@ -82,8 +88,10 @@ def main(argv: list[str] | None = None) -> int:
     wall = time.monotonic() - t0
 
     print(f"## Stress report: {args.count} random corridors, base seed {args.seed}\n")
-    print(f"fuzzyavoid.randomized scenarios {seeds[0]}..{seeds[-1]}, time limit "
-          f"{args.max_time:g} s, {len(jobs)} episodes in {wall:.0f} s ({args.jobs} jobs).\n")
+    print(
+        f"fuzzyavoid.randomized scenarios {seeds[0]}..{seeds[-1]}, time limit "
+        f"{args.max_time:g} s, {len(jobs)} episodes in {wall:.0f} s ({args.jobs} jobs).\n"
+    )
     print(table(results))
     collided: dict[str, list[int]] = {
         c: sorted(seed for seed, r in results[c] if r.collided) for c in CONFIGS
@@ -93,20 +101,33 @@ def main(argv: list[str] | None = None) -> int:
     behind = sorted(seed for seed in missed if outcome["conventional"][seed].reached)
     paper_only = sorted(seed for seed in missed if outcome["paper"][seed].reached)
     print()
-    print(f"- default not reached where the conventional baseline reached: {len(behind)}"
-          + (f" (seeds {', '.join(map(str, behind[:20]))}{' ...' if len(behind) > 20 else ''})"
-             if behind else ""))
-    print(f"- default not reached where mode paper reached: {len(paper_only)}"
-          + (f" (seeds {', '.join(map(str, paper_only[:20]))}"
-             f"{' ...' if len(paper_only) > 20 else ''})" if paper_only else ""))
+    print(
+        f"- default not reached where the conventional baseline reached: {len(behind)}"
+        + (
+            f" (seeds {', '.join(map(str, behind[:20]))}{' ...' if len(behind) > 20 else ''})"
+            if behind
+            else ""
+        )
+    )
+    print(
+        f"- default not reached where mode paper reached: {len(paper_only)}"
+        + (
+            f" (seeds {', '.join(map(str, paper_only[:20]))}"
+            f"{' ...' if len(paper_only) > 20 else ''})"
+            if paper_only
+            else ""
+        )
+    )
     for c in CONFIGS:
         if collided[c]:
             print(f"- {c} collided in seeds: {', '.join(map(str, collided[c]))}")
             for seed, r in results[c]:
                 if r.collided:
                     x, y = r.trajectory[-1, 1], r.trajectory[-1, 2]
-                    print(f"  - seed {seed}: t = {r.time:.1f} s at ({x:.2f}, {y:.2f}), "
-                          f"clearance {dict((k, round(v, 3)) for k, v in r.clearance.items())}")
+                    print(
+                        f"  - seed {seed}: t = {r.time:.1f} s at ({x:.2f}, {y:.2f}), "
+                        f"clearance {dict((k, round(v, 3)) for k, v in r.clearance.items())}"
+                    )
         else:
             print(f"- {c}: no collision")
     if args.dump:

@@ -64,8 +64,13 @@ def scenario_seed(base: int, index: int) -> int:
 
 def _arm(side: str, angle_deg: float) -> dict[str, Any]:
     y = 0.25 if side == "left" else -0.25
-    return {"side": side, "axis": [0.0, y], "length": 0.25, "radius": 0.25,
-            "angle_deg": round(angle_deg, 3)}
+    return {
+        "side": side,
+        "axis": [0.0, y],
+        "length": 0.25,
+        "radius": 0.25,
+        "angle_deg": round(angle_deg, 3),
+    }
 
 
 def _box(name: str, x0: float, x1: float, y0: float, y1: float) -> dict[str, Any]:
@@ -81,8 +86,14 @@ def _barrier(rng: random.Random, k: int, x: float, half: float) -> list[dict[str
     if kind == "post":
         r = rng.uniform(0.08, 0.35)
         y = rng.uniform(-half + r, half - r)
-        return [{"name": f"post {k}", "kind": "circle", "center": [round(x, 4), round(y, 4)],
-                 "radius": round(r, 4)}]
+        return [
+            {
+                "name": f"post {k}",
+                "kind": "circle",
+                "center": [round(x, 4), round(y, 4)],
+                "radius": round(r, 4),
+            }
+        ]
     if kind == "wall-box":
         gap = min(rng.uniform(0.9, 2.3), 2 * half - 0.3)
         if rng.random() < 0.5:  # on the left wall, the gap on the right
@@ -91,12 +102,21 @@ def _barrier(rng: random.Random, k: int, x: float, half: float) -> list[dict[str
     if kind == "doorway":
         gap = min(rng.uniform(0.9, 2.0), 2 * half - 0.3)
         lo = rng.uniform(-half + 0.15, half - 0.15 - gap)  # the gap's right edge
-        return [_box(f"door {k} right", x, x + depth, -half, lo),
-                _box(f"door {k} left", x, x + depth, lo + gap, half)]
+        return [
+            _box(f"door {k} right", x, x + depth, -half, lo),
+            _box(f"door {k} left", x, x + depth, lo + gap, half),
+        ]
     sx, sy = rng.uniform(0.2, 0.8), rng.uniform(0.2, 0.9)
     y = rng.uniform(-half + 0.2, half - 0.2)
-    return [{"name": f"island {k}", "kind": "box", "center": [round(x + sx / 2, 4), round(y, 4)],
-             "size": [round(sx, 4), round(sy, 4)], "angle_deg": round(rng.uniform(-60, 60), 2)}]
+    return [
+        {
+            "name": f"island {k}",
+            "kind": "box",
+            "center": [round(x + sx / 2, 4), round(y, 4)],
+            "size": [round(sx, 4), round(sy, 4)],
+            "angle_deg": round(rng.uniform(-60, 60), 2),
+        }
+    ]
 
 
 def _draw(rng: random.Random, seed: int, max_time: float) -> dict[str, Any]:
@@ -121,14 +141,21 @@ def _draw(rng: random.Random, seed: int, max_time: float) -> dict[str, Any]:
     else:
         left, right = rng.uniform(-10.0, 100.0), rng.uniform(-10.0, 100.0)
     margin = min(half - 0.75, 0.6)
-    start = [round(rng.uniform(-0.5, 0.3), 4), round(rng.uniform(-margin, margin), 4),
-             round(rng.uniform(-45.0, 45.0), 2)]
-    goal = [round(length - rng.uniform(0.0, 0.8), 4),
-            round(rng.uniform(-(half - 0.8), half - 0.8), 4)]
+    start = [
+        round(rng.uniform(-0.5, 0.3), 4),
+        round(rng.uniform(-margin, margin), 4),
+        round(rng.uniform(-45.0, 45.0), 2),
+    ]
+    goal = [
+        round(length - rng.uniform(0.0, 0.8), 4),
+        round(rng.uniform(-(half - 0.8), half - 0.8), 4),
+    ]
     return {
         "name": f"random-{seed}",
-        "description": (f"Seeded random corridor (fuzzyavoid.randomized, seed {seed}): width "
-                        f"{width:.2f} m, arms {left:.1f} / {right:.1f} deg."),
+        "description": (
+            f"Seeded random corridor (fuzzyavoid.randomized, seed {seed}): width "
+            f"{width:.2f} m, arms {left:.1f} / {right:.1f} deg."
+        ),
         "robot": {"body_radius": 0.35, "arms": [_arm("left", left), _arm("right", right)]},
         "obstacles": obstacles,
         "start": {"pose": start},

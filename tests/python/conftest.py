@@ -23,6 +23,7 @@ CARMEN_LOG_FILES: dict[str, str] = {
     "fr079": "freiburg-079-corrected.log.gz",
 }
 
+
 def carmen_data_dir() -> Path:
     """Directory holding the CARMEN logs: ``$FUZZYAVOID_DATA`` or ``<repo>/../shared/data``."""
     env = os.environ.get("FUZZYAVOID_DATA")

@@ -149,8 +149,12 @@ def test_a18_read_only_array_is_read_in_place() -> None:
 
 
 @pytest.mark.parametrize(
-    "bad", [pytest.param(np.nan, id="A19-nan"), pytest.param(np.inf, id="A20-inf"),
-            pytest.param(-np.inf, id="A20-minus-inf")]
+    "bad",
+    [
+        pytest.param(np.nan, id="A19-nan"),
+        pytest.param(np.inf, id="A20-inf"),
+        pytest.param(-np.inf, id="A20-minus-inf"),
+    ],
 )
 def test_non_finite_points_are_value_errors(bad: float) -> None:
     p = PTS.copy()
@@ -180,8 +184,11 @@ def test_a22_a_million_rows_work(mode: str) -> None:
 
 @pytest.mark.parametrize(
     "goal",
-    [pytest.param((math.nan, 0.0), id="B1-nan"), pytest.param((0.0, math.inf), id="B1-inf"),
-     pytest.param(np.array([-np.inf, 1.0]), id="B1-array-inf")],
+    [
+        pytest.param((math.nan, 0.0), id="B1-nan"),
+        pytest.param((0.0, math.inf), id="B1-inf"),
+        pytest.param(np.array([-np.inf, 1.0]), id="B1-array-inf"),
+    ],
 )
 def test_non_finite_goal_is_a_value_error(goal: Any) -> None:
     raises(ValueError, "goal:", lambda: ctrl().step(PTS, goal))
@@ -190,9 +197,13 @@ def test_non_finite_goal_is_a_value_error(goal: Any) -> None:
 
 @pytest.mark.parametrize(
     "goal",
-    [pytest.param((1.0, 2.0, 3.0), id="B2-triple"), pytest.param("ab", id="B2-str"),
-     pytest.param(None, id="B2-None"), pytest.param((1j, 0.0), id="B2-complex"),
-     pytest.param(np.ones((2, 1)), id="B2-2x1")],
+    [
+        pytest.param((1.0, 2.0, 3.0), id="B2-triple"),
+        pytest.param("ab", id="B2-str"),
+        pytest.param(None, id="B2-None"),
+        pytest.param((1j, 0.0), id="B2-complex"),
+        pytest.param(np.ones((2, 1)), id="B2-2x1"),
+    ],
 )
 def test_goal_of_a_wrong_type_is_a_type_error(goal: Any) -> None:
     raises(TypeError, "goal:", lambda: ctrl().step(PTS, goal))
@@ -247,16 +258,26 @@ def test_c2_negative_increment_is_a_clockwise_scan() -> None:
 
 
 @pytest.mark.parametrize(
-    "inc", [pytest.param(0.0, id="C3-zero"), pytest.param(-0.0, id="C3-minus-zero"),
-            pytest.param(math.nan, id="C4-nan"), pytest.param(math.inf, id="C4-inf")]
+    "inc",
+    [
+        pytest.param(0.0, id="C3-zero"),
+        pytest.param(-0.0, id="C3-minus-zero"),
+        pytest.param(math.nan, id="C4-nan"),
+        pytest.param(math.inf, id="C4-inf"),
+    ],
 )
 def test_bad_increment_is_a_value_error(inc: float) -> None:
     raises(ValueError, "angle_increment:", lambda: step_scan(np.ones(10), 0.0, inc))
 
 
 @pytest.mark.parametrize(
-    "angle_min", [pytest.param(math.nan, id="C5-nan"), pytest.param(-math.inf, id="C5-inf"),
-                  pytest.param(1e300, id="C6-huge"), pytest.param(2e6, id="C6-beyond-1e6")]
+    "angle_min",
+    [
+        pytest.param(math.nan, id="C5-nan"),
+        pytest.param(-math.inf, id="C5-inf"),
+        pytest.param(1e300, id="C6-huge"),
+        pytest.param(2e6, id="C6-beyond-1e6"),
+    ],
 )
 def test_bad_angle_min_is_a_value_error(angle_min: float) -> None:
     raises(ValueError, "angle_min:", lambda: step_scan(np.ones(10), angle_min, 0.1))
@@ -269,8 +290,9 @@ def test_c6_angle_min_within_the_bound_is_any_turn() -> None:
 
 
 def test_c7_range_min_above_range_max_is_a_value_error() -> None:
-    e = raises(ValueError, "range_min:", lambda: step_scan(np.ones(10), range_min=5.0,
-                                                          range_max=4.0))
+    e = raises(
+        ValueError, "range_min:", lambda: step_scan(np.ones(10), range_min=5.0, range_max=4.0)
+    )
     assert "range_max" in str(e)
 
 
@@ -315,9 +337,11 @@ def test_c11_nan_and_inf_ranges_are_dropped() -> None:
 
 @pytest.mark.parametrize(
     "ranges,shape",
-    [pytest.param(np.ones((3, 2)), "(3, 2)", id="C12-2d"),
-     pytest.param(np.array(1.0), "()", id="C12-0d"),
-     pytest.param(2.0, "()", id="C12-scalar")],
+    [
+        pytest.param(np.ones((3, 2)), "(3, 2)", id="C12-2d"),
+        pytest.param(np.array(1.0), "()", id="C12-0d"),
+        pytest.param(2.0, "()", id="C12-scalar"),
+    ],
 )
 def test_c12_ranges_of_a_wrong_shape_are_value_errors(ranges: Any, shape: str) -> None:
     e = raises(ValueError, "ranges:", lambda: step_scan(ranges, 0.0, 0.1))
@@ -326,10 +350,12 @@ def test_c12_ranges_of_a_wrong_shape_are_value_errors(ranges: Any, shape: str) -
 
 @pytest.mark.parametrize(
     "ranges",
-    [pytest.param(np.ones(10, complex), id="C13-complex"),
-     pytest.param(np.ones(10, bool), id="C13-bool"),
-     pytest.param(np.array(["1.0"] * 10), id="C13-str"),
-     pytest.param(np.ma.masked_array(np.ones(10), mask=[1] + [0] * 9), id="C13-masked")],
+    [
+        pytest.param(np.ones(10, complex), id="C13-complex"),
+        pytest.param(np.ones(10, bool), id="C13-bool"),
+        pytest.param(np.array(["1.0"] * 10), id="C13-str"),
+        pytest.param(np.ma.masked_array(np.ones(10), mask=[1] + [0] * 9), id="C13-masked"),
+    ],
 )
 def test_c13_ranges_of_a_wrong_dtype_are_type_errors(ranges: Any) -> None:
     raises(TypeError, "ranges:", lambda: step_scan(ranges, 0.0, 0.1))
@@ -347,10 +373,12 @@ def test_c14_other_range_layouts_are_converted() -> None:
 
 @pytest.mark.parametrize(
     "mount,exc",
-    [pytest.param((math.nan, 0.0, 0.0), ValueError, id="C15-nan"),
-     pytest.param((0.0, 0.0, 1e12), ValueError, id="C15-huge-yaw"),
-     pytest.param((0.0, 0.0), TypeError, id="C15-pair"),
-     pytest.param("front", TypeError, id="C15-str")],
+    [
+        pytest.param((math.nan, 0.0, 0.0), ValueError, id="C15-nan"),
+        pytest.param((0.0, 0.0, 1e12), ValueError, id="C15-huge-yaw"),
+        pytest.param((0.0, 0.0), TypeError, id="C15-pair"),
+        pytest.param("front", TypeError, id="C15-str"),
+    ],
 )
 def test_c15_bad_mount(mount: Any, exc: type) -> None:
     raises(exc, "mount:", lambda: step_scan(np.ones(10), 0.0, 0.1, mount=mount))
@@ -411,11 +439,32 @@ def test_d1_every_params_field_out_of_range(field: str, value: Any) -> None:
     raises(ValueError, f"{field}:", lambda: fa.Params(**{field: value}))
 
 
-BOOL_FIELDS = ["rotation", "travel_distance", "gap_normal", "fast_turn", "rotation_check",
-               "gap_subgoal", "target_horizon", "commit", "close_gaps", "dead_band",
-               "just_in_time"]
-REAL_FIELDS = ["safe_distance", "t_threshold", "r_threshold", "t_eta", "r_eta", "v_max",
-               "omega_max", "turn_saturation", "check_horizon", "commit_band", "dead_band_angle"]
+BOOL_FIELDS = [
+    "rotation",
+    "travel_distance",
+    "gap_normal",
+    "fast_turn",
+    "rotation_check",
+    "gap_subgoal",
+    "target_horizon",
+    "commit",
+    "close_gaps",
+    "dead_band",
+    "just_in_time",
+]
+REAL_FIELDS = [
+    "safe_distance",
+    "t_threshold",
+    "r_threshold",
+    "t_eta",
+    "r_eta",
+    "v_max",
+    "omega_max",
+    "turn_saturation",
+    "check_horizon",
+    "commit_band",
+    "dead_band_angle",
+]
 
 
 @pytest.mark.parametrize(
@@ -433,16 +482,25 @@ def test_params_of_a_wrong_type_are_type_errors(field: str, value: Any) -> None:
 
 
 def test_d6_valid_odd_params_are_accepted() -> None:
-    p = fa.Params(directions=np.int64(8), v_max=np.float32(0.25), safe_distance=0,
-                  t_eta=0.0, dead_band_angle=10.0, gap_normal=np.bool_(False))
+    p = fa.Params(
+        directions=np.int64(8),
+        v_max=np.float32(0.25),
+        safe_distance=0,
+        t_eta=0.0,
+        dead_band_angle=10.0,
+        gap_normal=np.bool_(False),
+    )
     assert (p.directions, p.safe_distance) == (8, 0.0)
     assert p.departures["gap_normal"] is False
     finite_command(fa.Controller(arm_robot(45, 45), p).step(PTS, GOAL), v_max=0.25)
 
 
 def test_d7_t_threshold_against_the_footprint() -> None:
-    raises(ValueError, "t_threshold:", lambda: fa.Controller(arm_robot(45, 45),
-                                                             fa.Params(t_threshold=0.9)))
+    raises(
+        ValueError,
+        "t_threshold:",
+        lambda: fa.Controller(arm_robot(45, 45), fa.Params(t_threshold=0.9)),
+    )
 
 
 def test_d8_unknown_keyword() -> None:
@@ -459,9 +517,14 @@ def test_e1_empty_footprint() -> None:
 
 @pytest.mark.parametrize(
     "circle,arg",
-    [((0, 0, 0.0), "circles[1].radius"), ((0, 0, -0.2), "circles[1].radius"),
-     ((0, 0, math.nan), "circles[1].radius"), ((0, 0, math.inf), "circles[1].radius"),
-     ((math.nan, 0, 0.2), "circles[1].center"), ((0, -math.inf, 0.2), "circles[1].center")],
+    [
+        ((0, 0, 0.0), "circles[1].radius"),
+        ((0, 0, -0.2), "circles[1].radius"),
+        ((0, 0, math.nan), "circles[1].radius"),
+        ((0, 0, math.inf), "circles[1].radius"),
+        ((math.nan, 0, 0.2), "circles[1].center"),
+        ((0, -math.inf, 0.2), "circles[1].center"),
+    ],
     ids=lambda v: "E2" if isinstance(v, tuple) else str(v),
 )
 def test_e2_e3_bad_circles(circle: tuple, arg: str) -> None:
@@ -496,10 +559,12 @@ def test_e7_huge_footprint_and_t_threshold() -> None:
 
 @pytest.mark.parametrize(
     "make,arg",
-    [(lambda: fa.Footprint.circles([(0, 0, 1e300)]), "circles[0]"),
-     (lambda: fa.Footprint.circles([(0, 0, 0.3), (2e6, 0, 0.1)]), "circles[1]"),
-     (lambda: fa.Footprint.with_arms(1e7), "body_radius"),
-     (lambda: fa.Footprint.with_arms(0.35, [fa.Arm("left", (0, 0.25), 1e300, 0.25)]), "arms[0]")],
+    [
+        (lambda: fa.Footprint.circles([(0, 0, 1e300)]), "circles[0]"),
+        (lambda: fa.Footprint.circles([(0, 0, 0.3), (2e6, 0, 0.1)]), "circles[1]"),
+        (lambda: fa.Footprint.with_arms(1e7), "body_radius"),
+        (lambda: fa.Footprint.with_arms(0.35, [fa.Arm("left", (0, 0.25), 1e300, 0.25)]), "arms[0]"),
+    ],
     ids=["E8-radius", "E8-center", "E8-body", "E8-arm"],
 )
 def test_e8_beyond_the_reach_limit(make: Callable, arg: str) -> None:
@@ -518,12 +583,18 @@ def test_e9_arm_side() -> None:
 
 @pytest.mark.parametrize(
     "kwargs,exc,arg",
-    [({"length": -0.1}, ValueError, "length"), ({"radius": 0.0}, ValueError, "radius"),
-     ({"angle_deg": math.nan}, ValueError, "angle"), ({"angle": math.inf}, ValueError, "angle"),
-     ({"angle_deg": 10.0, "angle": 0.1}, ValueError, "angle"),
-     ({"axis": (0.0, math.nan)}, ValueError, "axis"), ({"axis": (0, 1, 2)}, TypeError, "axis"),
-     ({"length": "long"}, TypeError, "length"), ({"radius": None}, TypeError, "radius"),
-     ({"angle_deg": "45"}, TypeError, "angle_deg")],
+    [
+        ({"length": -0.1}, ValueError, "length"),
+        ({"radius": 0.0}, ValueError, "radius"),
+        ({"angle_deg": math.nan}, ValueError, "angle"),
+        ({"angle": math.inf}, ValueError, "angle"),
+        ({"angle_deg": 10.0, "angle": 0.1}, ValueError, "angle"),
+        ({"axis": (0.0, math.nan)}, ValueError, "axis"),
+        ({"axis": (0, 1, 2)}, TypeError, "axis"),
+        ({"length": "long"}, TypeError, "length"),
+        ({"radius": None}, TypeError, "radius"),
+        ({"angle_deg": "45"}, TypeError, "angle_deg"),
+    ],
     ids=lambda v: v if isinstance(v, str) else None,
 )
 def test_e10_bad_arms(kwargs: dict, exc: type, arg: str) -> None:
@@ -534,11 +605,15 @@ def test_e10_bad_arms(kwargs: dict, exc: type, arg: str) -> None:
 def test_e11_with_arms_arguments() -> None:
     raises(ValueError, "body_radius:", lambda: fa.Footprint.with_arms(-0.35))
     raises(TypeError, "body_radius:", lambda: fa.Footprint.with_arms("big"))
-    raises(TypeError, "arms[1]:", lambda: fa.Footprint.with_arms(
-        0.35, [fa.Arm("left", (0, 0.25), 0.25, 0.25), 7]))
+    raises(
+        TypeError,
+        "arms[1]:",
+        lambda: fa.Footprint.with_arms(0.35, [fa.Arm("left", (0, 0.25), 0.25, 0.25), 7]),
+    )
     raises(TypeError, "arms:", lambda: fa.Footprint.with_arms(0.35, 7))
-    raises(ValueError, "body_center:", lambda: fa.Footprint.with_arms(0.35,
-                                                                      body_center=(math.nan, 0)))
+    raises(
+        ValueError, "body_center:", lambda: fa.Footprint.with_arms(0.35, body_center=(math.nan, 0))
+    )
 
 
 def test_e12_arm_index() -> None:
@@ -590,40 +665,91 @@ SCENARIO_ROWS = [
     ("F1-missing-start", BASE + GOAL_T, "start: missing"),
     ("F1-missing-goal", BASE + START, "goal: missing"),
     ("F1-missing-obstacles", START + GOAL_T, "obstacles: missing"),
-    ("F1-missing-radius", '[[obstacles]]\nkind = "circle"\ncenter = [2.0, 0.0]\n' + START + GOAL_T,
-     "obstacles[0].radius: missing"),
-    ("F1-missing-kind", "[[obstacles]]\ncenter = [2.0, 0.0]\n" + START + GOAL_T,
-     "obstacles[0].kind: missing"),
-    ("F2-wrong-type", BASE.replace("0.3", '"big"') + START + GOAL_T,
-     "obstacles[0].radius: expected a number, got string"),
+    (
+        "F1-missing-radius",
+        '[[obstacles]]\nkind = "circle"\ncenter = [2.0, 0.0]\n' + START + GOAL_T,
+        "obstacles[0].radius: missing",
+    ),
+    (
+        "F1-missing-kind",
+        "[[obstacles]]\ncenter = [2.0, 0.0]\n" + START + GOAL_T,
+        "obstacles[0].kind: missing",
+    ),
+    (
+        "F2-wrong-type",
+        BASE.replace("0.3", '"big"') + START + GOAL_T,
+        "obstacles[0].radius: expected a number, got string",
+    ),
     ("F2-wrong-type-pose", BASE + '[start]\npose = "origin"\n' + GOAL_T, "start.pose: expected"),
-    ("F3-unknown-kind", BASE.replace('"circle"', '"triangle"') + START + GOAL_T,
-     'obstacles[0].kind: unknown kind "triangle"'),
-    ("F4-negative-radius", BASE.replace("0.3", "-0.3") + START + GOAL_T,
-     "obstacles[0].radius: must be > 0, got -0.3"),
-    ("F5-start-inside", BASE + "[start]\npose = [1.8, 0.0, 0.0]\n" + GOAL_T,
-     "start: footprint overlaps obstacle 'circle 1'"),
-    ("F6-goal-inside", BASE + START + "[goal]\nposition = [2.1, 0.0]\n",
-     "goal: inside obstacle 'circle 1'"),
-    ("F7-unknown-key", BASE + START + GOAL_T + "[controller]\nspeed = 1.0\n",
-     "controller.speed: unknown key"),
+    (
+        "F3-unknown-kind",
+        BASE.replace('"circle"', '"triangle"') + START + GOAL_T,
+        'obstacles[0].kind: unknown kind "triangle"',
+    ),
+    (
+        "F4-negative-radius",
+        BASE.replace("0.3", "-0.3") + START + GOAL_T,
+        "obstacles[0].radius: must be > 0, got -0.3",
+    ),
+    (
+        "F5-start-inside",
+        BASE + "[start]\npose = [1.8, 0.0, 0.0]\n" + GOAL_T,
+        "start: footprint overlaps obstacle 'circle 1'",
+    ),
+    (
+        "F6-goal-inside",
+        BASE + START + "[goal]\nposition = [2.1, 0.0]\n",
+        "goal: inside obstacle 'circle 1'",
+    ),
+    (
+        "F7-unknown-key",
+        BASE + START + GOAL_T + "[controller]\nspeed = 1.0\n",
+        "controller.speed: unknown key",
+    ),
     ("F8-syntax", "this is = not [toml\n", "invalid TOML"),
-    ("F9-param-range", BASE + START + GOAL_T + "[controller]\nt_eta = 2\n",
-     "controller.t_eta: must be in [0, 1), got 2"),
-    ("F10-robot-too-big", BASE + START.replace("0.0, 0.0, 0.0", "-5.0, 0.0, 0.0") + GOAL_T
-     + "[robot]\nbody_radius = 3.0\narms = []\n", "controller.t_threshold: must exceed"),
-    ("F11-seed-too-big", BASE + START + GOAL_T + "[sensor]\nseed = 18446744073709551616\n",
-     "sensor.seed: must be in 0..2**64-1"),
-    ("F11-seed-negative", BASE + START + GOAL_T + "[sensor]\nseed = -1\n",
-     "sensor.seed: must be in 0..2**64-1"),
-    ("F12-too-many-cycles", BASE + START + GOAL_T + "[run]\nmax_time = 1e12\n",
-     "run.max_time: max_time / dt"),
-    ("F15-empty-robot", BASE + START + GOAL_T + "[robot]\ncircles = []\n",
-     "robot.circles: needs at least one circle"),
-    ("F15-arm-side", BASE + START + GOAL_T + '[robot]\narms = [{ side = "up" }]\n',
-     'robot.arms[0].side: must be "left" or "right"'),
-    ("F15-huge-circle", BASE + START + GOAL_T + "[robot]\ncircles = [{ radius = 1e300 }]\n",
-     "robot.circles[0]: reaches"),
+    (
+        "F9-param-range",
+        BASE + START + GOAL_T + "[controller]\nt_eta = 2\n",
+        "controller.t_eta: must be in [0, 1), got 2",
+    ),
+    (
+        "F10-robot-too-big",
+        BASE
+        + START.replace("0.0, 0.0, 0.0", "-5.0, 0.0, 0.0")
+        + GOAL_T
+        + "[robot]\nbody_radius = 3.0\narms = []\n",
+        "controller.t_threshold: must exceed",
+    ),
+    (
+        "F11-seed-too-big",
+        BASE + START + GOAL_T + "[sensor]\nseed = 18446744073709551616\n",
+        "sensor.seed: must be in 0..2**64-1",
+    ),
+    (
+        "F11-seed-negative",
+        BASE + START + GOAL_T + "[sensor]\nseed = -1\n",
+        "sensor.seed: must be in 0..2**64-1",
+    ),
+    (
+        "F12-too-many-cycles",
+        BASE + START + GOAL_T + "[run]\nmax_time = 1e12\n",
+        "run.max_time: max_time / dt",
+    ),
+    (
+        "F15-empty-robot",
+        BASE + START + GOAL_T + "[robot]\ncircles = []\n",
+        "robot.circles: needs at least one circle",
+    ),
+    (
+        "F15-arm-side",
+        BASE + START + GOAL_T + '[robot]\narms = [{ side = "up" }]\n',
+        'robot.arms[0].side: must be "left" or "right"',
+    ),
+    (
+        "F15-huge-circle",
+        BASE + START + GOAL_T + "[robot]\ncircles = [{ radius = 1e300 }]\n",
+        "robot.circles[0]: reaches",
+    ),
 ]
 
 
@@ -655,8 +781,12 @@ def test_bad_scenario_subprocess_has_no_traceback(tmp_path: Path, row: str) -> N
     text, expected = next((t, e) for i, t, e in SCENARIO_ROWS if i == row)
     f = tmp_path / "bad.toml"
     f.write_text(text)
-    proc = subprocess.run([sys.executable, "-m", "fuzzyavoid", "run", str(f), "--json"],
-                          capture_output=True, text=True, timeout=120)
+    proc = subprocess.run(
+        [sys.executable, "-m", "fuzzyavoid", "run", str(f), "--json"],
+        capture_output=True,
+        text=True,
+        timeout=120,
+    )
     assert proc.returncode == 2 and proc.stdout == ""
     assert proc.stderr.count("\n") == 1 and expected in proc.stderr, proc.stderr
     assert "Traceback" not in proc.stderr
@@ -665,9 +795,12 @@ def test_bad_scenario_subprocess_has_no_traceback(tmp_path: Path, row: str) -> N
 def test_f8_unreadable_files(tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:
     binary = tmp_path / "binary.toml"
     binary.write_bytes(b"\xff\xfe\x00")
-    for arg, expected in [(str(binary), "not UTF-8"), (str(tmp_path), "is a directory"),
-                          (str(tmp_path / "none.toml"), "no such file"),
-                          ("no-such-builtin", "no such file or built-in scenario")]:
+    for arg, expected in [
+        (str(binary), "not UTF-8"),
+        (str(tmp_path), "is a directory"),
+        (str(tmp_path / "none.toml"), "no such file"),
+        ("no-such-builtin", "no such file or built-in scenario"),
+    ]:
         assert main(["run", arg]) == 2
         err = capsys.readouterr().err
         assert err.count("\n") == 1 and expected in err, err
@@ -694,13 +827,19 @@ def sim_args() -> tuple:
 
 @pytest.mark.parametrize(
     "kw,exc,arg",
-    [({"seed": -1}, ValueError, "seed"), ({"seed": 2**64}, ValueError, "seed"),
-     ({"seed": 1.5}, TypeError, "seed"), ({"beams": 10.0}, TypeError, "beams"),
-     ({"beams": 0}, ValueError, "beams"), ({"beams": 2**70}, ValueError, "beams"),
-     ({"dt": "0.1"}, TypeError, "dt"), ({"dt": 0.0}, ValueError, "dt"),
-     ({"max_time": math.inf}, ValueError, "max_time"),
-     ({"goal_tolerance": None}, TypeError, "goal_tolerance"),
-     ({"noise_std": -1.0}, ValueError, "noise_std")],
+    [
+        ({"seed": -1}, ValueError, "seed"),
+        ({"seed": 2**64}, ValueError, "seed"),
+        ({"seed": 1.5}, TypeError, "seed"),
+        ({"beams": 10.0}, TypeError, "beams"),
+        ({"beams": 0}, ValueError, "beams"),
+        ({"beams": 2**70}, ValueError, "beams"),
+        ({"dt": "0.1"}, TypeError, "dt"),
+        ({"dt": 0.0}, ValueError, "dt"),
+        ({"max_time": math.inf}, ValueError, "max_time"),
+        ({"goal_tolerance": None}, TypeError, "goal_tolerance"),
+        ({"noise_std": -1.0}, ValueError, "noise_std"),
+    ],
     ids=lambda v: v if isinstance(v, str) else None,
 )
 def test_g1_simulator_arguments(kw: dict, exc: type, arg: str) -> None:

@@ -19,8 +19,7 @@ from hypothesis import HealthCheck, assume, given, settings
 from hypothesis import strategies as st
 from hypothesis.extra.numpy import array_shapes, arrays
 
-SETTINGS = settings(max_examples=120, deadline=None,
-                    suppress_health_check=[HealthCheck.too_slow])
+SETTINGS = settings(max_examples=120, deadline=None, suppress_health_check=[HealthCheck.too_slow])
 FP = arm_robot(45, 45)
 OMEGA_MAX = math.pi / 3
 
@@ -29,8 +28,9 @@ robot_float = st.floats(-4.0, 4.0, allow_nan=False)
 modes = st.sampled_from(["default", "paper"])
 
 
-def check(c: fa.Command, v_max: float = 0.5, omega_max: float = OMEGA_MAX,
-          rotation: bool = True) -> None:
+def check(
+    c: fa.Command, v_max: float = 0.5, omega_max: float = OMEGA_MAX, rotation: bool = True
+) -> None:
     vals = (c.vx, c.vy, c.omega, c.heading, c.speed, c.turn)
     assert all(math.isfinite(v) for v in vals), c
     assert 0.0 <= c.speed <= v_max * (1 + 1e-12)
@@ -70,8 +70,9 @@ def test_any_shape_is_accepted_as_m_by_2_or_a_value_error(shape: tuple, mode: st
     goal=st.tuples(any_float, any_float),
     mode=modes,
 )
-def test_any_float_is_rejected_exactly_when_not_finite(pts: np.ndarray, goal: tuple,
-                                                       mode: str) -> None:
+def test_any_float_is_rejected_exactly_when_not_finite(
+    pts: np.ndarray, goal: tuple, mode: str
+) -> None:
     ctrl = fa.Controller(FP, fa.Params(mode=mode, directions=360))
     if not np.isfinite(pts).all():
         with pytest.raises(ValueError, match=r"^points: row \d+ is not finite"):
@@ -86,9 +87,24 @@ def test_any_float_is_rejected_exactly_when_not_finite(pts: np.ndarray, goal: tu
             assert (c.vx, c.vy, c.omega, c.speed) == (0.0, 0.0, 0.0, 0.0)
 
 
-real_dtypes = st.sampled_from([np.float64, np.float32, np.float16, np.int8, np.int16, np.int32,
-                               np.int64, np.uint8, np.uint16, np.uint32, np.longdouble, ">f8",
-                               "<f4", ">i4"])
+real_dtypes = st.sampled_from(
+    [
+        np.float64,
+        np.float32,
+        np.float16,
+        np.int8,
+        np.int16,
+        np.int32,
+        np.int64,
+        np.uint8,
+        np.uint16,
+        np.uint32,
+        np.longdouble,
+        ">f8",
+        "<f4",
+        ">i4",
+    ]
+)
 
 
 def layout(pts: np.ndarray, how: str) -> Any:
@@ -107,8 +123,9 @@ def layout(pts: np.ndarray, how: str) -> Any:
 
 @SETTINGS
 @given(
-    raw=arrays(np.float64, st.tuples(st.integers(0, 30), st.just(2)),
-               elements=st.floats(-4.0, 4.0)),
+    raw=arrays(
+        np.float64, st.tuples(st.integers(0, 30), st.just(2)), elements=st.floats(-4.0, 4.0)
+    ),
     dtype=real_dtypes,
     how=st.sampled_from(["c", "fortran", "strided", "column-slice", "reversed", "list"]),
     mode=modes,
@@ -126,8 +143,9 @@ def test_any_real_dtype_and_layout_reads_like_its_float64_copy(
 
 @SETTINGS
 @given(
-    dtype=st.sampled_from([np.complex128, np.bool_, np.str_, object, "datetime64[s]",
-                           "timedelta64[ms]", np.bytes_]),
+    dtype=st.sampled_from(
+        [np.complex128, np.bool_, np.str_, object, "datetime64[s]", "timedelta64[ms]", np.bytes_]
+    ),
     m=st.integers(1, 5),
 )
 def test_non_real_dtypes_are_type_errors(dtype: Any, m: int) -> None:
@@ -162,19 +180,32 @@ scan_float = st.one_of(any_float, st.floats(-4.0, 4.0), st.sampled_from([0.0, ma
 
 @settings(max_examples=200, deadline=None)
 @given(
-    ranges=arrays(np.float64, st.integers(0, 400), elements=st.one_of(
-        st.floats(0.0, 5.0), st.sampled_from([math.nan, math.inf, -math.inf, -1.0, 0.0]))),
+    ranges=arrays(
+        np.float64,
+        st.integers(0, 400),
+        elements=st.one_of(
+            st.floats(0.0, 5.0), st.sampled_from([math.nan, math.inf, -math.inf, -1.0, 0.0])
+        ),
+    ),
     angle_min=st.one_of(st.floats(-7.0, 7.0), any_float),
-    inc=st.one_of(st.sampled_from([2 * math.pi / 360, -2 * math.pi / 360, math.pi / 180]),
-                  st.floats(-1.0, 1.0), any_float),
+    inc=st.one_of(
+        st.sampled_from([2 * math.pi / 360, -2 * math.pi / 360, math.pi / 180]),
+        st.floats(-1.0, 1.0),
+        any_float,
+    ),
     rmin=st.one_of(st.just(0.0), st.floats(0.0, 1.0), any_float),
     rmax=st.one_of(st.just(math.inf), st.floats(0.5, 6.0), any_float),
     goal=st.tuples(robot_float, robot_float),
     mode=modes,
 )
 def test_step_scan_rejects_exactly_the_invalid_scans(
-    ranges: np.ndarray, angle_min: float, inc: float, rmin: float, rmax: float,
-    goal: tuple, mode: str
+    ranges: np.ndarray,
+    angle_min: float,
+    inc: float,
+    rmin: float,
+    rmax: float,
+    goal: tuple,
+    mode: str,
 ) -> None:
     ctrl = fa.Controller(FP, fa.Params(mode=mode, directions=360))
     want = scan_error(len(ranges), angle_min, inc, rmin, rmax)
@@ -231,19 +262,41 @@ def test_directions_accept_exactly_multiples_of_4_in_range(n: int) -> None:
 
 @settings(max_examples=60, deadline=None)
 @given(
-    sd=st.floats(0.0, 0.4), t=st.floats(0.5, 4.0), r=st.floats(0.2, 4.0),
-    v=st.floats(0.01, 2.0), w=st.floats(0.05, 5.0), rotation=st.booleans(),
-    n=st.sampled_from([8, 12, 36, 360]), mode=modes,
-    pts=arrays(np.float64, st.tuples(st.integers(0, 30), st.just(2)),
-               elements=st.floats(-3.0, 3.0)),
+    sd=st.floats(0.0, 0.4),
+    t=st.floats(0.5, 4.0),
+    r=st.floats(0.2, 4.0),
+    v=st.floats(0.01, 2.0),
+    w=st.floats(0.05, 5.0),
+    rotation=st.booleans(),
+    n=st.sampled_from([8, 12, 36, 360]),
+    mode=modes,
+    pts=arrays(
+        np.float64, st.tuples(st.integers(0, 30), st.just(2)), elements=st.floats(-3.0, 3.0)
+    ),
     goal=st.tuples(robot_float, robot_float),
 )
 def test_any_valid_params_give_valid_commands(
-    sd: float, t: float, r: float, v: float, w: float, rotation: bool, n: int, mode: str,
-    pts: np.ndarray, goal: tuple
+    sd: float,
+    t: float,
+    r: float,
+    v: float,
+    w: float,
+    rotation: bool,
+    n: int,
+    mode: str,
+    pts: np.ndarray,
+    goal: tuple,
 ) -> None:
-    p = fa.Params(safe_distance=sd, t_threshold=t, r_threshold=r, v_max=v, omega_max=w,
-                  rotation=rotation, directions=n, mode=mode)
+    p = fa.Params(
+        safe_distance=sd,
+        t_threshold=t,
+        r_threshold=r,
+        v_max=v,
+        omega_max=w,
+        rotation=rotation,
+        directions=n,
+        mode=mode,
+    )
     phis = -math.pi + 2 * math.pi * np.arange(n) / n
     if t <= FP.contour(phis).max() + sd:  # SPEC 3: t_l_th > max_k l_R(phi_k) + d_s on the grid
         with pytest.raises(ValueError, match="^t_threshold:"):
@@ -319,8 +372,9 @@ def test_any_circle_values_build_or_raise_naming_the_circle(circles: list) -> No
     radius=st.one_of(st.floats(0.01, 0.4), any_float),
     angle=st.one_of(st.floats(-180.0, 180.0), any_float),
 )
-def test_any_arm_builds_or_raises_naming_the_field(side: str, length: float, radius: float,
-                                                   angle: float) -> None:
+def test_any_arm_builds_or_raises_naming_the_field(
+    side: str, length: float, radius: float, angle: float
+) -> None:
     known = side in ("left", "Left", "LEFT", "l", "L", "right", "Right", "RIGHT", "r", "R")
     if not known:
         with pytest.raises(ValueError, match="^side:"):

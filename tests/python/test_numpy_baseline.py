@@ -24,8 +24,14 @@ def scan_points(name: str, pose=None):
     sc = load_builtin(name)
     start = pose if pose is not None else sc.start
     params = fa.Params(mode="paper")
-    sim = _core.Simulator(sc.footprint(), params, [o.to_sim() for o in sc.obstacles], start,
-                          sc.goal, **sc.simulator_kwargs())
+    sim = _core.Simulator(
+        sc.footprint(),
+        params,
+        [o.to_sim() for o in sc.obstacles],
+        start,
+        sc.goal,
+        **sc.simulator_kwargs(),
+    )
     sim.step()
     r = np.asarray(sim.scan())
     a = np.asarray(sim.scan_angles())
@@ -38,8 +44,12 @@ def scan_points(name: str, pose=None):
 
 
 SNAPSHOTS = [f"paper-4.1-{s}" for s in ("A1", "A2", "A3", "A4", "A5", "A6", "A7", "B1", "B2")]
-CORRIDOR = [("paper-4.2", None), ("paper-4.2", (2.8, -0.2, 0.0)),
-            ("paper-4.2", (3.6, -0.55, math.radians(72))), ("slalom", (3.0, -0.2, 0.3))]
+CORRIDOR = [
+    ("paper-4.2", None),
+    ("paper-4.2", (2.8, -0.2, 0.0)),
+    ("paper-4.2", (3.6, -0.55, math.radians(72))),
+    ("slalom", (3.0, -0.2, 0.3)),
+]
 
 
 def close_bins(a: float, b: float, n: int) -> bool:

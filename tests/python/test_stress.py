@@ -38,8 +38,10 @@ ENDED = ("reached", "stuck", "timeout")
 
 def describe(seed: int, config: str, r: Result) -> str:
     x, y = r.trajectory[-1, 1], r.trajectory[-1, 2]
-    return (f"seed {seed} [{config}]: {r.outcome} at t = {r.time:.1f} s, end ({x:.2f}, {y:.2f}), "
-            f"min clearance {r.min_clearance:.3f} m, rotation {r.total_rotation_deg:.0f} deg")
+    return (
+        f"seed {seed} [{config}]: {r.outcome} at t = {r.time:.1f} s, end ({x:.2f}, {y:.2f}), "
+        f"min clearance {r.min_clearance:.3f} m, rotation {r.total_rotation_deg:.0f} deg"
+    )
 
 
 def test_generator_is_deterministic_and_valid() -> None:
@@ -116,10 +118,20 @@ def test_paper_mode_collisions_are_recorded(
 # ---- adversarial worlds: every episode ends by max_time, none collides
 
 
-def _world(obstacles: list[dict], start: list[float], goal: list[float],
-           max_time: float = 40.0, **robot: object) -> Scenario:
-    d: dict = {"name": "adversarial", "obstacles": obstacles, "start": {"pose": start},
-               "goal": {"position": goal}, "run": {"max_time": max_time}}
+def _world(
+    obstacles: list[dict],
+    start: list[float],
+    goal: list[float],
+    max_time: float = 40.0,
+    **robot: object,
+) -> Scenario:
+    d: dict = {
+        "name": "adversarial",
+        "obstacles": obstacles,
+        "start": {"pose": start},
+        "goal": {"position": goal},
+        "run": {"max_time": max_time},
+    }
     if robot:
         d["robot"] = robot
     return Scenario.from_dict(d)
@@ -131,8 +143,9 @@ def _seg(name: str, a: tuple, b: tuple) -> dict:
 
 def _room(half: float, name: str = "room") -> list[dict]:
     h = half
-    return [{"name": name, "kind": "polyline",
-             "points": [[-h, -h], [h, -h], [h, h], [-h, h], [-h, -h]]}]
+    return [
+        {"name": name, "kind": "polyline", "points": [[-h, -h], [h, -h], [h, h], [-h, h], [-h, -h]]}
+    ]
 
 
 ADVERSARIAL = {
@@ -144,23 +157,51 @@ ADVERSARIAL = {
     "goal-unreachable": _world(_room(1.0, "vault"), [-4.0, 0.0, 0.0], [0.0, 0.0]),
     # a long wall straight across the corridor, goal right behind it
     "goal-behind-a-wall": _world(
-        [_seg("left wall", (-2, 1.5), (8, 1.5)), _seg("right wall", (-2, -1.5), (8, -1.5)),
-         _seg("blocking wall", (3.0, -1.5), (3.0, 1.5))], [0.0, 0.0, 0.0], [4.0, 0.0]),
+        [
+            _seg("left wall", (-2, 1.5), (8, 1.5)),
+            _seg("right wall", (-2, -1.5), (8, -1.5)),
+            _seg("blocking wall", (3.0, -1.5), (3.0, 1.5)),
+        ],
+        [0.0, 0.0, 0.0],
+        [4.0, 0.0],
+    ),
     # a dead end: corridor closed at the far end, goal beyond it
     "dead-end": _world(
-        [{"name": "u", "kind": "polyline",
-          "points": [[-1, 1.2], [6, 1.2], [6, -1.2], [-1, -1.2]]}], [0.0, 0.0, 0.0], [9.0, 0.0]),
+        [{"name": "u", "kind": "polyline", "points": [[-1, 1.2], [6, 1.2], [6, -1.2], [-1, -1.2]]}],
+        [0.0, 0.0, 0.0],
+        [9.0, 0.0],
+    ),
     # a gap narrower than the robot at any yaw, goal behind it
     "gap-too-narrow": _world(
-        [_seg("left wall", (-2, 1.5), (8, 1.5)), _seg("right wall", (-2, -1.5), (8, -1.5)),
-         {"name": "left block", "kind": "box", "center": [3.0, 0.9], "size": [0.4, 1.2]},
-         {"name": "right block", "kind": "box", "center": [3.0, -0.9], "size": [0.4, 1.2]}],
-        [0.0, 0.0, 0.0], [6.0, 0.0]),
+        [
+            _seg("left wall", (-2, 1.5), (8, 1.5)),
+            _seg("right wall", (-2, -1.5), (8, -1.5)),
+            {"name": "left block", "kind": "box", "center": [3.0, 0.9], "size": [0.4, 1.2]},
+            {"name": "right block", "kind": "box", "center": [3.0, -0.9], "size": [0.4, 1.2]},
+        ],
+        [0.0, 0.0, 0.0],
+        [6.0, 0.0],
+    ),
     # a big round robot in a cell whose 1.0 m exit it does not fit through
     "big-robot-trapped": _world(
-        [{"name": "cell", "kind": "polyline",
-          "points": [[0.9, 0.5], [0.9, 1.2], [-1.2, 1.2], [-1.2, -1.2], [0.9, -1.2], [0.9, -0.5]]}],
-        [0.0, 0.0, 0.0], [4.0, 0.0], circles=[{"center": [0.0, 0.0], "radius": 0.7}]),
+        [
+            {
+                "name": "cell",
+                "kind": "polyline",
+                "points": [
+                    [0.9, 0.5],
+                    [0.9, 1.2],
+                    [-1.2, 1.2],
+                    [-1.2, -1.2],
+                    [0.9, -1.2],
+                    [0.9, -0.5],
+                ],
+            }
+        ],
+        [0.0, 0.0, 0.0],
+        [4.0, 0.0],
+        circles=[{"center": [0.0, 0.0], "radius": 0.7}],
+    ),
 }
 
 
