@@ -24,7 +24,7 @@ pub fn wrap_half(a: f64) -> f64 {
     }
 }
 
-/// Largest error [rad] of [`atan2_fast`] (measured: 1.6e-10 over [0, 1] for the polynomial,
+/// Largest error \[rad\] of [`atan2_fast`] (measured: 1.6e-10 over [0, 1] for the polynomial,
 /// see the test `atan2_fast_error`); callers that decide bins from it keep a margin far above.
 pub(crate) const ATAN2_FAST_ERROR: f64 = 2e-10;
 

@@ -12,36 +12,36 @@ use crate::scan::{validate_points, LaserScan};
 use crate::{rotational, translational};
 use std::f64::consts::{FRAC_PI_2, PI};
 
-/// D6: the shortest free travel that counts as fully free [m].
+/// D6: the shortest free travel that counts as fully free \[m\].
 const MIN_HORIZON: f64 = 0.3;
 
-/// D10: points closer than `d_s` by less than this [m] do not close the gate.
+/// D10: points closer than `d_s` by less than this \[m\] do not close the gate.
 const GATE_TOLERANCE: f64 = 0.03;
-/// D10: time [s] a turn needs beyond `|turn| / omega_max` (acceleration, settling).
+/// D10: time \[s\] a turn needs beyond `|turn| / omega_max` (acceleration, settling).
 const TURN_SETTLE: f64 = 0.7;
-/// D10: extra distance [m] kept before a deferred turn starts.
+/// D10: extra distance \[m\] kept before a deferred turn starts.
 const LEAD_MARGIN: f64 = 0.1;
 
-/// D5: a gap at most this much [m] wider than the robot needs is led through on its line.
+/// D5: a gap at most this much \[m\] wider than the robot needs is led through on its line.
 const TIGHT_SLACK: f64 = 0.3;
 
-/// D8: spacing of the virtual points across a gap the robot cannot pass [m].
+/// D8: spacing of the virtual points across a gap the robot cannot pass \[m\].
 pub const VIRTUAL_SPACING: f64 = 0.05;
 
 /// The command of one cycle (SPEC section 5). Robot frame, SI units.
 #[derive(Debug, Clone, Copy, PartialEq, Default)]
 pub struct Command {
-    /// Forward velocity [m/s].
+    /// Forward velocity \[m/s\].
     pub vx: f64,
-    /// Leftward velocity [m/s].
+    /// Leftward velocity \[m/s\].
     pub vy: f64,
-    /// Turn rate, CCW positive [rad/s] (eq. 21).
+    /// Turn rate, CCW positive \[rad/s\] (eq. 21).
     pub omega: f64,
-    /// Travel direction `phi_out` [rad] (eq. 8).
+    /// Travel direction `phi_out` \[rad\] (eq. 8).
     pub heading: f64,
-    /// Speed `v_out` [m/s] (eq. 9).
+    /// Speed `v_out` \[m/s\] (eq. 9).
     pub speed: f64,
-    /// Rotation `phi_ori` [rad] (eq. 20).
+    /// Rotation `phi_ori` \[rad\] (eq. 20).
     pub turn: f64,
     /// Whether the gate was open (the robot could face the goal and move; no rotational
     /// obstacle MF was built).

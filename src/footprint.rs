@@ -9,7 +9,7 @@ use crate::error::{finite, positive, Error, Result};
 use crate::grid::DirectionGrid;
 use std::f64::consts::PI;
 
-/// Largest distance [m] from the robot origin that a footprint circle may reach. Far beyond any
+/// Largest distance \[m\] from the robot origin that a footprint circle may reach. Far beyond any
 /// robot; it keeps `r^2` and the contour (eq. 1) finite, so a unit mistake (millimetres for
 /// metres, 1e300) is an error naming the circle instead of an infinite `l_R`.
 pub const MAX_REACH: f64 = 1e6;

@@ -98,7 +98,7 @@ fn nearest_in(
     (q, dq)
 }
 
-/// Reusable buffers for [`find_gaps`].
+/// Reusable buffers for [`GapFinder::find_gaps`].
 #[derive(Debug, Clone, Default)]
 pub struct GapFinder {
     edges: Vec<usize>,
@@ -220,9 +220,9 @@ pub(crate) struct Run {
     pub virtual_points: bool,
 }
 
-/// Runs longer than this between consecutive points are split [m].
+/// Runs longer than this between consecutive points are split \[m\].
 const RUN_JUMP: f64 = 0.3;
-/// Largest distance of a member from its run's line before the run is split [m]. Only speed
+/// Largest distance of a member from its run's line before the run is split \[m\]. Only speed
 /// depends on it (the sweeps are exact for any value): 0.03 keeps a wall with a few cm of range
 /// noise in a few runs (noisy corridor, default mode: 558 us at 0.01, 350 at 0.02, 230 at 0.03,
 /// 245 at 0.04; the clean corridor is the same within the noise).

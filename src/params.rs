@@ -113,19 +113,19 @@ impl Default for Departures {
 /// Parameters of the controller. Field names follow the Python `Params` (SPEC section 9).
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Params {
-    /// Safe distance `d_s` [m] (0.2).
+    /// Safe distance `d_s` \[m\] (0.2).
     pub safe_distance: f64,
-    /// Translational threshold `t_l_th` [m] (2.0).
+    /// Translational threshold `t_l_th` \[m\] (2.0).
     pub t_threshold: f64,
-    /// Rotational threshold `r_l_th` [m] (2.0).
+    /// Rotational threshold `r_l_th` \[m\] (2.0).
     pub r_threshold: f64,
     /// `t_eta` in [0, 1) (0.2).
     pub t_eta: f64,
     /// `r_eta` in [0, 1) (0.2).
     pub r_eta: f64,
-    /// Maximum translational speed [m/s] (0.5).
+    /// Maximum translational speed \[m/s\] (0.5).
     pub v_max: f64,
-    /// Maximum rotational speed [rad/s] (60 deg/s).
+    /// Maximum rotational speed \[rad/s\] (60 deg/s).
     pub omega_max: f64,
     /// Rotational control on (false: the paper's conventional baseline, omega = 0).
     pub rotation: bool,
@@ -135,14 +135,14 @@ pub struct Params {
     pub mode: Mode,
     /// Departure switches used in [`Mode::Default`] (ignored in paper mode).
     pub departures: Departures,
-    /// D3: the turn that commands the full `omega_max` [rad] (60 deg).
+    /// D3: the turn that commands the full `omega_max` \[rad\] (60 deg).
     pub turn_saturation: f64,
-    /// D4: how far ahead [s] the swept footprint of a turn is checked (0.5 s).
+    /// D4: how far ahead \[s\] the swept footprint of a turn is checked (0.5 s).
     pub check_horizon: f64,
     /// D7: the band, as a fraction of the best grade, within which the previous heading is kept
     /// (0.1).
     pub commit_band: f64,
-    /// D9: the goal-facing turn below which no turn is made with the gate open [rad] (15 deg).
+    /// D9: the goal-facing turn below which no turn is made with the gate open \[rad\] (15 deg).
     pub dead_band: f64,
 }
 

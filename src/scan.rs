@@ -4,7 +4,7 @@
 use crate::error::{finite, Error, Result};
 use std::f64::consts::TAU;
 
-/// Largest `|angle_min|` and `|mount yaw|` accepted [rad]: beyond it, adding `k * increment`
+/// Largest `|angle_min|` and `|mount yaw|` accepted \[rad\]: beyond it, adding `k * increment`
 /// loses the beam spacing to rounding (at 1e12 rad one ulp is already 1e-4 rad), so the beams of
 /// a scan would silently collapse onto a few directions. ROS scans use [-2 pi, 2 pi].
 pub const MAX_ANGLE: f64 = 1e6;
@@ -13,15 +13,15 @@ pub const MAX_ANGLE: f64 = 1e6;
 /// `angle_min + k * angle_increment` in the sensor frame.
 #[derive(Debug, Clone, Copy)]
 pub struct LaserScan<'a> {
-    /// Ranges [m]; NaN, +-inf, `< range_min` or `> range_max` mean "no return" (dropped).
+    /// Ranges \[m\]; NaN, +-inf, `< range_min` or `> range_max` mean "no return" (dropped).
     pub ranges: &'a [f64],
-    /// Angle of beam 0 [rad].
+    /// Angle of beam 0 \[rad\].
     pub angle_min: f64,
-    /// Angle between beams [rad], non-zero (negative for a clockwise scan).
+    /// Angle between beams \[rad\], non-zero (negative for a clockwise scan).
     pub angle_increment: f64,
-    /// Shortest valid range [m].
+    /// Shortest valid range \[m\].
     pub range_min: f64,
-    /// Longest valid range [m] (may be +inf).
+    /// Longest valid range \[m\] (may be +inf).
     pub range_max: f64,
     /// Sensor pose in the robot frame (x, y, yaw); `None` = at the origin, facing forward.
     pub mount: Option<[f64; 3]>,

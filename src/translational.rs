@@ -175,9 +175,10 @@ fn estimate_edges_loop(
     }
 }
 
-/// Margin [rad] of [`window_span`]: a window edge estimated at least this far from every bin
-/// is decided by the estimate (whose error is below 1e-9 rad: [`ATAN2_FAST_ERROR`] for each of
-/// the two angles plus the rounding of `sqrt(rho^2 - R^2)` outside the band `WINDOW_MARGIN`).
+/// Margin \[rad\] of the window location ([`window_edges`]): a window edge estimated at least
+/// this far from every bin is decided by the estimate (whose error is below 1e-9 rad:
+/// [`ATAN2_FAST_ERROR`] for each of the two angles plus the rounding of `sqrt(rho^2 - R^2)`
+/// outside the band `WINDOW_MARGIN`).
 const EDGE_MARGIN: f64 = 1e-7;
 const _: () = assert!(EDGE_MARGIN > 50.0 * (2.0 * ATAN2_FAST_ERROR + 1e-9));
 
@@ -200,7 +201,7 @@ pub(crate) fn window_span(
         .unwrap_or_else(|| window_span_exact(grid, ci, p, d_s))
 }
 
-/// The estimated edges of [`window_span`] in bins, plus one turn (`N`) so that both are
+/// The estimated edges of the window of eq. 3 in bins, plus one turn (`N`) so that both are
 /// positive: bin k sits at `-pi + k / bins_per_rad`, and the window holds the bins strictly
 /// between the edges. `half = atan2(R, sqrt(rho^2 - R^2)) = asin(R / rho)` outside the
 /// margin, `pi/2` inside it; NaN for a point on the inflated circle (within `WINDOW_MARGIN`)
@@ -263,7 +264,7 @@ pub(crate) fn span_of_edges(t1: f64, t2: f64, margin: f64, n: usize) -> Option<(
     Some((first, count))
 }
 
-/// The exact path of [`window_span`].
+/// The exact path of the window location: `grid.arc(circle_window(ci, p, d_s))` as a span.
 #[inline(never)]
 fn window_span_exact(grid: &DirectionGrid, ci: &Circle, p: [f64; 2], d_s: f64) -> (usize, usize) {
     let (beta, half) = circle_window(ci, p, d_s);
@@ -284,7 +285,7 @@ fn window_span_exact(grid: &DirectionGrid, ci: &Circle, p: [f64; 2], d_s: f64) -
 /// `w_min / 2 + d_s` at the origin and `d_s = 0`): `out[k]` = the smallest `|P_j|` among the
 /// points `near` (`(|P|, P)`) whose window (union over `circles`, SPEC 3) holds bin k, or
 /// `limit` where none does (points at `limit` or farther are skipped). Each window is located
-/// in O(1) ([`window_span`]) and recorded in O(1) ([`ArcMinimum`]); no sorting.
+/// in O(1) ([`window_edges`], [`span_of_edges`]) and recorded in O(1) ([`ArcMinimum`]); no sorting.
 #[allow(clippy::too_many_arguments)]
 #[inline(never)]
 pub(crate) fn nearest_in_point_windows(
@@ -739,9 +740,9 @@ pub fn committed_argmax(
     (best_all, side)
 }
 
-/// D7: deviation from the target direction that starts a side commitment [rad] (20 deg).
+/// D7: deviation from the target direction that starts a side commitment \[rad\] (20 deg).
 pub const SIDE_ENTER: f64 = 20.0 * PI / 180.0;
-/// D7: directions more than this [rad] on the other side are set aside (10 deg).
+/// D7: directions more than this \[rad\] on the other side are set aside (10 deg).
 pub const SIDE_EXCLUDE: f64 = 10.0 * PI / 180.0;
 
 #[cfg(test)]

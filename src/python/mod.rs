@@ -449,27 +449,27 @@ impl PyArm {
             Side::Right => "right",
         }
     }
-    /// Joint axis (x, y) in the robot frame [m].
+    /// Joint axis (x, y) in the robot frame \[m\].
     #[getter]
     fn axis(&self) -> (f64, f64) {
         (self.inner.axis[0], self.inner.axis[1])
     }
-    /// Distance from the axis to the arm circle's centre [m].
+    /// Distance from the axis to the arm circle's centre \[m\].
     #[getter]
     fn length(&self) -> f64 {
         self.inner.length
     }
-    /// Arm circle radius [m].
+    /// Arm circle radius \[m\].
     #[getter]
     fn radius(&self) -> f64 {
         self.inner.radius
     }
-    /// Joint angle [rad].
+    /// Joint angle \[rad\].
     #[getter]
     fn angle(&self) -> f64 {
         self.inner.angle
     }
-    /// Joint angle [deg].
+    /// Joint angle \[deg\].
     #[getter]
     fn angle_deg(&self) -> f64 {
         self.inner.angle.to_degrees()
@@ -568,12 +568,12 @@ impl PyFootprint {
         })
     }
 
-    /// Width `w_R(phi)` (eq. 2) for travel direction `phi` [rad]; a float or an array.
+    /// Width `w_R(phi)` (eq. 2) for travel direction `phi` \[rad\]; a float or an array.
     fn width<'py>(&self, py: Python<'py>, phi: &Bound<'py, PyAny>) -> PyResult<Bound<'py, PyAny>> {
         map_angles(py, phi, |x| self.inner.width(x))
     }
 
-    /// Contour `l_R(phi)` (eq. 1) along direction `phi` [rad]; a float or an array.
+    /// Contour `l_R(phi)` (eq. 1) along direction `phi` \[rad\]; a float or an array.
     fn contour<'py>(
         &self,
         py: Python<'py>,
@@ -582,22 +582,22 @@ impl PyFootprint {
         map_angles(py, phi, |x| self.inner.contour(x))
     }
 
-    /// Minimum of `w_R` over all directions [m].
+    /// Minimum of `w_R` over all directions \[m\].
     fn min_width(&self) -> f64 {
         self.inner.min_width()
     }
 
-    /// Maximum of `w_R` over all directions [m].
+    /// Maximum of `w_R` over all directions \[m\].
     fn max_width(&self) -> f64 {
         self.inner.max_width()
     }
 
-    /// `phi_star`: the narrowest travel direction [rad] in [-pi/2, pi/2) (0.1 degree grid).
+    /// `phi_star`: the narrowest travel direction \[rad\] in [-pi/2, pi/2) (0.1 degree grid).
     fn narrowest_direction(&self) -> f64 {
         self.inner.narrowest_direction()
     }
 
-    /// Largest distance from the robot origin to the footprint [m].
+    /// Largest distance from the robot origin to the footprint \[m\].
     fn reach(&self) -> f64 {
         self.inner.reach()
     }
@@ -623,7 +623,7 @@ impl PyFootprint {
             .collect()
     }
 
-    /// A copy with arm `index` at joint angle `angle` [rad].
+    /// A copy with arm `index` at joint angle `angle` \[rad\].
     fn with_arm_angle(
         &self,
         #[pyo3(from_py_with = index_arg)] index: usize,
@@ -666,7 +666,7 @@ impl PyParams {
     /// Every field has the paper's default. The keyword-only switches `travel_distance` (D1),
     /// `gap_normal` (D2), `fast_turn` (D3) and `rotation_check` (D4) override the default
     /// mode's departures (`None`: the mode's choice; all are off in paper mode);
-    /// `turn_saturation` [rad] and `check_horizon` [s] tune D3 and D4.
+    /// `turn_saturation` \[rad\] and `check_horizon` \[s\] tune D3 and D4.
     #[new]
     #[pyo3(signature = (safe_distance=0.2, t_threshold=2.0, r_threshold=2.0, t_eta=0.2, r_eta=0.2,
                         v_max=0.5, omega_max=std::f64::consts::PI / 3.0, rotation=true,
@@ -754,17 +754,17 @@ impl PyParams {
         Ok(PyParams { inner: p })
     }
 
-    /// `d_s` [m].
+    /// `d_s` \[m\].
     #[getter]
     fn safe_distance(&self) -> f64 {
         self.inner.safe_distance
     }
-    /// `t_l_th` [m].
+    /// `t_l_th` \[m\].
     #[getter]
     fn t_threshold(&self) -> f64 {
         self.inner.t_threshold
     }
-    /// `r_l_th` [m].
+    /// `r_l_th` \[m\].
     #[getter]
     fn r_threshold(&self) -> f64 {
         self.inner.r_threshold
@@ -779,12 +779,12 @@ impl PyParams {
     fn r_eta(&self) -> f64 {
         self.inner.r_eta
     }
-    /// Maximum speed [m/s].
+    /// Maximum speed \[m/s\].
     #[getter]
     fn v_max(&self) -> f64 {
         self.inner.v_max
     }
-    /// Maximum turn rate [rad/s].
+    /// Maximum turn rate \[rad/s\].
     #[getter]
     fn omega_max(&self) -> f64 {
         self.inner.omega_max
@@ -841,17 +841,17 @@ impl PyParams {
 )]
 #[derive(Clone)]
 pub struct PyCommand {
-    /// Forward velocity [m/s].
+    /// Forward velocity \[m/s\].
     pub vx: f64,
-    /// Leftward velocity [m/s].
+    /// Leftward velocity \[m/s\].
     pub vy: f64,
-    /// Turn rate [rad/s].
+    /// Turn rate \[rad/s\].
     pub omega: f64,
-    /// Travel direction phi_out [rad].
+    /// Travel direction phi_out \[rad\].
     pub heading: f64,
-    /// Speed v_out [m/s].
+    /// Speed v_out \[m/s\].
     pub speed: f64,
-    /// Rotation phi_ori [rad].
+    /// Rotation phi_ori \[rad\].
     pub turn: f64,
     /// Whether the gate was open.
     pub gate_open: bool,
@@ -1123,7 +1123,7 @@ impl PyController {
             .map_err(value_error)
     }
 
-    /// Move arm `index` of the current footprint to `angle` [rad].
+    /// Move arm `index` of the current footprint to `angle` \[rad\].
     fn set_arm_angle(
         &mut self,
         #[pyo3(from_py_with = index_arg)] index: usize,
@@ -1148,7 +1148,7 @@ impl PyController {
         }
     }
 
-    /// The direction grid phi_k [rad].
+    /// The direction grid phi_k \[rad\].
     #[getter]
     fn phi<'py>(&self, py: Python<'py>) -> Bound<'py, PyArray1<f64>> {
         PyArray1::from_slice(py, self.inner.grid().phis())

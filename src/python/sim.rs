@@ -251,7 +251,7 @@ impl PySimulator {
         (p[0], p[1], p[2])
     }
 
-    /// Simulated time [s].
+    /// Simulated time \[s\].
     #[getter]
     fn time(&self) -> f64 {
         self.inner.time()

@@ -10,11 +10,11 @@ use std::f64::consts::{PI, TAU};
 pub struct LidarConfig {
     /// Number of beams, >= 1 (1440).
     pub beams: usize,
-    /// Field of view [rad], in (0, 2 pi] (2 pi). At least `2 pi - 1e-9` means the full circle.
+    /// Field of view \[rad\], in (0, 2 pi] (2 pi). At least `2 pi - 1e-9` means the full circle.
     pub fov: f64,
-    /// Longest range [m], > 0 (4.0); may be `+inf`. Beams with no hit within it read `+inf`.
+    /// Longest range \[m\], > 0 (4.0); may be `+inf`. Beams with no hit within it read `+inf`.
     pub range_max: f64,
-    /// Standard deviation of the Gaussian range noise [m], >= 0 (0: exact ranges).
+    /// Standard deviation of the Gaussian range noise \[m\], >= 0 (0: exact ranges).
     pub noise_std: f64,
     /// Seed of the noise generator (0).
     pub seed: u64,

@@ -37,20 +37,20 @@ use crate::scan::LaserScan;
 /// Largest number of control cycles an episode may have (`max_time / dt`).
 pub const MAX_CYCLES: usize = 10_000_000;
 
-/// Collision checks between two cycle poses are spaced at most this far apart [m] ...
+/// Collision checks between two cycle poses are spaced at most this far apart \[m\] ...
 const SUBSTEP_DISTANCE: f64 = 0.02;
-/// ... and at most this much rotation apart [rad] (3 degrees).
+/// ... and at most this much rotation apart \[rad\] (3 degrees).
 const SUBSTEP_ANGLE: f64 = 3.0 * std::f64::consts::PI / 180.0;
 
 /// Motion limits of the omnidirectional base. Defaults: the paper's (0.5 m/s^2, 60 deg/s^2,
 /// 0.1 s).
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct MotionConfig {
-    /// Largest translational acceleration [m/s^2] (norm of the velocity change per second), > 0.
+    /// Largest translational acceleration \[m/s^2\] (norm of the velocity change per second), > 0.
     pub a_max: f64,
-    /// Largest rotational acceleration [rad/s^2], > 0.
+    /// Largest rotational acceleration \[rad/s^2\], > 0.
     pub alpha_max: f64,
-    /// Control cycle [s], > 0.
+    /// Control cycle \[s\], > 0.
     pub dt: f64,
 }
 
@@ -78,15 +78,15 @@ impl MotionConfig {
 /// robot moved less than 0.05 m in 10 s.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct EpisodeConfig {
-    /// Goal position, world frame [m].
+    /// Goal position, world frame \[m\].
     pub goal: [f64; 2],
-    /// The goal is reached when the robot origin is at most this far from it [m], >= 0.
+    /// The goal is reached when the robot origin is at most this far from it \[m\], >= 0.
     pub goal_tolerance: f64,
-    /// Time limit [s], finite and > 0.
+    /// Time limit \[s\], finite and > 0.
     pub max_time: f64,
-    /// Stuck detection window [s], > 0; `+inf` turns stuck detection off.
+    /// Stuck detection window \[s\], > 0; `+inf` turns stuck detection off.
     pub stuck_window: f64,
-    /// Stuck when the displacement over the window is below this [m], >= 0.
+    /// Stuck when the displacement over the window is below this \[m\], >= 0.
     pub stuck_distance: f64,
 }
 
@@ -170,19 +170,19 @@ impl std::fmt::Display for Outcome {
 /// One point of the trajectory.
 #[derive(Debug, Clone, Copy, PartialEq, Default)]
 pub struct Sample {
-    /// Time [s].
+    /// Time \[s\].
     pub t: f64,
-    /// Position x, world frame [m].
+    /// Position x, world frame \[m\].
     pub x: f64,
-    /// Position y, world frame [m].
+    /// Position y, world frame \[m\].
     pub y: f64,
-    /// Heading [rad], in [-pi, pi).
+    /// Heading \[rad\], in [-pi, pi).
     pub yaw: f64,
-    /// Forward velocity the robot follows, in the robot frame of this sample [m/s].
+    /// Forward velocity the robot follows, in the robot frame of this sample \[m/s\].
     pub vx: f64,
-    /// Leftward velocity the robot follows, in the robot frame of this sample [m/s].
+    /// Leftward velocity the robot follows, in the robot frame of this sample \[m/s\].
     pub vy: f64,
-    /// Turn rate [rad/s].
+    /// Turn rate \[rad/s\].
     pub omega: f64,
 }
 
@@ -197,19 +197,19 @@ pub struct EpisodeResult {
     pub collided: bool,
     /// `outcome == Stuck`.
     pub stuck: bool,
-    /// Simulated time [s].
+    /// Simulated time \[s\].
     pub time: f64,
-    /// Length of the path of the robot origin [m].
+    /// Length of the path of the robot origin \[m\].
     pub path_length: f64,
-    /// Smallest distance between the footprint and any obstacle over the episode [m]
+    /// Smallest distance between the footprint and any obstacle over the episode \[m\]
     /// (`+inf` without obstacles).
     pub min_clearance: f64,
-    /// Smallest distance to each named obstacle [m], in order of first appearance; obstacles
+    /// Smallest distance to each named obstacle \[m\], in order of first appearance; obstacles
     /// sharing a name share an entry (the minimum).
     pub clearance: Vec<(String, f64)>,
-    /// Integral of `|omega| dt` [deg].
+    /// Integral of `|omega| dt` \[deg\].
     pub total_rotation_deg: f64,
-    /// Largest `|yaw|` over the trajectory [deg].
+    /// Largest `|yaw|` over the trajectory \[deg\].
     pub max_abs_yaw_deg: f64,
     /// Number of control cycles.
     pub cycles: usize,
@@ -547,17 +547,17 @@ impl Simulation {
         self.pose
     }
 
-    /// The velocity the robot follows, world frame [m/s].
+    /// The velocity the robot follows, world frame \[m/s\].
     pub fn velocity(&self) -> [f64; 2] {
         self.velocity
     }
 
-    /// The turn rate the robot follows [rad/s].
+    /// The turn rate the robot follows \[rad/s\].
     pub fn omega(&self) -> f64 {
         self.omega
     }
 
-    /// Simulated time [s].
+    /// Simulated time \[s\].
     pub fn time(&self) -> f64 {
         self.time
     }

@@ -35,7 +35,7 @@ pub enum ObstacleShape {
         center: [f64; 2],
         /// Full side lengths, both > 0.
         size: [f64; 2],
-        /// Rotation about the centre [rad].
+        /// Rotation about the centre \[rad\].
         angle: f64,
     },
     /// A solid simple polygon (convex or not), given by its vertices in either orientation;
@@ -133,7 +133,7 @@ pub struct Obstacle {
     pub name: String,
     /// Geometry (at time 0 for a moving circle).
     pub shape: ObstacleShape,
-    /// Constant velocity [m/s]; `[0, 0]` for a static obstacle. Non-zero only for circles.
+    /// Constant velocity \[m/s\]; `[0, 0]` for a static obstacle. Non-zero only for circles.
     pub velocity: [f64; 2],
 }
 
@@ -280,7 +280,7 @@ impl Body {
 
 /// The obstacles of a simulation, with their shapes built once.
 ///
-/// Queries take a time `t` [s] for the moving circles (position `center + velocity * t`).
+/// Queries take a time `t` \[s\] for the moving circles (position `center + velocity * t`).
 #[derive(Debug, Clone)]
 pub struct World {
     obstacles: Vec<Obstacle>,
@@ -447,7 +447,7 @@ impl World {
         self.obstacles.is_empty()
     }
 
-    /// Range [m] along the ray from `origin` in world direction `angle` to the first obstacle at
+    /// Range \[m\] along the ray from `origin` in world direction `angle` to the first obstacle at
     /// time `t`; `+inf` when nothing is hit within `max_range` (which may be `+inf`). A ray that
     /// starts inside a solid obstacle returns 0. Non-finite arguments give `+inf`.
     pub fn cast(&self, origin: [f64; 2], angle: f64, max_range: f64, t: f64) -> f64 {
@@ -576,7 +576,7 @@ impl World {
         }
     }
 
-    /// Per obstacle (in order), the distance [m] from the footprint at `pose` (x, y, yaw) to the
+    /// Per obstacle (in order), the distance \[m\] from the footprint at `pose` (x, y, yaw) to the
     /// obstacle at time `t`: the smallest gap between any footprint circle and the obstacle,
     /// 0 when they overlap. `out` is cleared first.
     pub fn distances(&self, fp: &Footprint, pose: [f64; 3], t: f64, out: &mut Vec<f64>) {
@@ -628,7 +628,7 @@ impl World {
         self.bodies.len()
     }
 
-    /// Speed [m/s] of obstacle `i` (0 for static ones).
+    /// Speed \[m/s\] of obstacle `i` (0 for static ones).
     pub(crate) fn speed(&self, i: usize) -> f64 {
         let v = self.bodies[i].velocity;
         v[0].hypot(v[1])
