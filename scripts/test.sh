@@ -16,5 +16,7 @@ python -m pip install -q --upgrade pip
 python -m pip install -q '.[test,irsim]'
 cargo test --all-targets
 cargo test --doc
+# the API documentation builds without warnings (broken links included)
+RUSTDOCFLAGS="-D warnings" cargo doc --no-deps --quiet
 # pytest exits 5 when it collects no test: that is a failure too
 python -m pytest -q
