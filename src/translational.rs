@@ -865,18 +865,22 @@ mod tests {
         }
     }
 
+    /// A xorshift generator of numbers in [0, 1) (deterministic test scenes).
+    fn uniform(mut seed: u64) -> impl FnMut() -> f64 {
+        move || {
+            seed ^= seed << 13;
+            seed ^= seed >> 7;
+            seed ^= seed << 17;
+            (seed >> 11) as f64 / (1u64 << 53) as f64
+        }
+    }
+
     /// Random scenes: walls (exact and noisy), clusters, scattered points, a virtual-point
     /// chain; random footprints and grids. The run sweeps must equal the straightforward
     /// versions bit for bit.
     #[test]
     fn run_sweeps_equal_the_straightforward_versions() {
-        let mut seed = 0x5DEECE66Du64;
-        let mut rnd = move || {
-            seed ^= seed << 13;
-            seed ^= seed >> 7;
-            seed ^= seed << 17;
-            (seed >> 11) as f64 / (1u64 << 53) as f64
-        };
+        let mut rnd = uniform(0x5DEECE66Du64);
         for case in 0..60 {
             let n = [8usize, 72, 360, 720][case % 4];
             let g = DirectionGrid::new(n).unwrap();
@@ -1063,13 +1067,7 @@ mod tests {
     fn window_spans_equal_the_exact_arcs() {
         // random points and circles, points on the inflated circle, at its centre, on the
         // bisector of two bins, and windows just touching a bin
-        let mut seed = 0x1234_5678_9abc_def1u64;
-        let mut rnd = move || {
-            seed ^= seed << 13;
-            seed ^= seed >> 7;
-            seed ^= seed << 17;
-            (seed >> 11) as f64 / (1u64 << 53) as f64
-        };
+        let mut rnd = uniform(0x1234_5678_9abc_def1u64);
         let (mut fast, mut generic) = (0usize, 0usize);
         for &n in &[8usize, 12, 360, 720, 4096] {
             let g = DirectionGrid::new(n).unwrap();
