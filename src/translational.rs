@@ -1065,8 +1065,8 @@ mod tests {
 
     #[test]
     fn window_spans_equal_the_exact_arcs() {
-        // random points and circles, points on the inflated circle, at its centre, on the
-        // bisector of two bins, and windows just touching a bin
+        // random points and circles, points on (and within 1e-8 of) the inflated circle, at its
+        // centre, inside it, and windows whose edge falls exactly on a bin
         let mut rnd = uniform(0x1234_5678_9abc_def1u64);
         let (mut fast, mut generic) = (0usize, 0usize);
         for &n in &[8usize, 12, 360, 720, 4096] {
