@@ -254,6 +254,21 @@ impl Arc {
         (self.a.0..self.a.1).contains(&k) || (self.b.0..self.b.1).contains(&k)
     }
 
+    /// The arc as one cyclic span `(first bin, count)` on a grid of `n` bins (`(0, 0)` when
+    /// empty).
+    pub fn span(&self, n: usize) -> (usize, usize) {
+        match (self.a.0 < self.a.1, self.b.0 < self.b.1) {
+            (false, false) => (0, 0),
+            (false, true) => (self.b.0, self.b.1 - self.b.0),
+            (true, false) => (self.a.0, self.a.1 - self.a.0),
+            (true, true) => {
+                // `a` ends at bin N - 1 and `b` starts at bin 0
+                debug_assert!(self.a.1 == n && self.b.0 == 0);
+                (self.a.0, self.a.1 - self.a.0 + self.b.1)
+            }
+        }
+    }
+
     /// The bins of the arc.
     pub fn bins(&self) -> impl Iterator<Item = usize> {
         (self.a.0..self.a.1).chain(self.b.0..self.b.1)
@@ -314,8 +329,7 @@ impl MinPainter {
 /// `(first, count)` with its value is recorded in O(1) as two overlapping power-of-two blocks
 /// of a sparse table (an arc across bin 0 as two ranges); [`ArcMinimum::finish`] pushes the
 /// blocks down level by level, O(N log N) with simple loops, and leaves the table ready for the
-/// next cycle. The result does not depend on
-/// the order of the arcs.
+/// next cycle. The result does not depend on the order of the arcs.
 #[derive(Debug, Clone, Default)]
 pub struct ArcMinimum {
     n: usize,
@@ -380,18 +394,8 @@ impl ArcMinimum {
 
     /// Record an [`Arc`] with value `v`.
     pub fn paint_arc(&mut self, arc: &Arc, v: f64) {
-        let n = self.n;
-        if arc.a.0 >= arc.a.1 {
-            if arc.b.0 < arc.b.1 {
-                self.paint(arc.b.0, arc.b.1 - arc.b.0, v);
-            }
-        } else if arc.b.0 < arc.b.1 {
-            // `a` ends at bin N - 1 and `b` starts at bin 0
-            debug_assert!(arc.a.1 == n && arc.b.0 == 0);
-            self.paint(arc.a.0, arc.a.1 - arc.a.0 + arc.b.1, v);
-        } else {
-            self.paint(arc.a.0, arc.a.1 - arc.a.0, v);
-        }
+        let (first, count) = arc.span(self.n);
+        self.paint(first, count, v);
     }
 
     /// `out[k] = min(limit, values of the arcs covering bin k)`; clears the table.

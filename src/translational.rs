@@ -268,17 +268,7 @@ pub(crate) fn span_of_edges(t1: f64, t2: f64, margin: f64, n: usize) -> Option<(
 #[inline(never)]
 fn window_span_exact(grid: &DirectionGrid, ci: &Circle, p: [f64; 2], d_s: f64) -> (usize, usize) {
     let (beta, half) = circle_window(ci, p, d_s);
-    let arc = grid.arc(beta, half);
-    let n = grid.len();
-    match (arc.a.0 < arc.a.1, arc.b.0 < arc.b.1) {
-        (false, false) => (0, 0),
-        (false, true) => (arc.b.0, arc.b.1 - arc.b.0),
-        (true, false) => (arc.a.0, arc.a.1 - arc.a.0),
-        (true, true) => {
-            debug_assert!(arc.a.1 == n && arc.b.0 == 0);
-            (arc.a.0, arc.a.1 - arc.a.0 + arc.b.1)
-        }
-    }
+    grid.arc(beta, half).span(grid.len())
 }
 
 /// Interval minimum of eq. 4 (and of eq. 15's free distance, with one circle of radius
