@@ -6,7 +6,7 @@
 use crate::error::{finite, Error, Result};
 use crate::footprint::{Circle, Footprint, FootprintTables};
 use crate::gaps::{is_movable, Gap, GapFinder, Runs};
-use crate::grid::{ArcMinimum, DirectionGrid};
+use crate::grid::DirectionGrid;
 use crate::params::Params;
 use crate::scan::{validate_points, LaserScan};
 use crate::{rotational, translational};
@@ -124,12 +124,12 @@ pub struct Controller {
     gaps: Vec<Gap>,
     movable: Vec<Gap>,
     grades: Vec<f64>,
-    /// Interval minima of eq. 4 and eq. 15.
-    arcs: ArcMinimum,
+    /// Buffers of the interval minima of eq. 4 and eq. 15.
+    minimum: translational::MinimumScratch,
     /// Free distance `D(alpha)` of eq. 15 on the grid.
     free: Vec<f64>,
-    /// Estimated window edges of one circle for every point (scratch of eq. 4 and eq. 15).
-    edges: Vec<f64>,
+    /// Whether this cycle's scan is dense (the runs serve eq. 4 and eq. 15 too).
+    dense: bool,
     // memory of the default mode (D7): the last heading relative to the target direction, and
     // the committed side; unused in paper mode
     last_heading: Option<f64>,
@@ -168,9 +168,9 @@ impl Controller {
             gaps: Vec::new(),
             movable: Vec::new(),
             grades: Vec::new(),
-            arcs: ArcMinimum::default(),
+            minimum: translational::MinimumScratch::default(),
             free: Vec::new(),
-            edges: Vec::new(),
+            dense: false,
             last_heading: None,
             side: 0,
         })
@@ -438,8 +438,9 @@ impl Controller {
         self.near_tv.clear();
         self.near_tv.extend_from_slice(&self.near_t);
         self.runs.clear();
-        // the runs serve D1 and D4 only
-        let use_runs = dep.travel_distance || (dep.rotation_check && p.rotation);
+        // the runs serve D1 and D4, and eq. 4 and 15 in a dense scan
+        self.dense = self.near_t.len() >= translational::DENSE_POINTS_PER_BIN * self.grid.len();
+        let use_runs = self.dense || dep.travel_distance || (dep.rotation_check && p.rotation);
         if use_runs {
             for (&q, &d) in self.pts.iter().zip(&self.pts_d) {
                 if d < p.t_threshold {
@@ -513,14 +514,15 @@ impl Controller {
                 &mut self.mf.t_mu_o,
             );
         } else {
-            translational::nearest_in_point_windows(
+            translational::nearest_in_windows_of(
                 &self.grid,
                 circles,
                 p.safe_distance,
                 &self.near_tv,
+                self.dense.then_some(&self.runs),
+                true,
                 p.t_threshold,
-                &mut self.arcs,
-                &mut self.edges,
+                &mut self.minimum,
                 &mut self.scratch,
             );
             translational::obstacle_mf_from_nearest(
@@ -640,14 +642,17 @@ impl Controller {
                 center: [0.0, 0.0],
                 radius: h,
             }];
-            translational::nearest_in_point_windows(
+            // the runs hold the real points within t_l_th only
+            let runs = (self.dense && p.r_threshold <= p.t_threshold).then_some(&self.runs);
+            translational::nearest_in_windows_of(
                 &self.grid,
                 &band,
                 0.0,
                 &self.near_r,
+                runs,
+                false,
                 p.r_threshold,
-                &mut self.arcs,
-                &mut self.edges,
+                &mut self.minimum,
                 &mut self.free,
             );
             rotational::environment_width(&self.grid, &self.free, &mut self.mf.w_e);

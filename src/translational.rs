@@ -271,6 +271,262 @@ fn window_span_exact(grid: &DirectionGrid, ci: &Circle, p: [f64; 2], d_s: f64) -
     grid.arc(beta, half).span(grid.len())
 }
 
+/// Whether bin `k` lies in the window of eq. 3 of the one circle `ci` for `p`, decided as
+/// `grid.arc(circle_window(ci, p, d_s)).contains(k)` decides it (the fast test of
+/// [`window_decides`], the exact path on the window's edge).
+#[inline(always)]
+fn circle_window_holds(grid: &DirectionGrid, ci: &Circle, p: [f64; 2], d_s: f64, k: usize) -> bool {
+    match window_decides(ci, p, ci.radius + d_s, grid.cos(k), grid.sin(k)) {
+        Some(inside) => inside,
+        None => circle_window_holds_exact(grid, ci, p, d_s, k),
+    }
+}
+
+/// The exact path of [`circle_window_holds`] (the bin is on the window's edge).
+#[inline(never)]
+fn circle_window_holds_exact(
+    grid: &DirectionGrid,
+    ci: &Circle,
+    p: [f64; 2],
+    d_s: f64,
+    k: usize,
+) -> bool {
+    let (beta, half) = circle_window(ci, p, d_s);
+    grid.arc(beta, half).contains(k)
+}
+
+/// The interval of positions `x` along `run` where a member can lie in the window of eq. 3 of
+/// a circle (centre `c`, inflated radius `rp` = radius + d_s + the run's deviation) for the
+/// bin direction `(cs, sn)`: `|b(x)| <= rp` and `a(x) > -e`, with `a`, `b` the coordinates of
+/// the run's line point relative to `c` along and across the direction. Returns
+/// `(lo, hi, alpha, beta, a0, b0)` (`a(x) = a0 + alpha x`, `b(x) = b0 + beta x`), or `None`.
+#[inline]
+fn reach_interval(
+    run: &Run,
+    c: [f64; 2],
+    rp: f64,
+    cs: f64,
+    sn: f64,
+) -> Option<(f64, f64, f64, f64, f64, f64)> {
+    let ac = [run.a[0] - c[0], run.a[1] - c[1]];
+    let alpha = run.d[0] * cs + run.d[1] * sn;
+    let beta = run.d[0] * sn - run.d[1] * cs;
+    let a0 = ac[0] * cs + ac[1] * sn;
+    let b0 = ac[0] * sn - ac[1] * cs;
+    let (mut lo, mut hi) = (run.x_lo, run.x_hi);
+    let slack = 1e-9 * (1.0 + lo.abs().max(hi.abs()));
+    if beta.abs() > 1e-12 {
+        let inv = 1.0 / beta;
+        let x1 = (-rp - b0) * inv;
+        let x2 = (rp - b0) * inv;
+        lo = lo.max(x1.min(x2) - slack);
+        hi = hi.min(x1.max(x2) + slack);
+    } else if b0.abs() > rp * (1.0 + 1e-9) {
+        return None;
+    }
+    let ea = run.e * (1.0 + 1e-9) + 1e-12;
+    if alpha.abs() > 1e-12 {
+        let xa = (-ea - a0) / alpha;
+        if alpha > 0.0 {
+            lo = lo.max(xa - slack);
+        } else {
+            hi = hi.min(xa + slack);
+        }
+    } else if a0 < -ea - 1e-9 {
+        return None;
+    }
+    (lo <= hi).then_some((lo, hi, alpha, beta, a0, b0))
+}
+
+/// The interval minimum of eq. 4 (and of the free distance of eq. 15) on runs: for every bin,
+/// the smallest range `|P|` among the members of the runs of `runs` with at least `min_members`
+/// members, with `|P| < limit` (real points only unless `virtual_points`) whose window of eq. 3 (union over `circles`, inflated by `d_s`)
+/// holds the bin; `limit` where none does. The same values, bit for bit, as painting every
+/// window in ascending order of range: for each run, circle and bin, members are visited
+/// outward from the run's point nearest the robot, within the positions that can lie in the
+/// window, until the run's line (less its deviation) is farther than the best range.
+/// Each circle's walk tests the members against that circle's window only (the union is
+/// the union of the walks).
+#[allow(clippy::too_many_arguments)]
+pub(crate) fn nearest_in_windows(
+    grid: &DirectionGrid,
+    circles: &[Circle],
+    d_s: f64,
+    runs: &Runs,
+    limit: f64,
+    virtual_points: bool,
+    min_members: usize,
+    out: &mut Vec<f64>,
+) {
+    let n = grid.len();
+    out.clear();
+    out.resize(n, limit);
+    for run in &runs.runs {
+        if (run.virtual_points && !virtual_points) || ((run.end - run.start) as usize) < min_members
+        {
+            continue;
+        }
+        let members = &runs.order[run.start as usize..run.end as usize];
+        let line2s = &runs.line2[run.start as usize..run.end as usize];
+        // |A + x d| is smallest at x0
+        let x0 = -(run.a[0] * run.d[0] + run.a[1] * run.d[1]);
+        let pos0 = members.partition_point(|e| e.0 < x0);
+        let line2 = |x: f64| {
+            let (px, py) = (run.a[0] + x * run.d[0], run.a[1] + x * run.d[1]);
+            px * px + py * py
+        };
+        // members whose line point is at least this far (squared) cannot beat `best`
+        let limit2 = |best: f64| {
+            let l = best + run.e;
+            l * l * (1.0 + 1e-9) + 1e-12
+        };
+        for ci in circles {
+            let big_r = ci.radius + d_s;
+            let rp = big_r + run.e;
+            let (k0, count) = capsule_bins(grid, run, ci.center, rp);
+            let mut cur = pos0;
+            let mut k = k0.rem_euclid(n as isize) as usize;
+            for _ in 0..count {
+                let kk = k;
+                k += 1;
+                if k == n {
+                    k = 0;
+                }
+                let mut best = out[kk];
+                if run.near >= best {
+                    continue;
+                }
+                let (cs, sn) = (grid.cos(kk), grid.sin(kk));
+                let Some((lo, hi, ..)) = reach_interval(run, ci.center, rp, cs, sn) else {
+                    continue;
+                };
+                let xc = x0.clamp(lo, hi);
+                let mut lim = limit2(best);
+                if line2(xc) >= lim {
+                    continue;
+                }
+                let pos = if xc == x0 {
+                    pos0
+                } else {
+                    cur = track_position(members, cur, xc);
+                    cur
+                };
+                // this circle's window only: a member held by another circle's window lies
+                // in that circle's reach interval and bins and is found by that circle's walk
+                for j in pos..members.len() {
+                    let (x, m) = members[j];
+                    if x > hi || line2s[j] >= lim {
+                        break;
+                    }
+                    let d = runs.dist[m as usize];
+                    if d < best && circle_window_holds(grid, ci, runs.pts[m as usize], d_s, kk) {
+                        best = d;
+                        lim = limit2(d);
+                    }
+                }
+                for j in (0..pos).rev() {
+                    let (x, m) = members[j];
+                    if x < lo || line2s[j] >= lim {
+                        break;
+                    }
+                    let d = runs.dist[m as usize];
+                    if d < best && circle_window_holds(grid, ci, runs.pts[m as usize], d_s, kk) {
+                        best = d;
+                        lim = limit2(d);
+                    }
+                }
+                out[kk] = best;
+            }
+        }
+    }
+}
+
+/// Buffers of [`nearest_in_windows_of`]; no allocation once warm.
+#[derive(Debug, Clone, Default)]
+pub(crate) struct MinimumScratch {
+    arcs: ArcMinimum,
+    edges: Vec<f64>,
+    sparse: Vec<(f64, [f64; 2])>,
+    part: Vec<f64>,
+}
+
+/// In a dense scan, runs of at least this many members go through the sweep of
+/// [`nearest_in_windows`]; the points of shorter runs are taken one by one.
+pub(crate) const SWEEP_MIN_MEMBERS: usize = 32;
+
+/// A scan is dense (worth the runs for eq. 4 and 15) when it has at least this many points
+/// within `t_l_th` per direction bin.
+pub(crate) const DENSE_POINTS_PER_BIN: usize = 2;
+
+/// Interval minimum of eq. 4 / eq. 15 (see [`nearest_in_point_windows`]) over the points
+/// `near`. With `runs` (the same points as near-linear runs, for a dense scan) the long runs
+/// are swept ([`nearest_in_windows`], whose cost per run does not grow with its member count)
+/// and only the members of short runs are taken one by one; the minimum of the two parts is
+/// the same, bit for bit.
+#[allow(clippy::too_many_arguments)]
+pub(crate) fn nearest_in_windows_of(
+    grid: &DirectionGrid,
+    circles: &[Circle],
+    d_s: f64,
+    near: &[(f64, [f64; 2])],
+    runs: Option<&Runs>,
+    virtual_points: bool,
+    limit: f64,
+    scratch: &mut MinimumScratch,
+    out: &mut Vec<f64>,
+) {
+    let s = scratch;
+    let Some(runs) = runs else {
+        nearest_in_point_windows(
+            grid,
+            circles,
+            d_s,
+            near,
+            limit,
+            &mut s.arcs,
+            &mut s.edges,
+            out,
+        );
+        return;
+    };
+    nearest_in_windows(
+        grid,
+        circles,
+        d_s,
+        runs,
+        limit,
+        virtual_points,
+        SWEEP_MIN_MEMBERS,
+        out,
+    );
+    s.sparse.clear();
+    for run in &runs.runs {
+        if (run.virtual_points && !virtual_points)
+            || (run.end - run.start) as usize >= SWEEP_MIN_MEMBERS
+        {
+            continue;
+        }
+        for &(_, m) in &runs.order[run.start as usize..run.end as usize] {
+            s.sparse.push((runs.dist[m as usize], runs.pts[m as usize]));
+        }
+    }
+    nearest_in_point_windows(
+        grid,
+        circles,
+        d_s,
+        &s.sparse,
+        limit,
+        &mut s.arcs,
+        &mut s.edges,
+        &mut s.part,
+    );
+    for (o, &v) in out.iter_mut().zip(&s.part) {
+        if v < *o {
+            *o = v;
+        }
+    }
+}
+
 /// Interval minimum of eq. 4 (and of eq. 15's free distance, with one circle of radius
 /// `w_min / 2 + d_s` at the origin and `d_s = 0`): `out[k]` = the smallest `|P_j|` among the
 /// points `near` (`(|P|, P)`) whose window (union over `circles`, SPEC 3) holds bin k, or
@@ -871,6 +1127,7 @@ mod tests {
     #[test]
     fn run_sweeps_equal_the_straightforward_versions() {
         let mut rnd = uniform(0x5DEECE66Du64);
+        let (mut long_runs, mut short_runs) = (0usize, 0usize);
         for case in 0..60 {
             let n = [8usize, 72, 360, 720][case % 4];
             let g = DirectionGrid::new(n).unwrap();
@@ -970,6 +1227,28 @@ mod tests {
                     "case {case} eq. 3 bin {k}"
                 );
             }
+            // the same with the long runs swept (the dense-scan path)
+            let mut scratch = MinimumScratch::default();
+            let mut hybrid = Vec::new();
+            nearest_in_windows_of(
+                &g,
+                &circles,
+                d_s,
+                &near,
+                Some(&runs),
+                true,
+                t_th,
+                &mut scratch,
+                &mut hybrid,
+            );
+            assert_eq!(hybrid, nearest, "case {case} eq. 3 with runs");
+            let long = runs
+                .runs
+                .iter()
+                .filter(|r| (r.end - r.start) as usize >= SWEEP_MIN_MEMBERS)
+                .count();
+            long_runs += long;
+            short_runs += runs.runs.len() - long;
             // D1, with and without a horizon
             for horizon in [f64::INFINITY, 0.3 + rnd()] {
                 obstacle_mf_travel(&g, &tables, &circles, &near, d_s, t_th, horizon, &mut want);
@@ -1028,6 +1307,18 @@ mod tests {
                     "case {case} eq. 15 bin {k}"
                 );
             }
+            nearest_in_windows_of(
+                &g,
+                &band,
+                0.0,
+                &near_r,
+                Some(&runs),
+                false,
+                r_th,
+                &mut scratch,
+                &mut hybrid,
+            );
+            assert_eq!(hybrid, nearest, "case {case} eq. 15 with runs");
             // D4
             let v = [rnd() - 0.5, rnd() - 0.5];
             let omega = 2.0 * rnd() - 1.0;
@@ -1051,6 +1342,11 @@ mod tests {
             );
             assert_eq!(got, want, "case {case} D4");
         }
+        // both parts of the dense-scan path were exercised
+        assert!(
+            long_runs > 20 && short_runs > 20,
+            "{long_runs} long, {short_runs} short runs"
+        );
     }
 
     #[test]
