@@ -45,7 +45,9 @@ const ATAN_POLY: [f64; 11] = [
 ];
 
 /// `atan2(y, x)` to within [`ATAN2_FAST_ERROR`], in `[-pi, pi]`, with one division, no
-/// library call and no branch (so that loops over points vectorise); `(0, 0)` gives 0. An
+/// library call and no branch (so that loops over points vectorise); the sign follows `y`
+/// as in `atan2`, also for `y = -0`; `(+-0, +-0)` gives `+-0` (not `atan2`'s `+-pi` for
+/// `x = -0`). An
 /// estimate for locating bins, never a result: the exact `atan2` decides whatever lies within
 /// the error of an edge.
 #[inline(always)]
@@ -68,11 +70,8 @@ pub(crate) fn atan2_fast(y: f64, x: f64) -> f64 {
     let a = r * p;
     let a = if swap { FRAC_PI_2 - a } else { a };
     let a = if x < 0.0 { PI - a } else { a };
-    if y < 0.0 {
-        -a
-    } else {
-        a
-    }
+    // the sign of y, as atan2 takes it (atan2(-0, -1) = -pi)
+    a.copysign(y)
 }
 
 #[cfg(test)]
@@ -133,5 +132,8 @@ mod tests {
         }
         assert!(worst <= ATAN2_FAST_ERROR, "worst error {worst:e}");
         assert_eq!(atan2_fast(0.0, 0.0), 0.0);
+        assert_eq!(atan2_fast(-0.0, -1.0), -PI);
+        assert_eq!(atan2_fast(0.0, -1.0), PI);
+        assert!(atan2_fast(-0.0, 1.0).is_sign_negative());
     }
 }

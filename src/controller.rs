@@ -3,6 +3,7 @@
 //! All buffers live in the [`Controller`]; once warm (after a step with at least as many
 //! points), a step allocates nothing.
 
+use crate::angle::{atan2_fast, ATAN2_FAST_ERROR};
 use crate::error::{finite, Error, Result};
 use crate::footprint::{Circle, Footprint, FootprintTables};
 use crate::gaps::{is_movable, Gap, GapFinder, Runs};
@@ -262,13 +263,26 @@ impl Controller {
         check_goal(goal)?;
         self.order.clear();
         for (i, p) in points.iter().enumerate() {
-            self.order
-                .push((p[1].atan2(p[0]), p[0].hypot(p[1]), i as u32));
+            // the sort key's angle: an estimate within ATAN2_FAST_ERROR of atan2 (exact at the
+            // origin, where the signs of zeros decide)
+            let angle = if p[0] == 0.0 && p[1] == 0.0 {
+                p[1].atan2(p[0])
+            } else {
+                atan2_fast(p[1], p[0])
+            };
+            self.order.push((angle, p[0].hypot(p[1]), i as u32));
         }
+        // the order of (atan2, range, index): estimates farther apart than twice their error
+        // are in atan2's order; closer ones are compared by atan2 itself
+        let tol = 4.0 * ATAN2_FAST_ERROR;
         self.order.sort_unstable_by(|a, b| {
-            a.0.total_cmp(&b.0)
-                .then(a.1.total_cmp(&b.1))
-                .then(a.2.cmp(&b.2))
+            let by_angle = if (a.0 - b.0).abs() > tol {
+                a.0.total_cmp(&b.0)
+            } else {
+                let (pa, pb) = (points[a.2 as usize], points[b.2 as usize]);
+                pa[1].atan2(pa[0]).total_cmp(&pb[1].atan2(pb[0]))
+            };
+            by_angle.then(a.1.total_cmp(&b.1)).then(a.2.cmp(&b.2))
         });
         self.pts.clear();
         for &(_, _, i) in &self.order {
@@ -755,4 +769,69 @@ fn check_goal(goal: [f64; 2]) -> Result<()> {
                 format!("must be finite, got ({}, {})", goal[0], goal[1]),
             )
         })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// `step_points` orders the points by (atan2, range, index) exactly, also where the angle
+    /// estimates cannot tell points apart: signed zeros, the origin, +-pi, equal angles,
+    /// angles a few ulps apart.
+    #[test]
+    fn point_order_is_the_atan2_order() {
+        let fp = Footprint::from_circles(vec![Circle {
+            center: [0.0, 0.0],
+            radius: 0.2,
+        }])
+        .unwrap();
+        let mut ctrl = Controller::new(fp, Params::default()).unwrap();
+        let mut pts: Vec<[f64; 2]> = vec![
+            [0.0, 0.0],
+            [-0.0, 0.0],
+            [0.0, -0.0],
+            [-0.0, -0.0],
+            [-1.0, 0.0],
+            [-1.0, -0.0],
+            [1.0, 0.0],
+            [1.0, -0.0],
+            [2.0, 2.0],
+            [1.0, 1.0],
+            [1.0, 1.0],
+            [-1.5, 1e-300],
+            [-1.5, -1e-300],
+        ];
+        // points a few ulps apart in angle, all round the circle (where the estimates alone
+        // would order about one pair in eight wrongly)
+        for i in 0..200 {
+            let a = -3.1 + 0.031 * i as f64;
+            let r = 1.0 + 0.1 * (i % 7) as f64;
+            let p = [r * a.cos(), r * a.sin()];
+            for j in 0..3 {
+                pts.push([p[0] * (1.0 + 1e-16 * j as f64), p[1]]);
+            }
+        }
+        // a reproducible shuffle
+        let mut seed = 0x9e37_79b9u64;
+        for i in (1..pts.len()).rev() {
+            seed = seed.wrapping_mul(6364136223846793005).wrapping_add(1);
+            pts.swap(i, (seed >> 33) as usize % (i + 1));
+        }
+        ctrl.step(&pts, [3.0, 0.0]).unwrap();
+        let mut want: Vec<(f64, f64, usize)> = pts
+            .iter()
+            .enumerate()
+            .map(|(i, p)| (p[1].atan2(p[0]), p[0].hypot(p[1]), i))
+            .collect();
+        want.sort_by(|a, b| {
+            a.0.total_cmp(&b.0)
+                .then(a.1.total_cmp(&b.1))
+                .then(a.2.cmp(&b.2))
+        });
+        let want: Vec<[f64; 2]> = want.iter().map(|e| pts[e.2]).collect();
+        let bits = |v: &[[f64; 2]]| -> Vec<(u64, u64)> {
+            v.iter().map(|p| (p[0].to_bits(), p[1].to_bits())).collect()
+        };
+        assert_eq!(bits(&ctrl.pts), bits(&want));
+    }
 }
