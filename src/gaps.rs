@@ -74,14 +74,27 @@ fn nearest_in(
     // the range as at most two slices, in order (no index wrap inside the loops)
     let first = &pts[start..(start + len).min(m)];
     let second = &pts[..(start + len).saturating_sub(m)];
-    let mut best_sq = f64::INFINITY;
+    // four independent minima (the minimum of a set does not depend on the order; squares
+    // are never NaN or -0), so the loop is not one long chain of dependent comparisons
+    let mut acc = [f64::INFINITY; 4];
     for part in [first, second] {
-        for c in part {
-            let v = sq(c);
-            // no NaN here; a plain comparison vectorises
-            best_sq = if v < best_sq { v } else { best_sq };
+        let chunks = part.chunks_exact(4);
+        let rest = chunks.remainder();
+        for c in chunks {
+            for (a, p) in acc.iter_mut().zip(c) {
+                let v = sq(p);
+                *a = if v < *a { v } else { *a };
+            }
+        }
+        for (a, p) in acc.iter_mut().zip(rest) {
+            let v = sq(p);
+            *a = if v < *a { v } else { *a };
         }
     }
+    let best_sq = acc
+        .iter()
+        .copied()
+        .fold(f64::INFINITY, |m, v| if v < m { v } else { m });
     let cut = best_sq * (1.0 + 1e-9);
     let (mut q, mut dq) = (none, f64::INFINITY);
     for part in [first, second] {
