@@ -419,8 +419,8 @@ impl Controller {
         }
     }
 
-    /// Split the points by the thresholds, each list sorted by range (for the interval minima);
-    /// `ring` keeps the angular order for the segmentation.
+    /// Split the points by the thresholds (in angular order; `ring` for the segmentation) and
+    /// decide whether the scan is dense (see [`translational::DENSE_POINTS_PER_BIN`]).
     #[inline(never)]
     fn select_points(&mut self, p: &Params) {
         self.near_t.clear();
@@ -438,6 +438,7 @@ impl Controller {
                 self.near_r.push((d, q));
             }
         }
+        self.dense = self.near_t.len() >= translational::DENSE_POINTS_PER_BIN * self.grid.len();
     }
 
     /// Departure D8: the points the translation and the gate see: the real points within
@@ -453,7 +454,6 @@ impl Controller {
         self.near_tv.extend_from_slice(&self.near_t);
         self.runs.clear();
         // the runs serve D1 and D4, and eq. 4 and 15 in a dense scan
-        self.dense = self.near_t.len() >= translational::DENSE_POINTS_PER_BIN * self.grid.len();
         let use_runs = self.dense || dep.travel_distance || (dep.rotation_check && p.rotation);
         if use_runs {
             for (&q, &d) in self.pts.iter().zip(&self.pts_d) {
