@@ -716,7 +716,9 @@ pub(crate) fn obstacle_mf_travel_runs(
                     k = 0;
                 }
                 let bk = best[kk];
-                if reach_lb >= bk {
+                // travels are >= 0: a bin already at 0 (a member inside the margin ahead) is
+                // settled
+                if reach_lb.max(0.0) >= bk {
                     continue;
                 }
                 let (c, s) = (grid.cos(kk), grid.sin(kk));
@@ -1128,6 +1130,8 @@ mod tests {
     fn run_sweeps_equal_the_straightforward_versions() {
         let mut rnd = uniform(0x5DEECE66Du64);
         let (mut long_runs, mut short_runs) = (0usize, 0usize);
+        // cases where D1 has bins at 0 (a point inside the margin ahead): they are settled early
+        let mut zero_cases = 0usize;
         for case in 0..60 {
             let n = [8usize, 72, 360, 720][case % 4];
             let g = DirectionGrid::new(n).unwrap();
@@ -1271,6 +1275,7 @@ mod tests {
                         "case {case} D1 bin {k}"
                     );
                 }
+                zero_cases += want.contains(&0.0) as usize;
             }
             // eq. 15 free distance (real points only)
             let h = tables.w_min / 2.0 + d_s;
@@ -1347,6 +1352,7 @@ mod tests {
             long_runs > 20 && short_runs > 20,
             "{long_runs} long, {short_runs} short runs"
         );
+        assert!(zero_cases > 10, "{zero_cases} D1 results with a bin at 0");
     }
 
     #[test]
