@@ -792,14 +792,15 @@ pub(crate) fn obstacle_mf_travel_runs(
                 let mut best_k = bk;
                 cur = track_position(members, cur, xc);
                 let pos = cur;
+                // (a travel of 0 cannot be beaten)
                 for &(x, idx) in &members[pos..] {
-                    if x > hi || !below(x, best_k + 1e-9 * (1.0 + best_k.abs())) {
+                    if best_k <= 0.0 || x > hi || !below(x, best_k + 1e-9 * (1.0 + best_k.abs())) {
                         break;
                     }
                     visit(idx, &mut best_k);
                 }
                 for &(x, idx) in members[..pos].iter().rev() {
-                    if x < lo || !below(x, best_k + 1e-9 * (1.0 + best_k.abs())) {
+                    if best_k <= 0.0 || x < lo || !below(x, best_k + 1e-9 * (1.0 + best_k.abs())) {
                         break;
                     }
                     visit(idx, &mut best_k);
