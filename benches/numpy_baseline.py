@@ -128,8 +128,10 @@ class Baseline:
 
         # the gate: footprint turned towards the goal, travel direction phi_G
         cg, sg = math.cos(phi_g), math.sin(phi_g)
-        rot = np.stack([cg * centers[:, 0] - sg * centers[:, 1],
-                        sg * centers[:, 0] + cg * centers[:, 1]], axis=1)
+        rot = np.stack(
+            [cg * centers[:, 0] - sg * centers[:, 1], sg * centers[:, 0] + cg * centers[:, 1]],
+            axis=1,
+        )
         gate_open = True
         if len(pn):
             q = pn[:, None, :] - rot[None, :, :]
@@ -152,8 +154,14 @@ class Baseline:
         omega = turn / math.pi * self.omega_max
         if goal_dist == 0.0:
             speed, turn, omega = 0.0, 0.0, 0.0
-        return {"heading": heading, "speed": speed, "turn": turn, "omega": omega,
-                "gate_open": gate_open, "gaps": gaps if not gate_open else 0}
+        return {
+            "heading": heading,
+            "speed": speed,
+            "turn": turn,
+            "omega": omega,
+            "gate_open": gate_open,
+            "gaps": gaps if not gate_open else 0,
+        }
 
     def _rotational_obstacle(self, pts, rng, full_circle, goal):
         """eq. 10-17: (r_mu_O, height of r_mu_G, number of movable gaps)."""
@@ -177,7 +185,9 @@ class Baseline:
                     if e > 0:
                         a_idx = np.arange(edges[e - 1] + 1, j + 1)
                     elif full_circle:
-                        a_idx = np.arange(edges[-1] + 1, edges[-1] + 1 + (j + m - edges[-1]) % m) % m
+                        a_idx = (
+                            np.arange(edges[-1] + 1, edges[-1] + 1 + (j + m - edges[-1]) % m) % m
+                        )
                     else:
                         a_idx = np.arange(0, j + 1)
                     b_start = (j + 1) % m
@@ -214,8 +224,11 @@ class Baseline:
         norm = max(1.0, mu.max()) if len(mu) else 1.0
         if len(mu):
             tri = (mu / norm)[:, None] * np.maximum(
-                0.0, 1.0 - np.abs(wrap_half(self.phi[None, :] - np.asarray(centres)[:, None]))
-                / (math.pi / 2))
+                0.0,
+                1.0
+                - np.abs(wrap_half(self.phi[None, :] - np.asarray(centres)[:, None]))
+                / (math.pi / 2),
+            )
             r_mu_m = tri.max(axis=0)
         else:
             r_mu_m = np.zeros(n)
@@ -239,6 +252,7 @@ class Baseline:
         # eq. 16, 17
         fix = (np.abs(self.phi) <= math.pi / 2).astype(float)
         r_mu_o = np.minimum(np.maximum(r_mu_m, r_mu_e), fix)
-        height = min(1.0, (1.0 / mu[mu > 0]).min() if (mu > 0).any() else 1.0,
-                     w_e.min() / (w_max + 2 * ds))
+        height = min(
+            1.0, (1.0 / mu[mu > 0]).min() if (mu > 0).any() else 1.0, w_e.min() / (w_max + 2 * ds)
+        )
         return r_mu_o, height, len(mu)

@@ -9,7 +9,13 @@
 //!
 //! Arguments: `paper`, `default`, `paper-noisy`, `default-noisy` (the scan with +-2 cm of range
 //! noise) or `sim` (one simulator cycle instead of a controller step),
-//! then the number of iterations (default 1000). Run without `--bench` (as `cargo test
+//! then the number of iterations (default 1000).
+//!
+//! `log ITERATIONS FILE [paper|default]` replays real scans instead (the paper's arm robot at
+//! 45/45, goal 3 m ahead, as `examples/replay_carmen.py`) and prints the per-step latency
+//! percentiles; FILE holds one scan per line, `angle_min angle_increment mount_x mount_y
+//! mount_yaw range_0 range_1 ...`, as `python benches/bench.py --dump LOG FILE` writes it from
+//! a CARMEN log. Run without `--bench` (as `cargo test
 //! --all-targets` does) it makes a few iterations of each and exits.
 
 #[path = "support/scenes.rs"]
@@ -86,8 +92,58 @@ fn main() {
         "paper-noisy" => controller(Mode::Paper, n, 0.02),
         "default-noisy" => controller(Mode::Default, n, 0.02),
         "sim" => simulator(n),
+        "log" => {
+            let path = args.get(2).expect("log ITERATIONS FILE [paper|default]");
+            let mode = if args.get(3).map(String::as_str) == Some("paper") {
+                Mode::Paper
+            } else {
+                Mode::Default
+            };
+            let text = std::fs::read_to_string(path).expect("a readable scan file");
+            let scans: Vec<Vec<f64>> = text
+                .lines()
+                .map(|l| {
+                    l.split(' ')
+                        .map(|v| v.parse::<f64>().expect("numbers separated by spaces"))
+                        .collect()
+                })
+                .filter(|v: &Vec<f64>| v.len() > 5)
+                .collect();
+            let mut ctrl = Controller::new(
+                arm_robot(45.0, 45.0),
+                Params {
+                    mode,
+                    ..Params::default()
+                },
+            )
+            .unwrap();
+            let mut times = Vec::new();
+            for _ in 0..n {
+                for sc in &scans {
+                    let mut laser = fuzzyavoid::LaserScan::new(&sc[5..], sc[0], sc[1]);
+                    laser.range_max = 80.0;
+                    laser.mount = Some([sc[2], sc[3], sc[4]]);
+                    let t0 = std::time::Instant::now();
+                    black_box(ctrl.step_scan(&laser, [3.0, 0.0]).unwrap());
+                    times.push(t0.elapsed().as_nanos() as f64 / 1000.0);
+                }
+            }
+            times.sort_by(|a, b| a.partial_cmp(b).unwrap());
+            let q = |f: f64| times[((times.len() - 1) as f64 * f) as usize];
+            println!(
+                "{} steps: median {:.1} us, p90 {:.1}, p99 {:.1}, max {:.1}, mean {:.1}",
+                times.len(),
+                q(0.5),
+                q(0.9),
+                q(0.99),
+                q(1.0),
+                times.iter().sum::<f64>() / times.len() as f64
+            );
+        }
         other => {
-            panic!("unknown target {other:?}: paper, default, paper-noisy, default-noisy or sim")
+            panic!(
+                "unknown target {other:?}: paper, default, paper-noisy, default-noisy, sim or log"
+            )
         }
     }
 }

@@ -51,6 +51,17 @@ fn step(c: &mut Criterion) {
                 });
             }
         }
+        if i == 0 {
+            // the corridor with the robot inside the wall's margin
+            let wall_scan = full_scan(world, WALL_POSE, 1440);
+            let goal = goal_in_robot(CORRIDOR_GOAL, WALL_POSE);
+            for mode in MODES {
+                let mut ctrl = Controller::new(arm_robot(45.0, 45.0), params(mode, 720)).unwrap();
+                g.bench_function(format!("step_scan/{}/corridor-wall", mode.as_str()), |b| {
+                    b.iter(|| ctrl.step_scan(black_box(&wall_scan.laser()), black_box(goal)))
+                });
+            }
+        }
         let pts = scan.points();
         let goal = goal_in_robot(CORRIDOR_GOAL, *pose);
         for mode in MODES {

@@ -237,3 +237,7 @@ pub fn goal_in_robot(goal: [f64; 2], pose: [f64; 3]) -> [f64; 2] {
 pub const CORRIDOR_POSE: [f64; 3] = [2.8, -0.2, 0.0];
 /// The goal of the paper-4.2 scenario (world frame).
 pub const CORRIDOR_GOAL: [f64; 2] = [7.0, 0.0];
+/// A pose in the paper-4.2 corridor near the right wall: with the arms at 45/45 the wall is
+/// 0.27 m from the right arm's centre, inside its margin (0.25 + d_s = 0.45 m) but clear of the
+/// arm, as in many scans of the real logs (a robot squeezed past a wall or a doorway).
+pub const WALL_POSE: [f64; 3] = [3.0, -0.5, 0.0];
