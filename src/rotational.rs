@@ -203,7 +203,9 @@ pub fn goal_height(grades: &[f64], w_e: &[f64], w_max: f64, d_s: f64) -> f64 {
 pub fn goal_mf(grid: &DirectionGrid, gmax: f64, phi_g: f64, eta: f64, out: &mut [f64]) {
     let gmin = eta * gmax;
     for (k, o) in out.iter_mut().enumerate() {
-        *o = gmax - (gmax - gmin) * wrap_near(grid.phi(k) - phi_g).abs() / PI;
+        let v = gmax - (gmax - gmin) * wrap_near(grid.phi(k) - phi_g).abs() / PI;
+        // the rounding can pass gmin by an ulp at the opposite direction (|wrap| = pi)
+        *o = if v < gmin { gmin } else { v };
     }
 }
 

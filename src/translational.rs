@@ -902,7 +902,9 @@ pub fn goal_mf(
     let gmax = (goal_dist / t_threshold).min(1.0);
     let gmin = eta * gmax;
     for (k, o) in out.iter_mut().enumerate() {
-        *o = gmax - (gmax - gmin) * wrap_near(grid.phi(k) - phi_g).abs() / PI;
+        let v = gmax - (gmax - gmin) * wrap_near(grid.phi(k) - phi_g).abs() / PI;
+        // the rounding can pass gmin by an ulp at the opposite direction (|wrap| = pi)
+        *o = if v < gmin { gmin } else { v };
     }
 }
 
@@ -1059,6 +1061,33 @@ mod tests {
         assert!((out[6] - 0.3).abs() < 1e-15); // phi = pi/2: halfway
         goal_mf(&g, 5.0, 0.0, 2.0, 0.2, &mut out);
         assert!((out[4] - 1.0).abs() < 1e-15);
+    }
+
+    #[test]
+    fn goal_mfs_stay_between_their_bounds() {
+        // at the opposite direction (|wrap| = pi) the formula rounds to gmin - 1 ulp for some
+        // heights (t_eta = 0 gave -1.4e-17 before the clamp)
+        for n in [8usize, 360, 720] {
+            let g = DirectionGrid::new(n).unwrap();
+            let (mut trans, mut rot) = (vec![0.0; n], vec![0.0; n]);
+            for i in 0..400 {
+                let dist = 0.01 + 0.01 * i as f64;
+                let gmax = (dist / 2.0f64).min(1.0);
+                for eta in [0.0, 0.2] {
+                    for phi_g in [g.phi((i * 7) % n), 0.1 * i as f64 - 2.0] {
+                        goal_mf(&g, dist, phi_g, 2.0, eta, &mut trans);
+                        crate::rotational::goal_mf(&g, gmax, phi_g, eta, &mut rot);
+                        for &v in trans.iter().chain(&rot) {
+                            assert!(
+                                v >= eta * gmax && v <= gmax,
+                                "{v} not in [{}, {gmax}]",
+                                eta * gmax
+                            );
+                        }
+                    }
+                }
+            }
+        }
     }
 
     #[test]
