@@ -115,7 +115,7 @@ pub struct Controller {
     beam_trig: Vec<(f64, f64)>,
     /// The layout `beam_trig` holds: bits of mount yaw, angle_min, angle_increment; beam count.
     beam_key: Option<(u64, u64, u64, usize)>,
-    order: Vec<(f64, f64, u32)>,
+    order: Vec<(f64, u32)>,
     near_t: Vec<(f64, [f64; 2])>,
     near_tv: Vec<(f64, [f64; 2])>,
     near_r: Vec<(f64, [f64; 2])>,
@@ -261,33 +261,10 @@ impl Controller {
     ) -> Result<Command> {
         validate_points(points)?;
         check_goal(goal)?;
-        self.order.clear();
-        for (i, p) in points.iter().enumerate() {
-            // the sort key's angle: an estimate within ATAN2_FAST_ERROR of atan2 (exact at the
-            // origin, where the signs of zeros decide)
-            let angle = if p[0] == 0.0 && p[1] == 0.0 {
-                p[1].atan2(p[0])
-            } else {
-                atan2_fast(p[1], p[0])
-            };
-            self.order.push((angle, p[0].hypot(p[1]), i as u32));
-        }
-        // the order of (atan2, range, index): estimates farther apart than twice their error
-        // are in atan2's order; closer ones are compared by atan2 itself
-        let tol = 4.0 * ATAN2_FAST_ERROR;
-        self.order.sort_unstable_by(|a, b| {
-            let by_angle = if (a.0 - b.0).abs() > tol {
-                a.0.total_cmp(&b.0)
-            } else {
-                let (pa, pb) = (points[a.2 as usize], points[b.2 as usize]);
-                pa[1].atan2(pa[0]).total_cmp(&pb[1].atan2(pb[0]))
-            };
-            by_angle.then(a.1.total_cmp(&b.1)).then(a.2.cmp(&b.2))
-        });
+        angular_order(points, &mut self.order);
         self.pts.clear();
-        for &(_, _, i) in &self.order {
-            self.pts.push(points[i as usize]);
-        }
+        self.pts
+            .extend(self.order.iter().map(|&(_, i)| points[i as usize]));
         Ok(self.cycle(goal, full_circle))
     }
 
@@ -739,6 +716,61 @@ impl Controller {
     }
 }
 
+/// The order of `points` by `(atan2(y, x), |P|, index)` (SPEC 2) into `order` as
+/// `(angle estimate, index)`. The keys come from [`atan2_fast`]; two keys closer than twice its
+/// error are compared by `atan2` itself, equal angles by `hypot`, so the order is exactly that
+/// of `(atan2, hypot, index)`. A sequence already in that order, or in that order but for
+/// where it starts (a scan from another first beam: one descent, and the last point before
+/// the first), is taken as it is or rotated, in O(M); anything else is sorted.
+fn angular_order(points: &[[f64; 2]], order: &mut Vec<(f64, u32)>) {
+    order.clear();
+    order.extend(
+        points
+            .iter()
+            .enumerate()
+            .map(|(i, p)| (atan2_fast(p[1], p[0]), i as u32)),
+    );
+    // at the origin atan2's own value (the signs of the zeros decide)
+    for (o, p) in order.iter_mut().zip(points) {
+        if p[0] == 0.0 && p[1] == 0.0 {
+            o.0 = p[1].atan2(p[0]);
+        }
+    }
+    // estimates farther apart than twice their error are in atan2's order; closer ones are
+    // compared by atan2 itself
+    let tol = 4.0 * ATAN2_FAST_ERROR;
+    let cmp = |a: &(f64, u32), b: &(f64, u32)| {
+        let (pa, pb) = (points[a.1 as usize], points[b.1 as usize]);
+        let by_angle = if (a.0 - b.0).abs() > tol {
+            a.0.total_cmp(&b.0)
+        } else {
+            pa[1].atan2(pa[0]).total_cmp(&pb[1].atan2(pb[0]))
+        };
+        by_angle
+            .then_with(|| pa[0].hypot(pa[1]).total_cmp(&pb[0].hypot(pb[1])))
+            .then(a.1.cmp(&b.1))
+    };
+    let m = order.len();
+    let mut descent = None;
+    for i in 1..m {
+        if cmp(&order[i - 1], &order[i]) == std::cmp::Ordering::Greater {
+            if descent.is_some() {
+                // a second descent: not a rotated order
+                order.sort_unstable_by(cmp);
+                return;
+            }
+            descent = Some(i);
+        }
+    }
+    if let Some(i) = descent {
+        if cmp(&order[m - 1], &order[0]) == std::cmp::Ordering::Greater {
+            order.sort_unstable_by(cmp);
+        } else {
+            order.rotate_left(i);
+        }
+    }
+}
+
 /// `min` over `near` of `travel_distance(circles, q, d_s, c, s)`, skipping the points outside
 /// every circle's band along the direction (the travel is `None` there).
 fn first_contact(circles: &[Circle], near: &[(f64, [f64; 2])], d_s: f64, c: f64, s: f64) -> f64 {
@@ -811,27 +843,66 @@ mod tests {
                 pts.push([p[0] * (1.0 + 1e-16 * j as f64), p[1]]);
             }
         }
-        // a reproducible shuffle
+        let reference = |pts: &[[f64; 2]]| -> Vec<[f64; 2]> {
+            let mut want: Vec<(f64, f64, usize)> = pts
+                .iter()
+                .enumerate()
+                .map(|(i, p)| (p[1].atan2(p[0]), p[0].hypot(p[1]), i))
+                .collect();
+            want.sort_by(|a, b| {
+                a.0.total_cmp(&b.0)
+                    .then(a.1.total_cmp(&b.1))
+                    .then(a.2.cmp(&b.2))
+            });
+            want.iter().map(|e| pts[e.2]).collect()
+        };
+        let bits = |v: &[[f64; 2]]| -> Vec<(u64, u64)> {
+            v.iter().map(|p| (p[0].to_bits(), p[1].to_bits())).collect()
+        };
+        // a reproducible shuffle (the sort)
         let mut seed = 0x9e37_79b9u64;
         for i in (1..pts.len()).rev() {
             seed = seed.wrapping_mul(6364136223846793005).wrapping_add(1);
             pts.swap(i, (seed >> 33) as usize % (i + 1));
         }
-        ctrl.step(&pts, [3.0, 0.0]).unwrap();
-        let mut want: Vec<(f64, f64, usize)> = pts
-            .iter()
-            .enumerate()
-            .map(|(i, p)| (p[1].atan2(p[0]), p[0].hypot(p[1]), i))
-            .collect();
-        want.sort_by(|a, b| {
-            a.0.total_cmp(&b.0)
-                .then(a.1.total_cmp(&b.1))
-                .then(a.2.cmp(&b.2))
-        });
-        let want: Vec<[f64; 2]> = want.iter().map(|e| pts[e.2]).collect();
-        let bits = |v: &[[f64; 2]]| -> Vec<(u64, u64)> {
-            v.iter().map(|p| (p[0].to_bits(), p[1].to_bits())).collect()
-        };
-        assert_eq!(bits(&ctrl.pts), bits(&want));
+        let mut arrangements = vec![pts.clone()];
+        // already in order; in order from another first point (a rotation), also with the
+        // rotation's seam between points of equal angle; reversed; two sorted halves
+        let sorted = reference(&pts);
+        arrangements.push(sorted.clone());
+        let seam = (1..sorted.len())
+            .find(|&i| bits(&sorted[i - 1..i]) == bits(&sorted[i..i + 1]))
+            .expect("two equal points");
+        for shift in [1, 5, 37, 300, seam, sorted.len() - 1] {
+            let mut v = sorted.clone();
+            v.rotate_left(shift);
+            arrangements.push(v);
+        }
+        arrangements.push(sorted.iter().rev().copied().collect());
+        let mut halves = sorted.clone();
+        halves[..300].rotate_left(100);
+        arrangements.push(halves);
+        for (n, v) in arrangements.iter().enumerate() {
+            ctrl.step(v, [3.0, 0.0]).unwrap();
+            assert_eq!(bits(&ctrl.pts), bits(&reference(v)), "arrangement {n}");
+        }
+        // the fast paths agree with the sort on the same points
+        let mut order = Vec::new();
+        for v in &arrangements[1..] {
+            angular_order(v, &mut order);
+            let fast: Vec<u32> = order.iter().map(|e| e.1).collect();
+            order.sort_unstable_by_key(|e| e.1);
+            let mut by_sort: Vec<(f64, u32)> = order.clone();
+            by_sort.sort_by(|a, b| {
+                let (pa, pb) = (v[a.1 as usize], v[b.1 as usize]);
+                pa[1]
+                    .atan2(pa[0])
+                    .total_cmp(&pb[1].atan2(pb[0]))
+                    .then(pa[0].hypot(pa[1]).total_cmp(&pb[0].hypot(pb[1])))
+                    .then(a.1.cmp(&b.1))
+            });
+            let want: Vec<u32> = by_sort.iter().map(|e| e.1).collect();
+            assert_eq!(fast, want);
+        }
     }
 }
