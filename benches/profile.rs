@@ -8,7 +8,8 @@
 //! ```
 //!
 //! Arguments: `paper`, `default`, `paper-noisy`, `default-noisy` (the scan with +-2 cm of range
-//! noise) or `sim` (one simulator cycle instead of a controller step),
+//! noise), `points` (paper mode, `Controller::step` on the scan's point array) or `sim` (one
+//! simulator cycle instead of a controller step),
 //! then the number of iterations (default 1000).
 //!
 //! `log ITERATIONS FILE [paper|default]` replays real scans instead (the paper's arm robot at
@@ -92,6 +93,22 @@ fn main() {
         "paper-noisy" => controller(Mode::Paper, n, 0.02),
         "default-noisy" => controller(Mode::Default, n, 0.02),
         "sim" => simulator(n),
+        "points" => {
+            let scan = full_scan(&paper_42(), CORRIDOR_POSE, 1440);
+            let pts = scan.points();
+            let goal = goal_in_robot(CORRIDOR_GOAL, CORRIDOR_POSE);
+            let mut ctrl = Controller::new(
+                arm_robot(45.0, 45.0),
+                Params {
+                    mode: Mode::Paper,
+                    ..Params::default()
+                },
+            )
+            .unwrap();
+            for _ in 0..n {
+                black_box(ctrl.step(black_box(&pts), goal).unwrap());
+            }
+        }
         "log" => {
             let path = args.get(2).expect("log ITERATIONS FILE [paper|default]");
             let mode = if args.get(3).map(String::as_str) == Some("paper") {

@@ -74,6 +74,36 @@ pub(crate) fn atan2_fast(y: f64, x: f64) -> f64 {
     a.copysign(y)
 }
 
+/// [`atan2_fast`] of every point `(x, y)` into `out` (cleared first), in a loop the compiler
+/// vectorises; on x86-64 CPUs with AVX2 (checked at run time) it is compiled for 4 lanes. The
+/// same values on every CPU.
+pub(crate) fn atan2_fast_points(points: &[[f64; 2]], out: &mut Vec<f64>) {
+    out.clear();
+    out.resize(points.len(), 0.0);
+    #[cfg(target_arch = "x86_64")]
+    {
+        if std::arch::is_x86_feature_detected!("avx2") {
+            // SAFETY: the CPU supports AVX2 (checked just above).
+            unsafe { atan2_points_avx2(points, out) };
+            return;
+        }
+    }
+    atan2_points(points, out);
+}
+
+#[cfg(target_arch = "x86_64")]
+#[target_feature(enable = "avx2")]
+fn atan2_points_avx2(points: &[[f64; 2]], out: &mut [f64]) {
+    atan2_points(points, out);
+}
+
+#[inline(always)]
+fn atan2_points(points: &[[f64; 2]], out: &mut [f64]) {
+    for (o, p) in out.iter_mut().zip(points) {
+        *o = atan2_fast(p[1], p[0]);
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -132,6 +162,18 @@ mod tests {
         }
         assert!(worst <= ATAN2_FAST_ERROR, "worst error {worst:e}");
         assert_eq!(atan2_fast(0.0, 0.0), 0.0);
+        // the batch form gives the same bits
+        let pts: Vec<[f64; 2]> = (0..1000)
+            .map(|i| {
+                let t = -PI + TAU * i as f64 / 999.0;
+                [t.cos() * (1.0 + i as f64), t.sin() * (0.5 + i as f64)]
+            })
+            .collect();
+        let mut batch = Vec::new();
+        atan2_fast_points(&pts, &mut batch);
+        for (a, p) in batch.iter().zip(&pts) {
+            assert_eq!(a.to_bits(), atan2_fast(p[1], p[0]).to_bits());
+        }
         assert_eq!(atan2_fast(-0.0, -1.0), -PI);
         assert_eq!(atan2_fast(0.0, -1.0), PI);
         assert!(atan2_fast(-0.0, 1.0).is_sign_negative());

@@ -3,7 +3,7 @@
 //! All buffers live in the [`Controller`]; once warm (after a step with at least as many
 //! points), a step allocates nothing.
 
-use crate::angle::{atan2_fast, ATAN2_FAST_ERROR};
+use crate::angle::{atan2_fast_points, ATAN2_FAST_ERROR};
 use crate::error::{finite, Error, Result};
 use crate::footprint::{Circle, Footprint, FootprintTables};
 use crate::gaps::{is_movable, Gap, GapFinder, Runs};
@@ -116,6 +116,8 @@ pub struct Controller {
     /// The layout `beam_trig` holds: bits of mount yaw, angle_min, angle_increment; beam count.
     beam_key: Option<(u64, u64, u64, usize)>,
     order: Vec<(f64, u32)>,
+    /// The sort keys' angle estimates of `step`'s points.
+    keys: Vec<f64>,
     near_t: Vec<(f64, [f64; 2])>,
     near_tv: Vec<(f64, [f64; 2])>,
     near_r: Vec<(f64, [f64; 2])>,
@@ -160,6 +162,7 @@ impl Controller {
             beam_trig: Vec::new(),
             beam_key: None,
             order: Vec::new(),
+            keys: Vec::new(),
             near_t: Vec::new(),
             near_tv: Vec::new(),
             near_r: Vec::new(),
@@ -261,7 +264,7 @@ impl Controller {
     ) -> Result<Command> {
         validate_points(points)?;
         check_goal(goal)?;
-        angular_order(points, &mut self.order);
+        angular_order(points, &mut self.keys, &mut self.order);
         self.pts.clear();
         self.pts
             .extend(self.order.iter().map(|&(_, i)| points[i as usize]));
@@ -717,19 +720,15 @@ impl Controller {
 }
 
 /// The order of `points` by `(atan2(y, x), |P|, index)` (SPEC 2) into `order` as
-/// `(angle estimate, index)`. The keys come from [`atan2_fast`]; two keys closer than twice its
+/// `(angle estimate, index)`. The keys come from [`atan2_fast`](crate::angle::atan2_fast); two keys closer than twice its
 /// error are compared by `atan2` itself, equal angles by `hypot`, so the order is exactly that
-/// of `(atan2, hypot, index)`. A sequence already in that order, or in that order but for
+/// of `(atan2, hypot, index)` (`keys`: scratch for the estimates). A sequence already in that order, or in that order but for
 /// where it starts (a scan from another first beam: one descent, and the last point before
 /// the first), is taken as it is or rotated, in O(M); anything else is sorted.
-fn angular_order(points: &[[f64; 2]], order: &mut Vec<(f64, u32)>) {
+fn angular_order(points: &[[f64; 2]], keys: &mut Vec<f64>, order: &mut Vec<(f64, u32)>) {
+    atan2_fast_points(points, keys);
     order.clear();
-    order.extend(
-        points
-            .iter()
-            .enumerate()
-            .map(|(i, p)| (atan2_fast(p[1], p[0]), i as u32)),
-    );
+    order.extend(keys.iter().enumerate().map(|(i, &a)| (a, i as u32)));
     // at the origin atan2's own value (the signs of the zeros decide)
     for (o, p) in order.iter_mut().zip(points) {
         if p[0] == 0.0 && p[1] == 0.0 {
@@ -887,9 +886,9 @@ mod tests {
             assert_eq!(bits(&ctrl.pts), bits(&reference(v)), "arrangement {n}");
         }
         // the fast paths agree with the sort on the same points
-        let mut order = Vec::new();
+        let (mut keys, mut order) = (Vec::new(), Vec::new());
         for v in &arrangements[1..] {
-            angular_order(v, &mut order);
+            angular_order(v, &mut keys, &mut order);
             let fast: Vec<u32> = order.iter().map(|e| e.1).collect();
             order.sort_unstable_by_key(|e| e.1);
             let mut by_sort: Vec<(f64, u32)> = order.clone();
