@@ -652,10 +652,15 @@ impl Controller {
             rotational::environment_width(&self.grid, &self.free, &mut self.mf.w_e);
             rotational::environment_mf(&self.grid, t, &self.mf.w_e, d_s, &mut self.mf.r_mu_e);
             // eq. 16
-            for k in 0..n {
-                self.mf.r_mu_o[k] = self.mf.r_mu_m[k]
-                    .max(self.mf.r_mu_e[k])
-                    .min(rotational::fix_mf(self.grid.phi(k)));
+            let mf = &mut self.mf;
+            for (((o, &m), &e), &phi) in mf
+                .r_mu_o
+                .iter_mut()
+                .zip(&mf.r_mu_m)
+                .zip(&mf.r_mu_e)
+                .zip(self.grid.phis())
+            {
+                *o = m.max(e).min(rotational::fix_mf(phi));
             }
             // eq. 17
             rotational::goal_height(&self.grades, &self.mf.w_e, t.w_max, d_s)

@@ -29,6 +29,38 @@ pub(crate) fn wrap_near(a: f64) -> f64 {
     }
 }
 
+/// [`wrap_near`] for a difference `a` of two angles in `[-pi, pi]` (so `|a| <= 2 pi`): the
+/// same operations as selects, without branches, so that loops over bins vectorise;
+/// bit-identical to [`wrap_near`] there.
+#[inline(always)]
+pub(crate) fn wrap_diff(a: f64) -> f64 {
+    let x = a + PI;
+    let r = if x >= TAU { x - TAU } else { x };
+    let r = if x < 0.0 { x + TAU } else { r };
+    let r = r - PI;
+    if r >= PI {
+        r - TAU
+    } else {
+        r
+    }
+}
+
+/// [`wrap_half_near`] for `a = phi - delta` with `phi` in `[-pi, pi]` and `delta` in
+/// `[-pi/2, pi/2)` (so `a + pi/2` lies in `(-pi, 2 pi)`): selects instead of branches,
+/// bit-identical to [`wrap_half_near`] there.
+#[inline(always)]
+pub(crate) fn wrap_half_diff(a: f64) -> f64 {
+    let x = a + FRAC_PI_2;
+    let r = if x >= PI { x - PI } else { x };
+    let r = if x < 0.0 { x + PI } else { r };
+    let r = r - FRAC_PI_2;
+    if r >= FRAC_PI_2 {
+        r - PI
+    } else {
+        r
+    }
+}
+
 /// [`wrap_half`] without the floating-point remainder; bit-identical like [`wrap_near`].
 #[inline]
 pub(crate) fn wrap_half_near(a: f64) -> f64 {
@@ -144,10 +176,18 @@ impl DirectionGrid {
     /// the maximum, the one nearest to `preferred`, then the lowest k.
     pub fn argmax_within(&self, value: impl Fn(usize) -> f64, preferred: f64, tol: f64) -> usize {
         let n = self.len();
-        let mut max = f64::NEG_INFINITY;
-        for k in 0..n {
-            max = max.max(value(k));
+        // four independent maxima (no chain of dependent comparisons); the maximum of the
+        // values is the same in any order
+        let mut m4 = [f64::NEG_INFINITY; 4];
+        for k in (0..n - n % 4).step_by(4) {
+            for (j, m) in m4.iter_mut().enumerate() {
+                *m = m.max(value(k + j));
+            }
         }
+        for k in n - n % 4..n {
+            m4[0] = m4[0].max(value(k));
+        }
+        let max = m4[0].max(m4[1]).max(m4[2].max(m4[3]));
         let mut best = 0;
         let mut best_d = f64::INFINITY;
         for k in 0..n {

@@ -5,7 +5,9 @@
 use crate::angle::wrap_half;
 use crate::footprint::{Circle, FootprintTables};
 use crate::gaps::{Gap, Runs};
-use crate::grid::{wrap_half_near, wrap_near, DirectionGrid, MinPainter};
+use crate::grid::{
+    wrap_diff, wrap_half_diff, wrap_half_near, wrap_near, DirectionGrid, MinPainter,
+};
 use crate::translational::circle_window;
 use std::f64::consts::{FRAC_PI_2, PI};
 
@@ -63,10 +65,20 @@ pub fn environment_width(grid: &DirectionGrid, free: &[f64], out: &mut [f64]) {
     // free[k + q] + free[k - q] (indices modulo N), as slices without index arithmetic
     let n = grid.len();
     let q = n / 4;
-    for (k, o) in out[..n].iter_mut().enumerate() {
-        let plus = if k + q < n { k + q } else { k + q - n };
-        let minus = if k >= q { k - q } else { k + n - q };
-        *o = free[plus] + free[minus];
+    // k + q and k - q (mod N) as three stretches of contiguous slices (N = 4 q)
+    let (out, free) = (&mut out[..n], &free[..n]);
+    for (k, o) in out[..q].iter_mut().enumerate() {
+        *o = free[k + q] + free[k + 3 * q];
+    }
+    for ((o, &p), &m) in out[q..3 * q]
+        .iter_mut()
+        .zip(&free[2 * q..])
+        .zip(&free[..2 * q])
+    {
+        *o = p + m;
+    }
+    for (j, o) in out[3 * q..].iter_mut().enumerate() {
+        *o = free[j] + free[2 * q + j];
     }
 }
 
@@ -83,10 +95,15 @@ pub fn environment_mf(
     let n = grid.len();
     let off = grid.shift(0, tables.k_star as isize - (n / 2) as isize);
     let num = tables.w_min + 2.0 * d_s;
-    for (k, o) in out[..n].iter_mut().enumerate() {
-        let j = if k + off < n { k + off } else { k + off - n };
-        let w = w_e[j];
-        *o = if w > 0.0 { (num / w).min(1.0) } else { 1.0 };
+    let mf = |w: f64| if w > 0.0 { (num / w).min(1.0) } else { 1.0 };
+    // bin k reads w_E at k + off (mod N): two contiguous stretches
+    let (out, w_e) = (&mut out[..n], &w_e[..n]);
+    let (head, tail) = out.split_at_mut(n - off);
+    for (o, &w) in head.iter_mut().zip(&w_e[off..]) {
+        *o = mf(w);
+    }
+    for (o, &w) in tail.iter_mut().zip(&w_e[..off]) {
+        *o = mf(w);
     }
 }
 
@@ -118,8 +135,10 @@ pub fn gap_mf(
     for (gap, &g) in gaps.iter().zip(grades) {
         let mu = g / norm;
         let delta_k = gap_center(gap, phi_star, passage);
-        for (k, o) in out.iter_mut().enumerate() {
-            let v = triangle(mu, delta_k, grid.phi(k));
+        // delta_k lies in [-pi/2, pi/2): the wrap without branches (vectorises), the same
+        // values as `triangle`
+        for (o, &phi) in out.iter_mut().zip(grid.phis()) {
+            let v = mu * (1.0 - wrap_half_diff(phi - delta_k).abs() / FRAC_PI_2).max(0.0);
             if v > *o {
                 *o = v;
             }
@@ -202,10 +221,18 @@ pub fn goal_height(grades: &[f64], w_e: &[f64], w_max: f64, d_s: f64) -> f64 {
 #[inline(never)]
 pub fn goal_mf(grid: &DirectionGrid, gmax: f64, phi_g: f64, eta: f64, out: &mut [f64]) {
     let gmin = eta * gmax;
-    for (k, o) in out.iter_mut().enumerate() {
-        let v = gmax - (gmax - gmin) * wrap_near(grid.phi(k) - phi_g).abs() / PI;
-        // the rounding can pass gmin by an ulp at the opposite direction (|wrap| = pi)
-        *o = if v < gmin { gmin } else { v };
+    if phi_g.abs() <= PI {
+        // phi_k - phi_g lies in [-2 pi, 2 pi]: the wrap without branches (vectorises)
+        for (o, &phi) in out.iter_mut().zip(grid.phis()) {
+            let v = gmax - (gmax - gmin) * wrap_diff(phi - phi_g).abs() / PI;
+            // the rounding can pass gmin by an ulp at the opposite direction (|wrap| = pi)
+            *o = if v < gmin { gmin } else { v };
+        }
+    } else {
+        for (k, o) in out.iter_mut().enumerate() {
+            let v = gmax - (gmax - gmin) * wrap_near(grid.phi(k) - phi_g).abs() / PI;
+            *o = if v < gmin { gmin } else { v };
+        }
     }
 }
 

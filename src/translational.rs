@@ -4,7 +4,7 @@
 use crate::angle::{atan2_fast, wrap, ATAN2_FAST_ERROR};
 use crate::footprint::{Circle, FootprintTables};
 use crate::gaps::{segment_distance, Run, Runs};
-use crate::grid::{wrap_near, ArcMinimum, DirectionGrid, MinPainter};
+use crate::grid::{wrap_diff, wrap_near, ArcMinimum, DirectionGrid, MinPainter};
 use std::f64::consts::{FRAC_PI_2, PI, TAU};
 
 /// The collision window of one footprint circle for point `p` (eq. 3, SPEC 3): the travel
@@ -901,10 +901,18 @@ pub fn goal_mf(
 ) {
     let gmax = (goal_dist / t_threshold).min(1.0);
     let gmin = eta * gmax;
-    for (k, o) in out.iter_mut().enumerate() {
-        let v = gmax - (gmax - gmin) * wrap_near(grid.phi(k) - phi_g).abs() / PI;
-        // the rounding can pass gmin by an ulp at the opposite direction (|wrap| = pi)
-        *o = if v < gmin { gmin } else { v };
+    if phi_g.abs() <= PI {
+        // phi_k - phi_g lies in [-2 pi, 2 pi]: the wrap without branches (vectorises)
+        for (o, &phi) in out.iter_mut().zip(grid.phis()) {
+            let v = gmax - (gmax - gmin) * wrap_diff(phi - phi_g).abs() / PI;
+            // the rounding can pass gmin by an ulp at the opposite direction (|wrap| = pi)
+            *o = if v < gmin { gmin } else { v };
+        }
+    } else {
+        for (k, o) in out.iter_mut().enumerate() {
+            let v = gmax - (gmax - gmin) * wrap_near(grid.phi(k) - phi_g).abs() / PI;
+            *o = if v < gmin { gmin } else { v };
+        }
     }
 }
 
