@@ -240,16 +240,17 @@ pub(crate) fn window_edges(
 /// `None` when an edge lies within `margin` bins of a bin (or is NaN).
 #[inline(always)]
 pub(crate) fn span_of_edges(t1: f64, t2: f64, margin: f64, n: usize) -> Option<(usize, usize)> {
-    // NaN fails these tests
-    if !(t1 >= 0.0 && t2 >= 0.0) {
+    // NaN fails these tests; the edges of a window lie below 3 N
+    let top = (4 * n) as f64;
+    if !(t1 >= 0.0 && t2 >= 0.0 && t1 < top && t2 < top) {
         return None;
     }
-    // both are below 3 N (positive): truncation is the floor
-    let i1 = t1 as i64;
-    let i2 = t2 as i64;
+    // SAFETY: 0 <= t1, t2 < 4 N <= 2^19: both fit an i64 (truncation is the floor)
+    let (i1, i2) = unsafe { (t1.to_int_unchecked::<i64>(), t2.to_int_unchecked::<i64>()) };
     let f1 = t1 - i1 as f64;
     let f2 = t2 - i2 as f64;
-    if f1 < margin || f1 > 1.0 - margin || f2 < margin || f2 > 1.0 - margin {
+    // both fractions in [margin, 1 - margin]
+    if (f1 - 0.5).abs().max((f2 - 0.5).abs()) > 0.5 - margin {
         return None;
     }
     let mut first = (i1 + 1) as usize;
