@@ -376,8 +376,6 @@ pub struct ArcMinimum {
     /// `levels` rows of `n` cells; row `l` holds blocks of `2^l` cells.
     table: Vec<f64>,
     levels: usize,
-    /// One more than the highest row written since the last `finish`.
-    top: usize,
     /// The smallest value of an arc that covers every bin.
     full: f64,
 }
@@ -391,15 +389,22 @@ impl ArcMinimum {
             self.table.clear();
             self.table.resize(self.levels * n, f64::INFINITY);
         }
-        self.top = 0;
         self.full = f64::INFINITY;
     }
 
     /// Record the arc of `count` bins starting at bin `first` (`first < N`) with value `v`.
+    ///
+    /// # Panics
+    ///
+    /// If `first >= N` (also before the first [`ArcMinimum::reset`], when N is 0).
     #[inline(always)]
     pub fn paint(&mut self, first: usize, count: usize, v: f64) {
         let n = self.n;
-        debug_assert!(first < n);
+        // (also what keeps the unchecked cells of `paint_range` in the table)
+        assert!(
+            first < n,
+            "ArcMinimum::paint: first bin {first} outside the {n} bins"
+        );
         if count >= n {
             if v < self.full {
                 self.full = v;
@@ -424,12 +429,16 @@ impl ArcMinimum {
         let row = l * n;
         let a = row + first;
         let b = row + first + count - (1 << l);
-        // no branch on the values (they are unpredictable)
-        let va = self.table[a];
-        self.table[a] = if v < va { v } else { va };
-        let vb = self.table[b];
-        self.table[b] = if v < vb { v } else { vb };
-        self.top = self.top.max(l + 1);
+        debug_assert!(l < self.levels && first + count <= n);
+        // SAFETY: 2^l <= count <= N, so l < levels and a <= b < (l + 1) N <= levels N
+        // (the table's length, kept by `reset`)
+        unsafe {
+            // no branch on the values (they are unpredictable)
+            let ca = self.table.get_unchecked_mut(a);
+            *ca = if v < *ca { v } else { *ca };
+            let cb = self.table.get_unchecked_mut(b);
+            *cb = if v < *cb { v } else { *cb };
+        }
     }
 
     /// Record an [`Arc`] with value `v`.
@@ -441,7 +450,8 @@ impl ArcMinimum {
     /// `out[k] = min(limit, values of the arcs covering bin k)`; clears the table.
     pub fn finish(&mut self, limit: f64, out: &mut Vec<f64>) {
         let n = self.n;
-        for l in (1..self.top).rev() {
+        // every level (tracking the highest one written cost more in `paint` than it saved)
+        for l in (1..self.levels).rev() {
             let h = 1usize << (l - 1);
             let width = n + 1 - (1 << l);
             let (lower, upper) = self.table.split_at_mut(l * n);
@@ -461,7 +471,6 @@ impl ArcMinimum {
         let row0 = &mut self.table[..n];
         out.extend(row0.iter().map(|&a| if a < base { a } else { base }));
         row0.fill(f64::INFINITY);
-        self.top = 0;
         self.full = f64::INFINITY;
     }
 }
@@ -636,6 +645,20 @@ mod tests {
         t.reset(720);
         t.finish(2.0, &mut out);
         assert!(out.iter().all(|&v| v == 2.0));
+    }
+
+    #[test]
+    #[should_panic(expected = "outside the 0 bins")]
+    fn arc_minimum_refuses_a_paint_before_reset() {
+        ArcMinimum::default().paint(0, 1, 1.0);
+    }
+
+    #[test]
+    #[should_panic(expected = "first bin 8 outside the 8 bins")]
+    fn arc_minimum_refuses_a_first_bin_outside() {
+        let mut t = ArcMinimum::default();
+        t.reset(8);
+        t.paint(8, 1, 1.0);
     }
 
     #[test]
