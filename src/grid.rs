@@ -376,6 +376,9 @@ pub struct ArcMinimum {
     /// `levels` rows of `n` cells; row `l` holds blocks of `2^l` cells.
     table: Vec<f64>,
     levels: usize,
+    /// Whether a range was recorded since the last `finish` (otherwise there is nothing to
+    /// push down).
+    painted: bool,
     /// The smallest value of an arc that covers every bin.
     full: f64,
 }
@@ -388,8 +391,12 @@ impl ArcMinimum {
             self.levels = (usize::BITS - n.leading_zeros()) as usize;
             self.table.clear();
             self.table.resize(self.levels * n, f64::INFINITY);
+        } else if self.painted {
+            // recorded but not finished: start clean
+            self.table.fill(f64::INFINITY);
         }
         self.full = f64::INFINITY;
+        self.painted = false;
     }
 
     /// Record the arc of `count` bins starting at bin `first` (`first < N`) with value `v`.
@@ -439,6 +446,7 @@ impl ArcMinimum {
             let cb = self.table.get_unchecked_mut(b);
             *cb = if v < *cb { v } else { *cb };
         }
+        self.painted = true;
     }
 
     /// Record an [`Arc`] with value `v`.
@@ -450,8 +458,10 @@ impl ArcMinimum {
     /// `out[k] = min(limit, values of the arcs covering bin k)`; clears the table.
     pub fn finish(&mut self, limit: f64, out: &mut Vec<f64>) {
         let n = self.n;
-        // every level (tracking the highest one written cost more in `paint` than it saved)
-        for l in (1..self.levels).rev() {
+        // every level (tracking the highest one written cost more in `paint` than it saved),
+        // none when nothing was recorded
+        let levels = if self.painted { self.levels } else { 0 };
+        for l in (1..levels).rev() {
             let h = 1usize << (l - 1);
             let width = n + 1 - (1 << l);
             let (lower, upper) = self.table.split_at_mut(l * n);
@@ -472,6 +482,7 @@ impl ArcMinimum {
         out.extend(row0.iter().map(|&a| if a < base { a } else { base }));
         row0.fill(f64::INFINITY);
         self.full = f64::INFINITY;
+        self.painted = false;
     }
 }
 
@@ -645,6 +656,25 @@ mod tests {
         t.reset(720);
         t.finish(2.0, &mut out);
         assert!(out.iter().all(|&v| v == 2.0));
+    }
+
+    #[test]
+    fn arc_minimum_reset_forgets_unfinished_arcs() {
+        let mut t = ArcMinimum::default();
+        let mut out = Vec::new();
+        t.reset(16);
+        t.paint(3, 5, 0.5);
+        t.reset(16);
+        t.paint(10, 2, 2.0);
+        t.finish(9.0, &mut out);
+        let want: Vec<f64> = (0..16)
+            .map(|k| if (10..12).contains(&k) { 2.0 } else { 9.0 })
+            .collect();
+        assert_eq!(out, want);
+        // nothing recorded: the limit everywhere
+        t.reset(16);
+        t.finish(7.0, &mut out);
+        assert_eq!(out, vec![7.0; 16]);
     }
 
     #[test]
