@@ -52,21 +52,31 @@ const ATAN_POLY: [f64; 11] = [
 /// the error of an edge.
 #[inline(always)]
 pub(crate) fn atan2_fast(y: f64, x: f64) -> f64 {
+    atan2_fast_with::<false>(y, x)
+}
+
+/// [`atan2_fast`], with `FMA` the polynomial in fused multiply-adds (for code compiled with the
+/// `fma` target feature, where they are single instructions; otherwise `mul_add` is a library
+/// call). The two differ in the last bits, both within [`ATAN2_FAST_ERROR`] (tested).
+#[inline(always)]
+pub(crate) fn atan2_fast_with<const FMA: bool>(y: f64, x: f64) -> f64 {
     let (ax, ay) = (x.abs(), y.abs());
     let swap = ay > ax;
     let num = if swap { ax } else { ay };
     let den = if swap { ay } else { ax };
     let r = num / den.max(f64::MIN_POSITIVE);
     let z = r * r;
+    // a * b + c
+    let ma = |a: f64, b: f64, c: f64| if FMA { a.mul_add(b, c) } else { a * b + c };
     // Estrin's scheme: a short dependency chain
     let c = &ATAN_POLY;
     let z2 = z * z;
     let z4 = z2 * z2;
     let z8 = z4 * z4;
-    let b0 = (c[0] + c[1] * z) + (c[2] + c[3] * z) * z2;
-    let b1 = (c[4] + c[5] * z) + (c[6] + c[7] * z) * z2;
-    let b2 = (c[8] + c[9] * z) + c[10] * z2;
-    let p = (b0 + b1 * z4) + b2 * z8;
+    let b0 = ma(ma(c[3], z, c[2]), z2, ma(c[1], z, c[0]));
+    let b1 = ma(ma(c[7], z, c[6]), z2, ma(c[5], z, c[4]));
+    let b2 = ma(c[10], z2, ma(c[9], z, c[8]));
+    let p = ma(b2, z8, ma(b1, z4, b0));
     let a = r * p;
     let a = if swap { FRAC_PI_2 - a } else { a };
     let a = if x < 0.0 { PI - a } else { a };
@@ -143,10 +153,12 @@ mod tests {
             let t = -PI + TAU * i as f64 / steps as f64;
             for r in [1e-6, 0.3, 1.0, 7.5, 1e6] {
                 let (y, x) = (r * t.sin(), r * t.cos());
-                let e = (atan2_fast(y, x) - y.atan2(x)).abs();
-                // +-pi are the same direction
-                let e = e.min((e - TAU).abs());
-                worst = worst.max(e);
+                for a in [atan2_fast(y, x), atan2_fast_with::<true>(y, x)] {
+                    let e = (a - y.atan2(x)).abs();
+                    // +-pi are the same direction
+                    let e = e.min((e - TAU).abs());
+                    worst = worst.max(e);
+                }
             }
         }
         for &(y, x) in &[

@@ -1,7 +1,7 @@
 //! Translational motion (paper section 3.1, SPEC section 3): collision windows and the
 //! obstacle MF (eq. 3, 4), the goal MF (eq. 5, 6), mixing and defuzzification (eq. 7-9).
 
-use crate::angle::{atan2_fast, wrap, ATAN2_FAST_ERROR};
+use crate::angle::{atan2_fast_with, wrap, ATAN2_FAST_ERROR};
 use crate::footprint::{Circle, FootprintTables};
 use crate::gaps::{segment_distance, Run, Runs};
 use crate::grid::{wrap_diff, wrap_near, ArcMinimum, DirectionGrid, MinPainter};
@@ -122,9 +122,9 @@ pub(crate) fn window_decides(ci: &Circle, p: [f64; 2], big_r: f64, c: f64, s: f6
 }
 
 /// [`window_edges`] for every point of `near` into `e1`, `e2`: a loop without branches that
-/// the compiler vectorises; on x86-64 CPUs with AVX2 (checked at run time) the same loop is
-/// compiled for 4 lanes instead of 2. The estimates only locate bins (see [`EDGE_MARGIN`]), so
-/// the results are the same on every CPU.
+/// the compiler vectorises; on x86-64 CPUs with AVX2 and FMA (checked at run time) the same
+/// loop is compiled for 4 lanes instead of 2, with fused multiply-adds. The estimates only
+/// locate bins (see [`EDGE_MARGIN`]), so the results are the same on every CPU.
 #[inline]
 fn estimate_edges(
     bins_per_rad: f64,
@@ -137,17 +137,18 @@ fn estimate_edges(
 ) {
     #[cfg(target_arch = "x86_64")]
     {
-        if std::arch::is_x86_feature_detected!("avx2") {
-            // SAFETY: the CPU supports AVX2 (checked just above).
+        if std::arch::is_x86_feature_detected!("avx2") && std::arch::is_x86_feature_detected!("fma")
+        {
+            // SAFETY: the CPU supports AVX2 and FMA (checked just above).
             unsafe { estimate_edges_avx2(bins_per_rad, nf, ci, near, d_s, e1, e2) };
             return;
         }
     }
-    estimate_edges_loop(bins_per_rad, nf, ci, near, d_s, e1, e2);
+    estimate_edges_loop::<false>(bins_per_rad, nf, ci, near, d_s, e1, e2);
 }
 
 #[cfg(target_arch = "x86_64")]
-#[target_feature(enable = "avx2")]
+#[target_feature(enable = "avx2,fma")]
 fn estimate_edges_avx2(
     bins_per_rad: f64,
     nf: f64,
@@ -157,11 +158,11 @@ fn estimate_edges_avx2(
     e1: &mut [f64],
     e2: &mut [f64],
 ) {
-    estimate_edges_loop(bins_per_rad, nf, ci, near, d_s, e1, e2);
+    estimate_edges_loop::<true>(bins_per_rad, nf, ci, near, d_s, e1, e2);
 }
 
 #[inline(always)]
-fn estimate_edges_loop(
+fn estimate_edges_loop<const FMA: bool>(
     bins_per_rad: f64,
     nf: f64,
     ci: &Circle,
@@ -171,7 +172,7 @@ fn estimate_edges_loop(
     e2: &mut [f64],
 ) {
     for ((o1, o2), &(_, p)) in e1.iter_mut().zip(e2.iter_mut()).zip(near) {
-        (*o1, *o2) = window_edges(bins_per_rad, nf, ci, p, d_s);
+        (*o1, *o2) = window_edges::<FMA>(bins_per_rad, nf, ci, p, d_s);
     }
 }
 
@@ -196,7 +197,7 @@ pub(crate) fn window_span(
     d_s: f64,
 ) -> (usize, usize) {
     let n = grid.len();
-    let (t1, t2) = window_edges(bins_per_rad, n as f64, ci, p, d_s);
+    let (t1, t2) = window_edges::<false>(bins_per_rad, n as f64, ci, p, d_s);
     span_of_edges(t1, t2, EDGE_MARGIN * bins_per_rad, n)
         .unwrap_or_else(|| window_span_exact(grid, ci, p, d_s))
 }
@@ -205,9 +206,11 @@ pub(crate) fn window_span(
 /// positive: bin k sits at `-pi + k / bins_per_rad`, and the window holds the bins strictly
 /// between the edges. `half = atan2(R, sqrt(rho^2 - R^2)) = asin(R / rho)` outside the
 /// margin, `pi/2` inside it; NaN for a point on the inflated circle (within `WINDOW_MARGIN`)
-/// or at its centre, where only the exact path decides. No branch.
+/// or at its centre, where only the exact path decides. No branch. With `FMA` the fast
+/// `atan2`s evaluate their polynomial in fused multiply-adds ([`atan2_fast_with`]; for code
+/// compiled with the `fma` target feature): other last bits of the estimates, the same bins.
 #[inline(always)]
-pub(crate) fn window_edges(
+pub(crate) fn window_edges<const FMA: bool>(
     bins_per_rad: f64,
     nf: f64,
     ci: &Circle,
@@ -222,7 +225,7 @@ pub(crate) fn window_edges(
     let outside = rho2 > r2 * (1.0 + WINDOW_MARGIN);
     let inside = rho2 < r2 * (1.0 - WINDOW_MARGIN) && rho2 > r2 * 1e-20;
     let s = (rho2 - r2).max(0.0).sqrt();
-    let tangent = atan2_fast(big_r, s);
+    let tangent = atan2_fast_with::<FMA>(big_r, s);
     let half = if outside {
         tangent
     } else if inside {
@@ -230,7 +233,7 @@ pub(crate) fn window_edges(
     } else {
         f64::NAN
     };
-    let beta = atan2_fast(qy, qx);
+    let beta = atan2_fast_with::<FMA>(qy, qx);
     let t1 = (beta - half + PI) * bins_per_rad + nf;
     let t2 = (beta + half + PI) * bins_per_rad + nf;
     (t1, t2)
@@ -1429,7 +1432,7 @@ mod tests {
                 let p = [ci.center[0] + rho * a.cos(), ci.center[1] + rho * a.sin()];
                 let want = window_span_exact(&g, &ci, p, d_s);
                 let got = window_span(&g, bins_per_rad, &ci, p, d_s);
-                let (t1, t2) = window_edges(bins_per_rad, n as f64, &ci, p, d_s);
+                let (t1, t2) = window_edges::<false>(bins_per_rad, n as f64, &ci, p, d_s);
                 if matches!(case % 6, 3 | 5) {
                     generic += 1;
                     if span_of_edges(t1, t2, EDGE_MARGIN * bins_per_rad, n).is_some() {
@@ -1438,6 +1441,11 @@ mod tests {
                 }
                 let norm = |s: (usize, usize)| if s.1 == 0 { (0, 0) } else { s };
                 assert_eq!(norm(got), norm(want), "n {n} case {case} p {p:?} {ci:?}");
+                // the estimates with fused multiply-adds (the AVX2 + FMA loop) give the same
+                let (f1, f2) = window_edges::<true>(bins_per_rad, n as f64, &ci, p, d_s);
+                let fused = span_of_edges(f1, f2, EDGE_MARGIN * bins_per_rad, n)
+                    .unwrap_or_else(|| window_span_exact(&g, &ci, p, d_s));
+                assert_eq!(norm(fused), norm(want), "FMA: n {n} case {case} p {p:?}");
             }
         }
         // nearly every window away from the special cases is located by the estimate
