@@ -47,17 +47,6 @@ def data_dir() -> Path:
     return Path(env) if env else HERE.parent.parent / "shared" / "data"
 
 
-def arm_robot() -> fa.Footprint:
-    """The paper's arm robot at 45/45 (body 0.35 m, arms r = 0.25 m, L = 0.25 m)."""
-    return fa.Footprint.with_arms(
-        0.35,
-        [
-            fa.Arm("left", (0.0, 0.25), 0.25, 0.25, angle_deg=45.0),
-            fa.Arm("right", (0.0, -0.25), 0.25, 0.25, angle_deg=45.0),
-        ],
-    )
-
-
 def real_logs() -> None:
     """Per-call latency percentiles of ``step_scan`` over every scan of the real logs."""
     found = [data_dir() / name for name in LOGS if (data_dir() / name).is_file()]
@@ -71,8 +60,10 @@ def real_logs() -> None:
     )
     for path in found:
         scans = load_carmen(path)
+        # the paper's arm robot at 45/45, as in the corridor scene
+        robot = load_builtin("paper-4.2").footprint()
         for mode in ("paper", "default"):
-            ctrl = fa.Controller(arm_robot(), fa.Params(mode=mode))
+            ctrl = fa.Controller(robot, fa.Params(mode=mode))
             times = []
             for sc in scans:
                 t0 = time.perf_counter_ns()
