@@ -725,11 +725,12 @@ impl Controller {
 }
 
 /// The order of `points` by `(atan2(y, x), |P|, index)` (SPEC 2) into `order` as
-/// `(angle estimate, index)`. The keys come from [`atan2_fast`](crate::angle::atan2_fast); two keys closer than twice its
-/// error are compared by `atan2` itself, equal angles by `hypot`, so the order is exactly that
-/// of `(atan2, hypot, index)` (`keys`: scratch for the estimates). A sequence already in that order, or in that order but for
-/// where it starts (a scan from another first beam: one descent, and the last point before
-/// the first), is taken as it is or rotated, in O(M); anything else is sorted.
+/// `(angle estimate, index)` (`keys`: scratch for the estimates). The keys come from
+/// [`atan2_fast`](crate::angle::atan2_fast); two keys closer than twice its error are compared
+/// by `atan2` itself, equal angles by `hypot`, so the order is exactly that of
+/// `(atan2, hypot, index)`. A sequence already in that order, or in that order but for where it
+/// starts (a scan from another first beam: one descent, and the last point before the first),
+/// is taken as it is or rotated, in O(M); anything else is sorted.
 fn angular_order(points: &[[f64; 2]], keys: &mut Vec<f64>, order: &mut Vec<(f64, u32)>) {
     atan2_fast_points(points, keys);
     order.clear();
