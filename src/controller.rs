@@ -105,7 +105,7 @@ pub struct Controller {
     mf: Memberships,
     // per-cycle buffers
     pts: Vec<[f64; 2]>,
-    /// `|P|` of each of `pts`.
+    /// `|P|` of each of `pts` (+inf for a point beyond both thresholds, see `select_points`).
     pts_d: Vec<f64>,
     /// The points of the translation (`near_tv`) as near-linear runs (departure D1).
     runs: Runs,
@@ -407,8 +407,15 @@ impl Controller {
         self.near_r.clear();
         self.ring.clear();
         self.pts_d.clear();
+        // hypot >= max(|x|, |y|): a point that far is beyond both thresholds, and only these
+        // comparisons read its range (here and in close_gaps), so +inf stands for it
+        let reach = p.t_threshold.max(p.r_threshold);
         for &q in &self.pts {
-            let d = q[0].hypot(q[1]);
+            let d = if q[0].abs().max(q[1].abs()) >= reach {
+                f64::INFINITY
+            } else {
+                q[0].hypot(q[1])
+            };
             self.pts_d.push(d);
             if d < p.t_threshold {
                 self.near_t.push((d, q));
