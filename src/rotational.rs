@@ -139,9 +139,8 @@ pub fn gap_mf(
         // values as `triangle`
         for (o, &phi) in out.iter_mut().zip(grid.phis()) {
             let v = mu * (1.0 - wrap_half_diff(phi - delta_k).abs() / FRAC_PI_2).max(0.0);
-            if v > *o {
-                *o = v;
-            }
+            // a select, not a conditional store (which compiles to a branch per lane)
+            *o = if v > *o { v } else { *o };
         }
     }
 }

@@ -525,9 +525,7 @@ pub(crate) fn nearest_in_windows_of(
         &mut s.part,
     );
     for (o, &v) in out.iter_mut().zip(&s.part) {
-        if v < *o {
-            *o = v;
-        }
+        *o = if v < *o { v } else { *o };
     }
 }
 
