@@ -118,6 +118,8 @@ pub struct Controller {
     order: Vec<(f64, u32)>,
     /// The sort keys' angle estimates of `step`'s points.
     keys: Vec<f64>,
+    /// D1's (run, circle) pairs in the order of their contact bounds.
+    travel_pairs: Vec<(f64, u32, u32)>,
     near_t: Vec<(f64, [f64; 2])>,
     near_tv: Vec<(f64, [f64; 2])>,
     near_r: Vec<(f64, [f64; 2])>,
@@ -163,6 +165,7 @@ impl Controller {
             beam_key: None,
             order: Vec::new(),
             keys: Vec::new(),
+            travel_pairs: Vec::new(),
             near_t: Vec::new(),
             near_tv: Vec::new(),
             near_r: Vec::new(),
@@ -512,6 +515,7 @@ impl Controller {
                 p.t_threshold,
                 horizon,
                 &mut self.scratch,
+                &mut self.travel_pairs,
                 &mut self.mf.t_mu_o,
             );
         } else {

@@ -679,7 +679,9 @@ pub(crate) fn obstacle_mf_from_nearest(
 /// nearest contact. For each run, circle and bin of the run's window: the travel to contact with
 /// any member is at least the contact of the circle inflated by the run's deviation `e` with
 /// the run's line, a convex function of the position `x` along the line; the members are
-/// visited outward from its minimum until that bound passes the best travel of the bin.
+/// visited outward from its minimum until that bound passes the best travel of the bin. The
+/// (run, circle) pairs are taken nearest contact bound first (`pairs`: scratch), so that the
+/// bins' best travels fall early and the bounds settle more bins of the later pairs.
 #[allow(clippy::too_many_arguments)]
 #[inline(never)]
 pub(crate) fn obstacle_mf_travel_runs(
@@ -691,124 +693,135 @@ pub(crate) fn obstacle_mf_travel_runs(
     t_threshold: f64,
     horizon: f64,
     best: &mut Vec<f64>,
+    pairs: &mut Vec<(f64, u32, u32)>,
     out: &mut [f64],
 ) {
     let n = grid.len();
     best.clear();
     best.extend((0..n).map(|k| (t_threshold - tables.contour[k] - d_s).min(horizon)));
-    for run in &runs.runs {
-        let members = &runs.order[run.start as usize..run.end as usize];
+    // (run, circle) pairs nearest contact first: the bins' best travels fall early, so the
+    // bounds settle more bins of the pairs that follow (any order gives the same minimum)
+    pairs.clear();
+    for (r, run) in runs.runs.iter().enumerate() {
         for (i, ci) in circles.iter().enumerate() {
-            let big_r = ci.radius + d_s;
-            let rp = big_r + run.e;
-            let rp2 = rp * rp * (1.0 + 1e-9);
-            let ac = [run.a[0] - ci.center[0], run.a[1] - ci.center[1]];
+            let rp = ci.radius + d_s + run.e;
             // no member is nearer to the circle's centre than this, so none is reached sooner
             let reach_lb =
                 segment_distance(run.a, run.d, run.x_lo, run.x_hi, ci.center) - rp - 1e-9;
-            // the bins where the circle can reach a member: the directions from the circle's
-            // centre that meet the run's segment inflated by rp (a capsule)
-            let (k0, count) = capsule_bins(grid, run, ci.center, rp);
-            let mut cur = members.len() / 2;
-            let mut k = k0.rem_euclid(n as isize) as usize;
-            for _ in 0..count {
-                let kk = k;
-                k += 1;
-                if k == n {
-                    k = 0;
-                }
-                let bk = best[kk];
-                // travels are >= 0: a bin already at 0 (a member inside the margin ahead) is
-                // settled
-                if reach_lb.max(0.0) >= bk {
-                    continue;
-                }
-                let (c, s) = (grid.cos(kk), grid.sin(kk));
-                let alpha = run.d[0] * c + run.d[1] * s;
-                let beta = run.d[0] * s - run.d[1] * c;
-                let a0 = ac[0] * c + ac[1] * s;
-                let b0 = ac[0] * s - ac[1] * c;
-                // members that can be reached: |b(x)| <= rp and a(x) > -e
-                let (mut lo, mut hi) = (run.x_lo, run.x_hi);
-                let slack = 1e-9 * (1.0 + lo.abs().max(hi.abs()));
-                let inv_b = if beta.abs() > 1e-12 {
-                    let inv = 1.0 / beta;
-                    let x1 = (-rp - b0) * inv;
-                    let x2 = (rp - b0) * inv;
-                    lo = lo.max(x1.min(x2) - slack);
-                    hi = hi.min(x1.max(x2) + slack);
-                    inv
-                } else {
-                    if b0.abs() > rp * (1.0 + 1e-9) {
-                        continue;
-                    }
-                    0.0
-                };
-                let ea = run.e * (1.0 + 1e-9) + 1e-12;
-                if alpha.abs() > 1e-12 {
-                    let xa = (-ea - a0) / alpha;
-                    if alpha > 0.0 {
-                        lo = lo.max(xa - slack);
-                    } else {
-                        hi = hi.min(xa + slack);
-                    }
-                } else if a0 < -ea - 1e-9 {
-                    continue;
-                }
-                if lo > hi {
-                    continue;
-                }
-                // the minimum of the convex bound a(x) - sqrt(rp^2 - b(x)^2) over [lo, hi]
-                let x_star = if beta.abs() > 1e-12 {
-                    (-alpha * rp * beta.signum() - b0) * inv_b
-                } else if alpha > 0.0 {
-                    lo
-                } else {
-                    hi
-                };
-                let xc = x_star.clamp(lo, hi);
-                // lower bound at x below `bound`? (no square root)
-                let below = |x: f64, bound: f64| {
-                    let a = a0 + alpha * x;
-                    let b = b0 + beta * x;
-                    let t = a - bound;
-                    t < 0.0 || t * t < rp2 - b * b
-                };
-                let margin = 1e-9 * (1.0 + bk.abs());
-                if !below(xc, bk + margin) {
-                    continue;
-                }
-                let visit = |idx: u32, best_k: &mut f64| {
-                    let p = runs.pts[idx as usize];
-                    if let Some(v) = circle_travel(ci, p, d_s, c, s) {
-                        // circle i's own window, decided here, is what window_holds tries
-                        // first; the call is left for the other circles and the edge cases
-                        if v < *best_k
-                            && (window_decides(ci, p, big_r, c, s) == Some(true)
-                                || window_holds(grid, circles, p, d_s, kk, i))
-                        {
-                            *best_k = v;
-                        }
-                    }
-                };
-                let mut best_k = bk;
-                cur = track_position(members, cur, xc);
-                let pos = cur;
-                // (a travel of 0 cannot be beaten)
-                for &(x, idx) in &members[pos..] {
-                    if best_k <= 0.0 || x > hi || !below(x, best_k + 1e-9 * (1.0 + best_k.abs())) {
-                        break;
-                    }
-                    visit(idx, &mut best_k);
-                }
-                for &(x, idx) in members[..pos].iter().rev() {
-                    if best_k <= 0.0 || x < lo || !below(x, best_k + 1e-9 * (1.0 + best_k.abs())) {
-                        break;
-                    }
-                    visit(idx, &mut best_k);
-                }
-                best[kk] = best_k;
+            pairs.push((reach_lb, r as u32, i as u32));
+        }
+    }
+    pairs.sort_unstable_by(|a, b| a.0.total_cmp(&b.0).then(a.1.cmp(&b.1)).then(a.2.cmp(&b.2)));
+    for &(reach_lb, r, i) in pairs.iter() {
+        let (run, i) = (&runs.runs[r as usize], i as usize);
+        let ci = &circles[i];
+        let members = &runs.order[run.start as usize..run.end as usize];
+        let big_r = ci.radius + d_s;
+        let rp = big_r + run.e;
+        let rp2 = rp * rp * (1.0 + 1e-9);
+        let ac = [run.a[0] - ci.center[0], run.a[1] - ci.center[1]];
+        // the bins where the circle can reach a member: the directions from the circle's
+        // centre that meet the run's segment inflated by rp (a capsule)
+        let (k0, count) = capsule_bins(grid, run, ci.center, rp);
+        let mut cur = members.len() / 2;
+        let mut k = k0.rem_euclid(n as isize) as usize;
+        for _ in 0..count {
+            let kk = k;
+            k += 1;
+            if k == n {
+                k = 0;
             }
+            let bk = best[kk];
+            // travels are >= 0: a bin already at 0 (a member inside the margin ahead) is
+            // settled
+            if reach_lb.max(0.0) >= bk {
+                continue;
+            }
+            let (c, s) = (grid.cos(kk), grid.sin(kk));
+            let alpha = run.d[0] * c + run.d[1] * s;
+            let beta = run.d[0] * s - run.d[1] * c;
+            let a0 = ac[0] * c + ac[1] * s;
+            let b0 = ac[0] * s - ac[1] * c;
+            // members that can be reached: |b(x)| <= rp and a(x) > -e
+            let (mut lo, mut hi) = (run.x_lo, run.x_hi);
+            let slack = 1e-9 * (1.0 + lo.abs().max(hi.abs()));
+            let inv_b = if beta.abs() > 1e-12 {
+                let inv = 1.0 / beta;
+                let x1 = (-rp - b0) * inv;
+                let x2 = (rp - b0) * inv;
+                lo = lo.max(x1.min(x2) - slack);
+                hi = hi.min(x1.max(x2) + slack);
+                inv
+            } else {
+                if b0.abs() > rp * (1.0 + 1e-9) {
+                    continue;
+                }
+                0.0
+            };
+            let ea = run.e * (1.0 + 1e-9) + 1e-12;
+            if alpha.abs() > 1e-12 {
+                let xa = (-ea - a0) / alpha;
+                if alpha > 0.0 {
+                    lo = lo.max(xa - slack);
+                } else {
+                    hi = hi.min(xa + slack);
+                }
+            } else if a0 < -ea - 1e-9 {
+                continue;
+            }
+            if lo > hi {
+                continue;
+            }
+            // the minimum of the convex bound a(x) - sqrt(rp^2 - b(x)^2) over [lo, hi]
+            let x_star = if beta.abs() > 1e-12 {
+                (-alpha * rp * beta.signum() - b0) * inv_b
+            } else if alpha > 0.0 {
+                lo
+            } else {
+                hi
+            };
+            let xc = x_star.clamp(lo, hi);
+            // lower bound at x below `bound`? (no square root)
+            let below = |x: f64, bound: f64| {
+                let a = a0 + alpha * x;
+                let b = b0 + beta * x;
+                let t = a - bound;
+                t < 0.0 || t * t < rp2 - b * b
+            };
+            let margin = 1e-9 * (1.0 + bk.abs());
+            if !below(xc, bk + margin) {
+                continue;
+            }
+            let visit = |idx: u32, best_k: &mut f64| {
+                let p = runs.pts[idx as usize];
+                if let Some(v) = circle_travel(ci, p, d_s, c, s) {
+                    // circle i's own window, decided here, is what window_holds tries
+                    // first; the call is left for the other circles and the edge cases
+                    if v < *best_k
+                        && (window_decides(ci, p, big_r, c, s) == Some(true)
+                            || window_holds(grid, circles, p, d_s, kk, i))
+                    {
+                        *best_k = v;
+                    }
+                }
+            };
+            let mut best_k = bk;
+            cur = track_position(members, cur, xc);
+            let pos = cur;
+            // (a travel of 0 cannot be beaten)
+            for &(x, idx) in &members[pos..] {
+                if best_k <= 0.0 || x > hi || !below(x, best_k + 1e-9 * (1.0 + best_k.abs())) {
+                    break;
+                }
+                visit(idx, &mut best_k);
+            }
+            for &(x, idx) in members[..pos].iter().rev() {
+                if best_k <= 0.0 || x < lo || !below(x, best_k + 1e-9 * (1.0 + best_k.abs())) {
+                    break;
+                }
+                visit(idx, &mut best_k);
+            }
+            best[kk] = best_k;
         }
     }
     for k in 0..n {
@@ -1306,6 +1319,7 @@ mod tests {
                     t_th,
                     horizon,
                     &mut scratch,
+                    &mut Vec::new(),
                     &mut got,
                 );
                 for k in 0..n {
