@@ -267,10 +267,7 @@ impl Controller {
     ) -> Result<Command> {
         validate_points(points)?;
         check_goal(goal)?;
-        angular_order(points, &mut self.keys, &mut self.order);
-        self.pts.clear();
-        self.pts
-            .extend(self.order.iter().map(|&(_, i)| points[i as usize]));
+        angular_order(points, &mut self.keys, &mut self.order, &mut self.pts);
         Ok(self.cycle(goal, full_circle))
     }
 
@@ -735,56 +732,77 @@ impl Controller {
     }
 }
 
-/// The order of `points` by `(atan2(y, x), |P|, index)` (SPEC 2) into `order` as
-/// `(angle estimate, index)` (`keys`: scratch for the estimates). The keys come from
-/// [`atan2_fast`](crate::angle::atan2_fast); two keys closer than twice its error are compared
-/// by `atan2` itself, equal angles by `hypot`, so the order is exactly that of
-/// `(atan2, hypot, index)`. A sequence already in that order, or in that order but for where it
-/// starts (a scan from another first beam: one descent, and the last point before the first),
-/// is taken as it is or rotated, in O(M); anything else is sorted.
-fn angular_order(points: &[[f64; 2]], keys: &mut Vec<f64>, order: &mut Vec<(f64, u32)>) {
+/// `points` in the order of `(atan2(y, x), |P|, index)` (SPEC 2), into `pts` (`keys`, `order`:
+/// scratch). The keys come from [`atan2_fast`](crate::angle::atan2_fast); two keys closer than
+/// twice its error are compared by `atan2` itself, equal angles by `hypot`, so the order is
+/// exactly that of `(atan2, hypot, index)`. A sequence already in that order, or in that order
+/// but for where it starts (a scan from another first beam: one descent, and the last point
+/// before the first), is copied as it is or rotated after an O(M) check; anything else is
+/// sorted.
+fn angular_order(
+    points: &[[f64; 2]],
+    keys: &mut Vec<f64>,
+    order: &mut Vec<(f64, u32)>,
+    pts: &mut Vec<[f64; 2]>,
+) {
     atan2_fast_points(points, keys);
-    order.clear();
-    order.extend(keys.iter().enumerate().map(|(i, &a)| (a, i as u32)));
     // at the origin atan2's own value (the signs of the zeros decide)
-    for (o, p) in order.iter_mut().zip(points) {
+    for (k, p) in keys.iter_mut().zip(points) {
         if p[0] == 0.0 && p[1] == 0.0 {
-            o.0 = p[1].atan2(p[0]);
+            *k = p[1].atan2(p[0]);
         }
     }
     // estimates farther apart than twice their error are in atan2's order; closer ones are
     // compared by atan2 itself
     let tol = 4.0 * ATAN2_FAST_ERROR;
-    let cmp = |a: &(f64, u32), b: &(f64, u32)| {
-        let (pa, pb) = (points[a.1 as usize], points[b.1 as usize]);
-        let by_angle = if (a.0 - b.0).abs() > tol {
-            a.0.total_cmp(&b.0)
+    let cmp = |(ka, ia): (f64, u32), (kb, ib): (f64, u32)| {
+        let (pa, pb) = (points[ia as usize], points[ib as usize]);
+        let by_angle = if (ka - kb).abs() > tol {
+            ka.total_cmp(&kb)
         } else {
             pa[1].atan2(pa[0]).total_cmp(&pb[1].atan2(pb[0]))
         };
         by_angle
             .then_with(|| pa[0].hypot(pa[1]).total_cmp(&pb[0].hypot(pb[1])))
-            .then(a.1.cmp(&b.1))
+            .then(ia.cmp(&ib))
     };
-    let m = order.len();
+    let m = keys.len();
+    let key = |i: usize| (keys[i], i as u32);
+    // the input order: at most one descent (keys more than `tol` apart in rising order need
+    // no closer look)
     let mut descent = None;
+    let mut sorted = true;
     for i in 1..m {
-        if cmp(&order[i - 1], &order[i]) == std::cmp::Ordering::Greater {
+        if keys[i] - keys[i - 1] > tol {
+            continue;
+        }
+        if cmp(key(i - 1), key(i)) == std::cmp::Ordering::Greater {
             if descent.is_some() {
-                // a second descent: not a rotated order
-                order.sort_unstable_by(cmp);
-                return;
+                sorted = false;
+                break;
             }
             descent = Some(i);
         }
     }
-    if let Some(i) = descent {
-        if cmp(&order[m - 1], &order[0]) == std::cmp::Ordering::Greater {
-            order.sort_unstable_by(cmp);
-        } else {
-            order.rotate_left(i);
+    if let Some(i) = descent.filter(|_| sorted) {
+        // a rotation only if the last point comes before the first
+        sorted = cmp(key(m - 1), key(0)) != std::cmp::Ordering::Greater;
+        if sorted {
+            pts.clear();
+            pts.extend_from_slice(&points[i..]);
+            pts.extend_from_slice(&points[..i]);
+            return;
         }
     }
+    pts.clear();
+    if sorted {
+        pts.extend_from_slice(points);
+        return;
+    }
+    order.clear();
+    order.extend(keys.iter().enumerate().map(|(i, &a)| (a, i as u32)));
+    order.sort_unstable_by(|&a, &b| cmp(a, b));
+    pts.extend(order.iter().map(|&(_, i)| points[i as usize]));
 }
 
 /// `min` over `near` of `travel_distance(circles, q, d_s, c, s)`, skipping the points outside
@@ -901,24 +919,6 @@ mod tests {
         for (n, v) in arrangements.iter().enumerate() {
             ctrl.step(v, [3.0, 0.0]).unwrap();
             assert_eq!(bits(&ctrl.pts), bits(&reference(v)), "arrangement {n}");
-        }
-        // the fast paths agree with the sort on the same points
-        let (mut keys, mut order) = (Vec::new(), Vec::new());
-        for v in &arrangements[1..] {
-            angular_order(v, &mut keys, &mut order);
-            let fast: Vec<u32> = order.iter().map(|e| e.1).collect();
-            order.sort_unstable_by_key(|e| e.1);
-            let mut by_sort: Vec<(f64, u32)> = order.clone();
-            by_sort.sort_by(|a, b| {
-                let (pa, pb) = (v[a.1 as usize], v[b.1 as usize]);
-                pa[1]
-                    .atan2(pa[0])
-                    .total_cmp(&pb[1].atan2(pb[0]))
-                    .then(pa[0].hypot(pa[1]).total_cmp(&pb[0].hypot(pb[1])))
-                    .then(a.1.cmp(&b.1))
-            });
-            let want: Vec<u32> = by_sort.iter().map(|e| e.1).collect();
-            assert_eq!(fast, want);
         }
     }
 }
