@@ -5,11 +5,9 @@
 use crate::angle::wrap_half;
 use crate::footprint::{Circle, FootprintTables};
 use crate::gaps::{Gap, Runs};
-use crate::grid::{
-    wrap_diff, wrap_half_diff, wrap_half_near, wrap_near, DirectionGrid, MinPainter,
-};
+use crate::grid::{wrap_half_diff, wrap_half_near, wrap_near, DirectionGrid, MinPainter};
 use crate::translational::circle_window;
-use std::f64::consts::{FRAC_PI_2, PI};
+use std::f64::consts::FRAC_PI_2;
 
 /// The gate (SPEC 4): with the footprint turned so its front faces the goal (`rotated`), is the
 /// travel direction `phi_g` free of every point in `near` (points with `|P| < t_l_th`)?
@@ -219,20 +217,8 @@ pub fn goal_height(grades: &[f64], w_e: &[f64], w_max: f64, d_s: f64) -> f64 {
 /// Rotational goal MF (eq. 17, 18): triangle of height `gmax` at `phi_G` down to `r_eta gmax`.
 #[inline(never)]
 pub fn goal_mf(grid: &DirectionGrid, gmax: f64, phi_g: f64, eta: f64, out: &mut [f64]) {
-    let gmin = eta * gmax;
-    if phi_g.abs() <= PI {
-        // phi_k - phi_g lies in [-2 pi, 2 pi]: the wrap without branches (vectorises)
-        for (o, &phi) in out.iter_mut().zip(grid.phis()) {
-            let v = gmax - (gmax - gmin) * wrap_diff(phi - phi_g).abs() / PI;
-            // the rounding can pass gmin by an ulp at the opposite direction (|wrap| = pi)
-            *o = if v < gmin { gmin } else { v };
-        }
-    } else {
-        for (k, o) in out.iter_mut().enumerate() {
-            let v = gmax - (gmax - gmin) * wrap_near(grid.phi(k) - phi_g).abs() / PI;
-            *o = if v < gmin { gmin } else { v };
-        }
-    }
+    // the triangle of eq. 6 with this height
+    crate::translational::goal_triangle(grid, gmax, phi_g, eta, out);
 }
 
 /// Mix (eq. 19, max) and defuzzify (eq. 20): returns the bin of `phi_ori`; argmax with ties

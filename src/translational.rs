@@ -915,6 +915,19 @@ pub fn goal_mf(
     out: &mut [f64],
 ) {
     let gmax = (goal_dist / t_threshold).min(1.0);
+    goal_triangle(grid, gmax, phi_g, eta, out);
+}
+
+/// The triangle of eq. 6 (and eq. 18): `gmax` at `phi_g`, falling linearly in
+/// `|wrap(phi - phi_g)|` to `eta gmax` at the opposite direction, held there where the
+/// rounding would pass it by an ulp.
+pub(crate) fn goal_triangle(
+    grid: &DirectionGrid,
+    gmax: f64,
+    phi_g: f64,
+    eta: f64,
+    out: &mut [f64],
+) {
     let gmin = eta * gmax;
     if phi_g.abs() <= PI {
         // phi_k - phi_g lies in [-2 pi, 2 pi]: the wrap without branches (vectorises)
