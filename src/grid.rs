@@ -12,26 +12,16 @@ use std::f64::consts::{FRAC_PI_2, PI, TAU};
 #[inline]
 pub(crate) fn wrap_near(a: f64) -> f64 {
     let x = a + PI;
-    let r = if (0.0..TAU).contains(&x) {
-        x
-    } else if (TAU..2.0 * TAU).contains(&x) {
-        x - TAU
-    } else if x < 0.0 && x > -TAU {
-        x + TAU
+    if x > -TAU && x < 2.0 * TAU {
+        wrap_diff(a)
     } else {
-        return wrap(a);
-    };
-    let r = r - PI;
-    if r >= PI {
-        r - TAU
-    } else {
-        r
+        wrap(a)
     }
 }
 
-/// [`wrap_near`] for a difference `a` of two angles in `[-pi, pi]` (so `|a| <= 2 pi`): the
-/// same operations as selects, without branches, so that loops over bins vectorise;
-/// bit-identical to [`wrap_near`] there.
+/// [`wrap_near`] where `a + pi` lies in `(-2 pi, 4 pi)`, as for a difference of two angles in
+/// `[-pi, pi]`: at most one turn added or taken away, as selects without branches, so that
+/// loops over bins vectorise.
 #[inline(always)]
 pub(crate) fn wrap_diff(a: f64) -> f64 {
     let x = a + PI;
@@ -45,9 +35,8 @@ pub(crate) fn wrap_diff(a: f64) -> f64 {
     }
 }
 
-/// [`wrap_half_near`] for `a = phi - delta` with `phi` in `[-pi, pi]` and `delta` in
-/// `[-pi/2, pi/2)` (so `a + pi/2` lies in `(-pi, 2 pi)`): selects instead of branches,
-/// bit-identical to [`wrap_half_near`] there.
+/// [`wrap_half_near`] where `a + pi/2` lies in `(-pi, 2 pi)` (as for `a = phi - delta`, `phi`
+/// in `[-pi, pi]`, `delta` in `[-pi/2, pi/2)`): selects instead of branches.
 #[inline(always)]
 pub(crate) fn wrap_half_diff(a: f64) -> f64 {
     let x = a + FRAC_PI_2;
@@ -65,20 +54,10 @@ pub(crate) fn wrap_half_diff(a: f64) -> f64 {
 #[inline]
 pub(crate) fn wrap_half_near(a: f64) -> f64 {
     let x = a + FRAC_PI_2;
-    let r = if (0.0..PI).contains(&x) {
-        x
-    } else if (PI..TAU).contains(&x) {
-        x - PI
-    } else if x < 0.0 && x > -PI {
-        x + PI
+    if x > -PI && x < TAU {
+        wrap_half_diff(a)
     } else {
-        return wrap_half(a);
-    };
-    let r = r - FRAC_PI_2;
-    if r >= FRAC_PI_2 {
-        r - PI
-    } else {
-        r
+        wrap_half(a)
     }
 }
 
