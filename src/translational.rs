@@ -121,58 +121,85 @@ pub(crate) fn window_decides(ci: &Circle, p: [f64; 2], big_r: f64, c: f64, s: f6
     }
 }
 
-/// [`window_edges`] for every point of `near` into `e1`, `e2`: a loop without branches that
+/// The window of every point of `near` as a span of bins ([`window_edges`], [`span_of_edges`])
+/// into `firsts`, `counts` (count -1: the exact path decides): a loop without branches that
 /// the compiler vectorises; on x86-64 CPUs with AVX2 and FMA (checked at run time) the same
-/// loop is compiled for 4 lanes instead of 2, with fused multiply-adds. The estimates only
+/// loop is compiled for 4 lanes instead of 2, with fused multiply-adds, and for 8 lanes with
+/// AVX-512. The estimates only
 /// locate bins (see [`EDGE_MARGIN`]), so the results are the same on every CPU.
 #[inline]
-fn estimate_edges(
+fn estimate_spans(
     bins_per_rad: f64,
-    nf: f64,
+    n: usize,
     ci: &Circle,
     near: &[(f64, [f64; 2])],
     d_s: f64,
-    e1: &mut [f64],
-    e2: &mut [f64],
+    firsts: &mut [i32],
+    counts: &mut [i32],
 ) {
     #[cfg(target_arch = "x86_64")]
     {
+        if std::arch::is_x86_feature_detected!("avx512f")
+            && std::arch::is_x86_feature_detected!("avx512vl")
+            && std::arch::is_x86_feature_detected!("fma")
+        {
+            // SAFETY: the CPU supports AVX-512 F and VL and FMA (checked just above).
+            unsafe { estimate_spans_avx512(bins_per_rad, n, ci, near, d_s, firsts, counts) };
+            return;
+        }
         if std::arch::is_x86_feature_detected!("avx2") && std::arch::is_x86_feature_detected!("fma")
         {
             // SAFETY: the CPU supports AVX2 and FMA (checked just above).
-            unsafe { estimate_edges_avx2(bins_per_rad, nf, ci, near, d_s, e1, e2) };
+            unsafe { estimate_spans_avx2(bins_per_rad, n, ci, near, d_s, firsts, counts) };
             return;
         }
     }
-    estimate_edges_loop::<false>(bins_per_rad, nf, ci, near, d_s, e1, e2);
+    estimate_spans_loop::<false>(bins_per_rad, n, ci, near, d_s, firsts, counts);
+}
+
+#[cfg(target_arch = "x86_64")]
+#[target_feature(enable = "avx512f,avx512vl,avx2,fma")]
+fn estimate_spans_avx512(
+    bins_per_rad: f64,
+    n: usize,
+    ci: &Circle,
+    near: &[(f64, [f64; 2])],
+    d_s: f64,
+    firsts: &mut [i32],
+    counts: &mut [i32],
+) {
+    estimate_spans_loop::<true>(bins_per_rad, n, ci, near, d_s, firsts, counts);
 }
 
 #[cfg(target_arch = "x86_64")]
 #[target_feature(enable = "avx2,fma")]
-fn estimate_edges_avx2(
+fn estimate_spans_avx2(
     bins_per_rad: f64,
-    nf: f64,
+    n: usize,
     ci: &Circle,
     near: &[(f64, [f64; 2])],
     d_s: f64,
-    e1: &mut [f64],
-    e2: &mut [f64],
+    firsts: &mut [i32],
+    counts: &mut [i32],
 ) {
-    estimate_edges_loop::<true>(bins_per_rad, nf, ci, near, d_s, e1, e2);
+    estimate_spans_loop::<true>(bins_per_rad, n, ci, near, d_s, firsts, counts);
 }
 
 #[inline(always)]
-fn estimate_edges_loop<const FMA: bool>(
+fn estimate_spans_loop<const FMA: bool>(
     bins_per_rad: f64,
-    nf: f64,
+    n: usize,
     ci: &Circle,
     near: &[(f64, [f64; 2])],
     d_s: f64,
-    e1: &mut [f64],
-    e2: &mut [f64],
+    firsts: &mut [i32],
+    counts: &mut [i32],
 ) {
-    for ((o1, o2), &(_, p)) in e1.iter_mut().zip(e2.iter_mut()).zip(near) {
-        (*o1, *o2) = window_edges::<FMA>(bins_per_rad, nf, ci, p, d_s);
+    let nf = n as f64;
+    let margin = EDGE_MARGIN * bins_per_rad;
+    for ((f, c), &(_, p)) in firsts.iter_mut().zip(counts.iter_mut()).zip(near) {
+        let (t1, t2) = window_edges::<FMA>(bins_per_rad, nf, ci, p, d_s);
+        (*f, *c) = span_of_edges(t1, t2, margin, n);
     }
 }
 
@@ -198,8 +225,13 @@ pub(crate) fn window_span(
 ) -> (usize, usize) {
     let n = grid.len();
     let (t1, t2) = window_edges::<false>(bins_per_rad, n as f64, ci, p, d_s);
-    span_of_edges(t1, t2, EDGE_MARGIN * bins_per_rad, n)
-        .unwrap_or_else(|| window_span_exact(grid, ci, p, d_s))
+    span_or_exact(
+        span_of_edges(t1, t2, EDGE_MARGIN * bins_per_rad, n),
+        grid,
+        ci,
+        p,
+        d_s,
+    )
 }
 
 /// The estimated edges of the window of eq. 3 in bins, plus one turn (`N`) so that both are
@@ -239,33 +271,48 @@ pub(crate) fn window_edges<const FMA: bool>(
     (t1, t2)
 }
 
-/// The span of bins strictly between the estimated edges `t1 < t2` of [`window_edges`], or
-/// `None` when an edge lies within `margin` bins of a bin (or is NaN).
+/// The span of bins strictly between the estimated edges `t1 < t2` of [`window_edges`] as
+/// `(first, count)`, `first < N`; `count` is -1 when an edge lies within `margin` bins of a bin
+/// (or is NaN): then [`window_span_exact`] decides. No branch (the spans of a whole scan are
+/// computed in one vectorised loop, [`estimate_spans`]).
 #[inline(always)]
-pub(crate) fn span_of_edges(t1: f64, t2: f64, margin: f64, n: usize) -> Option<(usize, usize)> {
+pub(crate) fn span_of_edges(t1: f64, t2: f64, margin: f64, n: usize) -> (i32, i32) {
     // NaN fails these tests; the edges of a window lie below 3 N
     let top = (4 * n) as f64;
-    if !(t1 >= 0.0 && t2 >= 0.0 && t1 < top && t2 < top) {
-        return None;
-    }
-    // SAFETY: 0 <= t1, t2 < 4 N <= 2^19: both fit an i64 (truncation is the floor)
-    let (i1, i2) = unsafe { (t1.to_int_unchecked::<i64>(), t2.to_int_unchecked::<i64>()) };
+    let ok = (t1 >= 0.0) & (t2 >= 0.0) & (t1 < top) & (t2 < top);
+    let (t1, t2) = if ok { (t1, t2) } else { (0.5, 0.5) };
+    // SAFETY: 0 <= t1, t2 < 4 N <= 2^19: both fit an i32 (truncation is the floor)
+    let (i1, i2) = unsafe { (t1.to_int_unchecked::<i32>(), t2.to_int_unchecked::<i32>()) };
     let f1 = t1 - i1 as f64;
     let f2 = t2 - i2 as f64;
     // both fractions in [margin, 1 - margin]
-    if (f1 - 0.5).abs().max((f2 - 0.5).abs()) > 0.5 - margin {
-        return None;
-    }
-    let mut first = (i1 + 1) as usize;
-    let i2 = i2 as usize;
-    if i2 < first {
-        return Some((0, 0));
-    }
+    let ok = ok & ((f1 - 0.5).abs().max((f2 - 0.5).abs()) <= 0.5 - margin);
+    let mut first = i1 + 1;
     let count = i2 + 1 - first;
     // first < 3 N; no loop (the number of turns is unpredictable)
-    first -= n * (first >= n) as usize;
-    first -= n * (first >= n) as usize;
-    Some((first, count))
+    let ni = n as i32;
+    first -= ni * (first >= ni) as i32;
+    first -= ni * (first >= ni) as i32;
+    let empty = count <= 0;
+    let first = if empty { 0 } else { first };
+    let count = if empty { 0 } else { count };
+    (first, if ok { count } else { -1 })
+}
+
+/// The span `(first, count)` of [`span_of_edges`], or the exact path's when it has none.
+#[inline(always)]
+fn span_or_exact(
+    span: (i32, i32),
+    grid: &DirectionGrid,
+    ci: &Circle,
+    p: [f64; 2],
+    d_s: f64,
+) -> (usize, usize) {
+    if span.1 >= 0 {
+        (span.0 as usize, span.1 as usize)
+    } else {
+        window_span_exact(grid, ci, p, d_s)
+    }
 }
 
 /// The exact path of the window location: `grid.arc(circle_window(ci, p, d_s))` as a span.
@@ -449,7 +496,7 @@ pub(crate) fn nearest_in_windows(
 #[derive(Debug, Clone, Default)]
 pub(crate) struct MinimumScratch {
     arcs: ArcMinimum,
-    edges: Vec<f64>,
+    spans: Vec<i32>,
     sparse: Vec<(f64, [f64; 2])>,
     part: Vec<f64>,
 }
@@ -488,7 +535,7 @@ pub(crate) fn nearest_in_windows_of(
             near,
             limit,
             &mut s.arcs,
-            &mut s.edges,
+            &mut s.spans,
             out,
         );
         return;
@@ -521,7 +568,7 @@ pub(crate) fn nearest_in_windows_of(
         &s.sparse,
         limit,
         &mut s.arcs,
-        &mut s.edges,
+        &mut s.spans,
         &mut s.part,
     );
     for (o, &v) in out.iter_mut().zip(&s.part) {
@@ -533,7 +580,7 @@ pub(crate) fn nearest_in_windows_of(
 /// `w_min / 2 + d_s` at the origin and `d_s = 0`): `out[k]` = the smallest `|P_j|` among the
 /// points `near` (`(|P|, P)`) whose window (union over `circles`, SPEC 3) holds bin k, or
 /// `limit` where none does (points at `limit` or farther are skipped). Each window is located
-/// in O(1) ([`window_edges`], [`span_of_edges`]) and recorded in O(1) ([`ArcMinimum`]); no sorting.
+/// in O(1) ([`window_edges`], [`span_of_edges`], in a vectorised loop) and recorded in O(1) ([`ArcMinimum`]); no sorting.
 #[allow(clippy::too_many_arguments)]
 #[inline(never)]
 pub(crate) fn nearest_in_point_windows(
@@ -543,26 +590,25 @@ pub(crate) fn nearest_in_point_windows(
     near: &[(f64, [f64; 2])],
     limit: f64,
     table: &mut ArcMinimum,
-    edges: &mut Vec<f64>,
+    spans: &mut Vec<i32>,
     out: &mut Vec<f64>,
 ) {
     let n = grid.len();
-    let nf = n as f64;
     table.reset(n);
-    let bins_per_rad = nf / TAU;
-    let margin = EDGE_MARGIN * bins_per_rad;
+    let bins_per_rad = n as f64 / TAU;
+    let m = near.len();
+    if spans.len() < 2 * m {
+        spans.resize(2 * m, 0);
+    }
+    let (firsts, counts) = spans[..2 * m].split_at_mut(m);
     for ci in circles {
-        // the estimates first, in a loop without branches (vectorised), then the spans
-        edges.clear();
-        edges.resize(2 * near.len(), 0.0);
-        let (e1, e2) = edges.split_at_mut(near.len());
-        estimate_edges(bins_per_rad, nf, ci, near, d_s, e1, e2);
-        for ((&(d, p), &t1), &t2) in near.iter().zip(e1.iter()).zip(e2.iter()) {
+        // the spans first, in a loop without branches (vectorised), then the records
+        estimate_spans(bins_per_rad, n, ci, near, d_s, firsts, counts);
+        for ((&(d, p), &first), &count) in near.iter().zip(firsts.iter()).zip(counts.iter()) {
             if d >= limit {
                 continue;
             }
-            let (first, count) = span_of_edges(t1, t2, margin, n)
-                .unwrap_or_else(|| window_span_exact(grid, ci, p, d_s));
+            let (first, count) = span_or_exact((first, count), grid, ci, p, d_s);
             table.paint(first, count, d);
         }
     }
@@ -1423,6 +1469,79 @@ mod tests {
     }
 
     #[test]
+    fn batch_spans_equal_the_exact_arcs() {
+        // the vectorised loop of whichever width this CPU takes (AVX-512, AVX2 or the
+        // baseline), and both scalar forms, against the exact path, over whole batches
+        let mut rnd = uniform(0x0bad_cafe_1234_5678u64);
+        let mut estimated = 0usize;
+        let mut total = 0usize;
+        for &n in &[8usize, 360, 720, 1440] {
+            let g = DirectionGrid::new(n).unwrap();
+            let bins_per_rad = n as f64 / TAU;
+            for case in 0..12 {
+                let ci = Circle {
+                    center: [rnd() - 0.5, rnd() - 0.5],
+                    radius: 0.05 + 0.4 * rnd(),
+                };
+                let d_s = [0.0, 0.2][case % 2];
+                let big_r = ci.radius + d_s;
+                let near: Vec<(f64, [f64; 2])> = (0..1003)
+                    .map(|j| {
+                        let rho = match j % 7 {
+                            0 => big_r,
+                            1 => big_r * (1.0 + 1e-8 * (rnd() - 0.5)),
+                            2 => 0.0,
+                            3 => big_r * rnd(),
+                            _ => big_r + 3.0 * rnd(),
+                        };
+                        let a = if j % 11 == 0 {
+                            // an edge exactly on a bin
+                            let half = (big_r / rho.max(big_r)).asin();
+                            g.phi((rnd() * n as f64) as usize % n) + half
+                        } else {
+                            TAU * rnd()
+                        };
+                        let p = [ci.center[0] + rho * a.cos(), ci.center[1] + rho * a.sin()];
+                        (p[0].hypot(p[1]), p)
+                    })
+                    .collect();
+                let m = near.len();
+                let (mut f, mut c) = (vec![0i32; m], vec![0i32; m]);
+                let (mut f0, mut c0) = (vec![0i32; m], vec![0i32; m]);
+                let (mut f1, mut c1) = (vec![0i32; m], vec![0i32; m]);
+                estimate_spans(bins_per_rad, n, &ci, &near, d_s, &mut f, &mut c);
+                estimate_spans_loop::<false>(bins_per_rad, n, &ci, &near, d_s, &mut f0, &mut c0);
+                estimate_spans_loop::<true>(bins_per_rad, n, &ci, &near, d_s, &mut f1, &mut c1);
+                let norm = |s: (usize, usize)| if s.1 == 0 { (0, 0) } else { s };
+                for (j, &(_, p)) in near.iter().enumerate() {
+                    let want = norm(window_span_exact(&g, &ci, p, d_s));
+                    for (name, span) in [
+                        ("batch", (f[j], c[j])),
+                        ("plain", (f0[j], c0[j])),
+                        ("fused", (f1[j], c1[j])),
+                    ] {
+                        let got = norm(span_or_exact(span, &g, &ci, p, d_s));
+                        assert_eq!(got, want, "{name}: n {n} case {case} point {j} {p:?}");
+                        if span.1 >= 0 {
+                            assert!((span.0 as usize) < n, "{name}: first {} of {n}", span.0);
+                        }
+                    }
+                    if j % 7 >= 3 && j % 11 != 0 {
+                        total += 1;
+                        estimated += (c[j] >= 0) as usize;
+                    }
+                }
+            }
+        }
+        // the special points (on the circle, at its centre, edges on bins) take the exact
+        // path; the others nearly all the estimate
+        assert!(
+            estimated * 10 > total * 6,
+            "{estimated} of {total} by the estimate"
+        );
+    }
+
+    #[test]
     fn window_spans_equal_the_exact_arcs() {
         // random points and circles, points on (and within 1e-8 of) the inflated circle, at its
         // centre, inside it, and windows whose edge falls exactly on a bin
@@ -1460,7 +1579,7 @@ mod tests {
                 let (t1, t2) = window_edges::<false>(bins_per_rad, n as f64, &ci, p, d_s);
                 if matches!(case % 6, 3 | 5) {
                     generic += 1;
-                    if span_of_edges(t1, t2, EDGE_MARGIN * bins_per_rad, n).is_some() {
+                    if span_of_edges(t1, t2, EDGE_MARGIN * bins_per_rad, n).1 >= 0 {
                         fast += 1;
                     }
                 }
@@ -1468,8 +1587,13 @@ mod tests {
                 assert_eq!(norm(got), norm(want), "n {n} case {case} p {p:?} {ci:?}");
                 // the estimates with fused multiply-adds (the AVX2 + FMA loop) give the same
                 let (f1, f2) = window_edges::<true>(bins_per_rad, n as f64, &ci, p, d_s);
-                let fused = span_of_edges(f1, f2, EDGE_MARGIN * bins_per_rad, n)
-                    .unwrap_or_else(|| window_span_exact(&g, &ci, p, d_s));
+                let fused = span_or_exact(
+                    span_of_edges(f1, f2, EDGE_MARGIN * bins_per_rad, n),
+                    &g,
+                    &ci,
+                    p,
+                    d_s,
+                );
                 assert_eq!(norm(fused), norm(want), "FMA: n {n} case {case} p {p:?}");
             }
         }
