@@ -124,9 +124,10 @@ pub(crate) fn window_decides(ci: &Circle, p: [f64; 2], big_r: f64, c: f64, s: f6
 /// The window of every point of `near` as a span of bins ([`window_edges`], [`span_of_edges`])
 /// into `firsts`, `counts` (count -1: the exact path decides): a loop without branches that
 /// the compiler vectorises; on x86-64 CPUs with AVX2 and FMA (checked at run time) the same
-/// loop is compiled for 4 lanes instead of 2, with fused multiply-adds, and for 8 lanes with
-/// AVX-512. The estimates only
-/// locate bins (see [`EDGE_MARGIN`]), so the results are the same on every CPU.
+/// loop is compiled for 4 lanes instead of 2, with fused multiply-adds (not for AVX-512: 8
+/// lanes made paper mode 10 % faster but the default mode 3-5 % slower, the clock being lower
+/// after them; BENCHMARKS.md). The estimates only locate bins (see [`EDGE_MARGIN`]), so the
+/// results are the same on every CPU.
 #[inline]
 fn estimate_spans(
     bins_per_rad: f64,
@@ -139,14 +140,6 @@ fn estimate_spans(
 ) {
     #[cfg(target_arch = "x86_64")]
     {
-        if std::arch::is_x86_feature_detected!("avx512f")
-            && std::arch::is_x86_feature_detected!("avx512vl")
-            && std::arch::is_x86_feature_detected!("fma")
-        {
-            // SAFETY: the CPU supports AVX-512 F and VL and FMA (checked just above).
-            unsafe { estimate_spans_avx512(bins_per_rad, n, ci, near, d_s, firsts, counts) };
-            return;
-        }
         if std::arch::is_x86_feature_detected!("avx2") && std::arch::is_x86_feature_detected!("fma")
         {
             // SAFETY: the CPU supports AVX2 and FMA (checked just above).
@@ -155,20 +148,6 @@ fn estimate_spans(
         }
     }
     estimate_spans_loop::<false>(bins_per_rad, n, ci, near, d_s, firsts, counts);
-}
-
-#[cfg(target_arch = "x86_64")]
-#[target_feature(enable = "avx512f,avx512vl,avx2,fma")]
-fn estimate_spans_avx512(
-    bins_per_rad: f64,
-    n: usize,
-    ci: &Circle,
-    near: &[(f64, [f64; 2])],
-    d_s: f64,
-    firsts: &mut [i32],
-    counts: &mut [i32],
-) {
-    estimate_spans_loop::<true>(bins_per_rad, n, ci, near, d_s, firsts, counts);
 }
 
 #[cfg(target_arch = "x86_64")]
