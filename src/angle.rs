@@ -64,11 +64,35 @@ pub(crate) fn atan2_fast_with<const FMA: bool>(y: f64, x: f64) -> f64 {
     let swap = ay > ax;
     let num = if swap { ax } else { ay };
     let den = if swap { ay } else { ax };
-    let r = num / den.max(f64::MIN_POSITIVE);
+    let a = atan_unit::<FMA>(num / den.max(f64::MIN_POSITIVE));
+    let a = if swap { FRAC_PI_2 - a } else { a };
+    let a = if x < 0.0 { PI - a } else { a };
+    // the sign of y, as atan2 takes it (atan2(-0, -1) = -pi)
+    a.copysign(y)
+}
+
+/// [`atan2_fast_with`] for `y > 0`, `x >= 0` (the first quadrant; the same value, fewer
+/// operations): `atan2(y, 0) = pi/2` exactly.
+#[inline(always)]
+pub(crate) fn atan2_fast_first_quadrant<const FMA: bool>(y: f64, x: f64) -> f64 {
+    let swap = y > x;
+    let num = if swap { x } else { y };
+    let den = if swap { y } else { x };
+    let a = atan_unit::<FMA>(num / den);
+    if swap {
+        FRAC_PI_2 - a
+    } else {
+        a
+    }
+}
+
+/// `atan(r)` for `r` in `[0, 1]` by the polynomial [`ATAN_POLY`] (Estrin's scheme: a short
+/// dependency chain), in fused multiply-adds with `FMA`.
+#[inline(always)]
+fn atan_unit<const FMA: bool>(r: f64) -> f64 {
     let z = r * r;
     // a * b + c
     let ma = |a: f64, b: f64, c: f64| if FMA { a.mul_add(b, c) } else { a * b + c };
-    // Estrin's scheme: a short dependency chain
     let c = &ATAN_POLY;
     let z2 = z * z;
     let z4 = z2 * z2;
@@ -77,11 +101,7 @@ pub(crate) fn atan2_fast_with<const FMA: bool>(y: f64, x: f64) -> f64 {
     let b1 = ma(ma(c[7], z, c[6]), z2, ma(c[5], z, c[4]));
     let b2 = ma(c[10], z2, ma(c[9], z, c[8]));
     let p = ma(b2, z8, ma(b1, z4, b0));
-    let a = r * p;
-    let a = if swap { FRAC_PI_2 - a } else { a };
-    let a = if x < 0.0 { PI - a } else { a };
-    // the sign of y, as atan2 takes it (atan2(-0, -1) = -pi)
-    a.copysign(y)
+    r * p
 }
 
 /// [`atan2_fast`] of every point `(x, y)` into `out` (cleared first), in a loop the compiler

@@ -1,7 +1,7 @@
 //! Translational motion (paper section 3.1, SPEC section 3): collision windows and the
 //! obstacle MF (eq. 3, 4), the goal MF (eq. 5, 6), mixing and defuzzification (eq. 7-9).
 
-use crate::angle::{atan2_fast_with, wrap, ATAN2_FAST_ERROR};
+use crate::angle::{atan2_fast_first_quadrant, atan2_fast_with, wrap, ATAN2_FAST_ERROR};
 use crate::footprint::{Circle, FootprintTables};
 use crate::gaps::{segment_distance, Run, Runs};
 use crate::grid::{wrap_diff, wrap_near, ArcMinimum, DirectionGrid, MinPainter};
@@ -233,21 +233,22 @@ pub(crate) fn window_edges<const FMA: bool>(
     let big_r = ci.radius + d_s;
     let rho2 = qx * qx + qy * qy;
     let r2 = big_r * big_r;
-    let outside = rho2 > r2 * (1.0 + WINDOW_MARGIN);
-    let inside = rho2 < r2 * (1.0 - WINDOW_MARGIN) && rho2 > r2 * 1e-20;
+    // inside the margin s = 0, and the tangent is atan2(R, 0) = pi/2 exactly, the half-width
+    // there; only on the circle and at its centre does the exact path decide
+    let sure = ((rho2 - r2).abs() > r2 * WINDOW_MARGIN) & (rho2 > r2 * 1e-20);
     let s = (rho2 - r2).max(0.0).sqrt();
-    let tangent = atan2_fast_with::<FMA>(big_r, s);
-    let half = if outside {
-        tangent
-    } else if inside {
-        FRAC_PI_2
-    } else {
-        f64::NAN
-    };
+    let tangent = atan2_fast_first_quadrant::<FMA>(big_r, s);
+    let half = if sure { tangent } else { f64::NAN };
     let beta = atan2_fast_with::<FMA>(qy, qx);
-    let t1 = (beta - half + PI) * bins_per_rad + nf;
-    let t2 = (beta + half + PI) * bins_per_rad + nf;
-    (t1, t2)
+    // (beta -+ half + pi) * bins_per_rad + N
+    let offset = PI * bins_per_rad + nf;
+    let mid = if FMA {
+        beta.mul_add(bins_per_rad, offset)
+    } else {
+        beta * bins_per_rad + offset
+    };
+    let h = half * bins_per_rad;
+    (mid - h, mid + h)
 }
 
 /// The span of bins strictly between the estimated edges `t1 < t2` of [`window_edges`] as
