@@ -120,6 +120,8 @@ pub struct Controller {
     keys: Vec<f64>,
     /// D1's (run, circle) pairs in the order of their contact bounds.
     travel_pairs: Vec<(f64, u32, u32)>,
+    /// D7's values of the committed side (scratch).
+    sided: Vec<f64>,
     near_t: Vec<(f64, [f64; 2])>,
     near_tv: Vec<(f64, [f64; 2])>,
     near_r: Vec<(f64, [f64; 2])>,
@@ -166,6 +168,7 @@ impl Controller {
             order: Vec::new(),
             keys: Vec::new(),
             travel_pairs: Vec::new(),
+            sided: Vec::new(),
             near_t: Vec::new(),
             near_tv: Vec::new(),
             near_r: Vec::new(),
@@ -548,13 +551,14 @@ impl Controller {
             // the kept heading is stored relative to the target direction, so it does not
             // drift with the robot's own rotation
             let prev = phi_t + self.last_heading.unwrap_or(0.0);
-            let (k, side) = translational::committed_argmax(
+            let (k, side) = translational::committed_argmax_into(
                 &self.grid,
                 &self.mf.t_mu_mix,
                 phi_t,
                 prev,
                 p.commit_band,
                 self.side,
+                &mut self.sided,
             );
             self.side = side;
             (k, self.mf.t_mu_mix[k] * p.v_max)

@@ -35,6 +35,23 @@ pub(crate) fn wrap_diff(a: f64) -> f64 {
     }
 }
 
+/// `max(start, values...)`, NaN values ignored (as by `f64::max`), with eight independent
+/// maxima and compare-and-select (no chain of dependent comparisons, no NaN fix-ups).
+#[inline]
+pub(crate) fn max_of(values: &[f64], start: f64) -> f64 {
+    let mut m8 = [start; 8];
+    let mut chunks = values.chunks_exact(8);
+    for c in &mut chunks {
+        for (m, &v) in m8.iter_mut().zip(c) {
+            *m = if v > *m { v } else { *m };
+        }
+    }
+    for &v in chunks.remainder() {
+        m8[0] = if v > m8[0] { v } else { m8[0] };
+    }
+    m8.iter().fold(start, |a, &b| a.max(b))
+}
+
 /// [`wrap_half_near`] where `a + pi/2` lies in `(-pi, 2 pi)` (as for `a = phi - delta`, `phi`
 /// in `[-pi, pi]`, `delta` in `[-pi/2, pi/2)`): selects instead of branches.
 #[inline(always)]
@@ -155,18 +172,20 @@ impl DirectionGrid {
     /// the maximum, the one nearest to `preferred`, then the lowest k.
     pub fn argmax_within(&self, value: impl Fn(usize) -> f64, preferred: f64, tol: f64) -> usize {
         let n = self.len();
-        // four independent maxima (no chain of dependent comparisons); the maximum of the
+        // eight independent maxima (no chain of dependent comparisons); the maximum of the
         // values is the same in any order
-        let mut m4 = [f64::NEG_INFINITY; 4];
-        for k in (0..n - n % 4).step_by(4) {
-            for (j, m) in m4.iter_mut().enumerate() {
-                *m = m.max(value(k + j));
+        let mut m8 = [f64::NEG_INFINITY; 8];
+        for k in (0..n - n % 8).step_by(8) {
+            for (j, m) in m8.iter_mut().enumerate() {
+                let v = value(k + j);
+                *m = if v > *m { v } else { *m };
             }
         }
-        for k in n - n % 4..n {
-            m4[0] = m4[0].max(value(k));
+        for k in n - n % 8..n {
+            let v = value(k);
+            m8[0] = if v > m8[0] { v } else { m8[0] };
         }
-        let max = m4[0].max(m4[1]).max(m4[2].max(m4[3]));
+        let max = m8.iter().fold(f64::NEG_INFINITY, |a, &b| a.max(b));
         let mut best = 0;
         let mut best_d = f64::INFINITY;
         for k in 0..n {
@@ -505,6 +524,27 @@ mod tests {
             for k in 0..360 {
                 let inside = wrap(g.phi(k) - c).abs() < h;
                 assert_eq!(arc.contains(k), inside, "c={c} h={h} k={k}");
+            }
+        }
+    }
+
+    #[test]
+    fn max_of_is_the_folded_maximum() {
+        let mut seed = 7u64;
+        let mut rnd = || {
+            seed ^= seed << 13;
+            seed ^= seed >> 7;
+            seed ^= seed << 17;
+            (seed >> 11) as f64 / (1u64 << 53) as f64
+        };
+        for len in 0..40 {
+            let mut v: Vec<f64> = (0..len).map(|_| rnd() * 4.0 - 2.0).collect();
+            if len % 3 == 1 {
+                v[len / 2] = f64::NAN;
+            }
+            for start in [0.0, f64::NEG_INFINITY] {
+                let want = v.iter().fold(start, |a, &b| a.max(b));
+                assert_eq!(max_of(&v, start).to_bits(), want.to_bits(), "len {len}");
             }
         }
     }

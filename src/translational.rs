@@ -1009,7 +1009,6 @@ pub fn mix(goal: &[f64], obstacle: &[f64], mix: &mut [f64]) {
 /// [`SIDE_ENTER`] of `phi_t`, or the committed side scores less than half the other: the robot
 /// goes around an obstacle on the side it chose instead of dithering in front of it.
 /// Returns the chosen bin and the new side.
-#[inline(never)]
 pub fn committed_argmax(
     grid: &DirectionGrid,
     mix: &[f64],
@@ -1018,24 +1017,47 @@ pub fn committed_argmax(
     band: f64,
     side: i8,
 ) -> (usize, i8) {
-    let best_all = grid.argmax_within(
-        |k| mix[k],
-        prev,
-        band * mix.iter().copied().fold(0.0, f64::max),
-    );
+    committed_argmax_into(grid, mix, phi_t, prev, band, side, &mut Vec::new())
+}
+
+/// [`committed_argmax`] with a buffer for the committed side's values (no allocation once
+/// warm).
+#[inline(never)]
+pub(crate) fn committed_argmax_into(
+    grid: &DirectionGrid,
+    mix: &[f64],
+    phi_t: f64,
+    prev: f64,
+    band: f64,
+    side: i8,
+    sided: &mut Vec<f64>,
+) -> (usize, i8) {
+    let best_all = grid.argmax_within(|k| mix[k], prev, band * max_from_zero(mix));
     let off = |k: usize| wrap_near(grid.phi(k) - phi_t);
     let mut side = side;
     if side != 0 {
         let s = side as f64;
-        let allowed = |k: usize| s * off(k) >= -SIDE_EXCLUDE;
-        let max_side = (0..mix.len())
-            .filter(|&k| allowed(k))
-            .map(|k| mix[k])
-            .fold(0.0, f64::max);
+        // the committed side's values, -1 for the directions set aside (a loop without
+        // branches: for phi_t in [-pi, pi], as from atan2, wrap_near is wrap_diff)
+        sided.clear();
+        sided.resize(mix.len(), 0.0);
+        let in_range = (-PI..=PI).contains(&phi_t);
+        let keep = |phi: f64| {
+            let o = if in_range {
+                wrap_diff(phi - phi_t)
+            } else {
+                wrap_near(phi - phi_t)
+            };
+            s * o >= -SIDE_EXCLUDE
+        };
+        for ((o, &phi), &v) in sided.iter_mut().zip(grid.phis()).zip(mix) {
+            *o = if keep(phi) { v } else { -1.0 };
+        }
+        let max_side = max_from_zero(sided);
         let max_all = mix[best_all];
         if max_side >= 0.5 * max_all && max_side > 0.0 {
             let k = grid.argmax_within(
-                |k| if allowed(k) { mix[k] } else { -1.0 },
+                |k| sided[k],
                 prev,
                 (band * max_side).max(crate::grid::TIE_EPS),
             );
@@ -1051,6 +1073,11 @@ pub fn committed_argmax(
         side = if o > 0.0 { 1 } else { -1 };
     }
     (best_all, side)
+}
+
+/// `max(0, values...)` (NaN ignored, as by `f64::max`) with eight independent maxima.
+fn max_from_zero(values: &[f64]) -> f64 {
+    crate::grid::max_of(values, 0.0)
 }
 
 /// D7: deviation from the target direction that starts a side commitment \[rad\] (20 deg).
