@@ -104,6 +104,68 @@ fn atan_unit<const FMA: bool>(r: f64) -> f64 {
     r * p
 }
 
+/// Largest error \[rad\] of [`atan2_f32`] and [`atan2_f32_first_quadrant`] (measured: below
+/// 4e-7, polynomial and single-precision rounding together; see the test `atan2_f32_error`).
+pub(crate) const ATAN2_F32_ERROR: f64 = 6e-7;
+
+/// Coefficients of `atan(x) / x` as a polynomial in `x^2` on `[0, 1]` in single precision
+/// (weighted least squares towards the minimax fit, degree 7: 4e-8 in exact arithmetic).
+pub(crate) const ATAN_POLY_F32: [f32; 8] = [
+    0.999_999_34,
+    -0.333_298_6,
+    0.199_465_66,
+    -0.139_086_29,
+    0.096_421_97,
+    -0.055_912_327,
+    0.021_862_958,
+    -0.004_054_567,
+];
+
+/// `atan(r)`, `r` in `[0, 1]`, in single precision with fused multiply-adds (Estrin's scheme).
+#[inline(always)]
+fn atan_unit_f32(r: f32) -> f32 {
+    let c = &ATAN_POLY_F32;
+    let z = r * r;
+    let z2 = z * z;
+    let z4 = z2 * z2;
+    let b0 = c[3].mul_add(z, c[2]).mul_add(z2, c[1].mul_add(z, c[0]));
+    let b1 = c[7].mul_add(z, c[6]).mul_add(z2, c[5].mul_add(z, c[4]));
+    r * b1.mul_add(z4, b0)
+}
+
+/// `atan2(y, x)` in single precision to within [`ATAN2_F32_ERROR`], in `[-pi, pi]`, with the
+/// conventions of [`atan2_fast`]; for code compiled with the `fma` target feature (otherwise
+/// `mul_add` is a library call). An estimate for locating bins, as [`atan2_fast`] is.
+#[inline(always)]
+pub(crate) fn atan2_f32(y: f32, x: f32) -> f32 {
+    let (ax, ay) = (x.abs(), y.abs());
+    let swap = ay > ax;
+    let num = if swap { ax } else { ay };
+    let den = if swap { ay } else { ax };
+    let a = atan_unit_f32(num / den.max(f32::MIN_POSITIVE));
+    let a = if swap {
+        std::f32::consts::FRAC_PI_2 - a
+    } else {
+        a
+    };
+    let a = if x < 0.0 { std::f32::consts::PI - a } else { a };
+    a.copysign(y)
+}
+
+/// [`atan2_f32`] for `y > 0`, `x >= 0`: fewer operations, `pi/2` (rounded) for `x = 0`.
+#[inline(always)]
+pub(crate) fn atan2_f32_first_quadrant(y: f32, x: f32) -> f32 {
+    let swap = y > x;
+    let num = if swap { x } else { y };
+    let den = if swap { y } else { x };
+    let a = atan_unit_f32(num / den);
+    if swap {
+        std::f32::consts::FRAC_PI_2 - a
+    } else {
+        a
+    }
+}
+
 /// [`atan2_fast`] of every point `(x, y)` into `out` (cleared first), in a loop the compiler
 /// vectorises; on x86-64 CPUs with AVX2 (checked at run time) it is compiled for 4 lanes. The
 /// same values on every CPU.
@@ -163,6 +225,37 @@ mod tests {
             assert!((-FRAC_PI_2..FRAC_PI_2).contains(&w));
             assert!(((a - w) / PI - ((a - w) / PI).round()).abs() < 1e-9);
         }
+    }
+
+    #[test]
+    fn atan2_f32_error() {
+        let mut worst = 0.0f64;
+        let steps = 400_000;
+        for i in 0..=steps {
+            let t = -PI + TAU * i as f64 / steps as f64;
+            for r in [1e-3, 0.3, 1.0, 7.5, 1e3] {
+                let (y, x) = ((r * t.sin()) as f32, (r * t.cos()) as f32);
+                // against the exact angle of the single-precision point
+                let want = (y as f64).atan2(x as f64);
+                let e = (atan2_f32(y, x) as f64 - want).abs();
+                worst = worst.max(e.min((e - TAU).abs()));
+                if y > 0.0 && x >= 0.0 {
+                    let e = (atan2_f32_first_quadrant(y, x) as f64 - want).abs();
+                    worst = worst.max(e);
+                }
+            }
+        }
+        assert!(worst <= ATAN2_F32_ERROR, "worst error {worst:e}");
+        assert!(
+            worst > ATAN2_F32_ERROR / 20.0,
+            "worst error {worst:e}: the bound is loose"
+        );
+        assert_eq!(atan2_f32(0.0, 0.0), 0.0);
+        assert_eq!(atan2_f32(-0.0, -1.0), -std::f32::consts::PI);
+        assert_eq!(
+            atan2_f32_first_quadrant(1.0, 0.0),
+            std::f32::consts::FRAC_PI_2
+        );
     }
 
     #[test]

@@ -1,7 +1,10 @@
 //! Translational motion (paper section 3.1, SPEC section 3): collision windows and the
 //! obstacle MF (eq. 3, 4), the goal MF (eq. 5, 6), mixing and defuzzification (eq. 7-9).
 
-use crate::angle::{atan2_fast_first_quadrant, atan2_fast_with, wrap, ATAN2_FAST_ERROR};
+use crate::angle::{
+    atan2_f32, atan2_f32_first_quadrant, atan2_fast_first_quadrant, atan2_fast_with, wrap,
+    ATAN2_F32_ERROR, ATAN2_FAST_ERROR,
+};
 use crate::footprint::{Circle, FootprintTables};
 use crate::gaps::{segment_distance, Run, Runs};
 use crate::grid::{wrap_diff, wrap_near, ArcMinimum, DirectionGrid, MinPainter};
@@ -129,11 +132,14 @@ pub(crate) fn window_decides(ci: &Circle, p: [f64; 2], big_r: f64, c: f64, s: f6
 /// after them; BENCHMARKS.md). The estimates only locate bins (see [`EDGE_MARGIN`]), so the
 /// results are the same on every CPU.
 #[inline]
+#[allow(clippy::too_many_arguments)]
 fn estimate_spans(
     bins_per_rad: f64,
     n: usize,
     ci: &Circle,
     near: &[(f64, [f64; 2])],
+    xs: &[f64],
+    ys: &[f64],
     d_s: f64,
     firsts: &mut [i32],
     counts: &mut [i32],
@@ -142,12 +148,238 @@ fn estimate_spans(
     {
         if std::arch::is_x86_feature_detected!("avx2") && std::arch::is_x86_feature_detected!("fma")
         {
-            // SAFETY: the CPU supports AVX2 and FMA (checked just above).
-            unsafe { estimate_spans_avx2(bins_per_rad, n, ci, near, d_s, firsts, counts) };
+            if n <= F32_MAX_DIRECTIONS && (1e-6..=1e6).contains(&(ci.radius + d_s)) {
+                // SAFETY: the CPU supports AVX2 and FMA (checked just above).
+                unsafe { estimate_spans_f32_avx2(n, ci, xs, ys, d_s, firsts, counts) };
+            } else {
+                // SAFETY: as above.
+                unsafe { estimate_spans_avx2(bins_per_rad, n, ci, near, d_s, firsts, counts) };
+            }
             return;
         }
     }
     estimate_spans_loop::<false>(bins_per_rad, n, ci, near, d_s, firsts, counts);
+}
+
+/// Grids up to this many bins take the single-precision estimates ([`span_f32`]); finer grids
+/// would send too many windows to the second estimate (the margin grows with N).
+const F32_MAX_DIRECTIONS: usize = 4096;
+
+/// Margin \[bins\] of the single-precision estimates ([`span_f32`]) for a grid of `n` bins:
+/// more than ten times their largest error, [`ATAN2_F32_ERROR`] for each of the two angles
+/// plus the rounding of the point to single precision (`2^-24` rad) times `N / 2 pi`, and four
+/// roundings of a value below `N` in bins.
+fn margin_f32(n: usize) -> f32 {
+    let bins_per_rad = n as f64 / TAU;
+    let rad = 10.0 * (2.0 * ATAN2_F32_ERROR + 2.0 * 2f64.powi(-24));
+    let rounding = 10.0 * 4.0 * n as f64 * 2f64.powi(-24);
+    (rad * bins_per_rad + rounding) as f32
+}
+
+/// The span of [`span_of_edges`] from single-precision estimates: the point's offset from the
+/// circle's centre and `rho^2 - R^2` in double precision (as in [`window_edges`]), the two
+/// angles in single precision, 8 lanes in the AVX2 loop; `(first, -1)` when an edge lies within
+/// [`margin_f32`] of a bin (or on the circle, at its centre), for the double-precision estimate
+/// to decide ([`span_or_exact`]). `N <= F32_MAX_DIRECTIONS`, a multiple of 4.
+#[inline(always)]
+fn span_f32(
+    ci: &Circle,
+    big_r: f64,
+    bins_per_rad: f32,
+    n: i32,
+    margin: f32,
+    p: [f64; 2],
+) -> (i32, i32) {
+    let qx = p[0] - ci.center[0];
+    let qy = p[1] - ci.center[1];
+    let rho2 = qx * qx + qy * qy;
+    let r2 = big_r * big_r;
+    let diff = rho2 - r2;
+    // (not within 1e-6 R of the centre, nor so near 0 that the offset is subnormal in single
+    // precision)
+    let sure = (diff.abs() > r2 * WINDOW_MARGIN) & (rho2 > r2 * 1e-12) & (rho2 > 1e-60);
+    // inside the margin s = 0: the tangent is pi/2
+    let s = (diff.max(0.0) as f32).sqrt();
+    let half = atan2_f32_first_quadrant(big_r as f32, s);
+    let beta = atan2_f32(qy as f32, qx as f32);
+    // edges in bins from the direction -pi + N / 2 bins (bin N / 2 at angle 0)
+    let mid = beta * bins_per_rad;
+    let h = half * bins_per_rad;
+    let (e1, e2) = (mid - h, mid + h);
+    let nf = n as f32;
+    // NaN fails these tests; the edges lie within 3 N / 4 of 0
+    let ok = sure & (e1 > -nf) & (e2 < nf);
+    let (e1, e2) = if ok { (e1, e2) } else { (0.5, 0.5) };
+    let (f1, f2) = (e1.floor(), e2.floor());
+    let ok = ok & ((e1 - f1 - 0.5).abs().max((e2 - f2 - 0.5).abs()) <= 0.5 - margin);
+    // SAFETY: -N < f1, f2 < N: both fit an i32
+    let (i1, i2) = unsafe { (f1.to_int_unchecked::<i32>(), f2.to_int_unchecked::<i32>()) };
+    let mut first = i1 + 1 + n / 2;
+    let count = i2 - i1;
+    // first in (-N / 4, 5 N / 4]
+    first += n * (first < 0) as i32;
+    first -= n * (first >= n) as i32;
+    let empty = count <= 0;
+    let first = if empty { 0 } else { first };
+    let count = if empty { 0 } else { count };
+    (first, if ok { count } else { -1 })
+}
+
+/// [`span_f32`] for every point `(xs[j], ys[j])`, 8 at a time with AVX2 and FMA
+/// intrinsics, operation for operation as [`span_f32`] computes it (the same bits; tested).
+#[cfg(target_arch = "x86_64")]
+#[target_feature(enable = "avx2,fma")]
+fn estimate_spans_f32_avx2(
+    n: usize,
+    ci: &Circle,
+    xs: &[f64],
+    ys: &[f64],
+    d_s: f64,
+    firsts: &mut [i32],
+    counts: &mut [i32],
+) {
+    use std::arch::x86_64::*;
+    let m = xs.len().min(ys.len()).min(firsts.len()).min(counts.len());
+    let big_r = ci.radius + d_s;
+    let bins_per_rad = (n as f64 / TAU) as f32;
+    let margin = margin_f32(n);
+    let ni = n as i32;
+    let r2 = big_r * big_r;
+    let c = &crate::angle::ATAN_POLY_F32;
+    let mut j = 0;
+    // SAFETY: AVX2 and FMA are enabled for this function; every load and store below reads
+    // or writes 8 elements from index j, j + 8 <= m, of slices at least m long.
+    unsafe {
+        let cx = _mm256_set1_pd(ci.center[0]);
+        let cy = _mm256_set1_pd(ci.center[1]);
+        let vr2 = _mm256_set1_pd(r2);
+        let band = _mm256_set1_pd(r2 * WINDOW_MARGIN);
+        let tiny = _mm256_set1_pd(r2 * 1e-12);
+        let floor_ = _mm256_set1_pd(1e-60);
+        let abs64 = _mm256_castsi256_pd(_mm256_set1_epi64x(i64::MAX));
+        let zero64 = _mm256_setzero_pd();
+        let sign = _mm256_castsi256_ps(_mm256_set1_epi32(i32::MIN));
+        let zero = _mm256_setzero_ps();
+        let half_c = _mm256_set1_ps(0.5);
+        let pi2 = _mm256_set1_ps(std::f32::consts::FRAC_PI_2);
+        let pi = _mm256_set1_ps(std::f32::consts::PI);
+        let minpos = _mm256_set1_ps(f32::MIN_POSITIVE);
+        let vr = _mm256_set1_ps(big_r as f32);
+        let bpr = _mm256_set1_ps(bins_per_rad);
+        let nf = _mm256_set1_ps(ni as f32);
+        let neg_nf = _mm256_set1_ps(-(ni as f32));
+        let lim = _mm256_set1_ps(0.5 - margin);
+        let vn = _mm256_set1_epi32(ni);
+        let first_off = _mm256_set1_epi32(1 + ni / 2);
+        let minus_one = _mm256_set1_epi32(-1);
+        let izero = _mm256_setzero_si256();
+        let k = |v: f32| _mm256_set1_ps(v);
+        // the low 32 bits of each 64-bit lane of two masks as one 8-lane mask
+        let pack = |lo: __m256d, hi: __m256d| {
+            let idx = _mm256_setr_epi32(0, 2, 4, 6, 1, 3, 5, 7);
+            let l = _mm256_permutevar8x32_epi32(_mm256_castpd_si256(lo), idx);
+            let h = _mm256_permutevar8x32_epi32(_mm256_castpd_si256(hi), idx);
+            _mm256_castsi256_ps(_mm256_permute2x128_si256(l, h, 0x20))
+        };
+        let to_ps = |lo: __m256d, hi: __m256d| {
+            _mm256_insertf128_ps(
+                _mm256_castps128_ps256(_mm256_cvtpd_ps(lo)),
+                _mm256_cvtpd_ps(hi),
+                1,
+            )
+        };
+        let atan_unit = |r: __m256| {
+            let z = _mm256_mul_ps(r, r);
+            let z2 = _mm256_mul_ps(z, z);
+            let z4 = _mm256_mul_ps(z2, z2);
+            let b0 = _mm256_fmadd_ps(
+                _mm256_fmadd_ps(k(c[3]), z, k(c[2])),
+                z2,
+                _mm256_fmadd_ps(k(c[1]), z, k(c[0])),
+            );
+            let b1 = _mm256_fmadd_ps(
+                _mm256_fmadd_ps(k(c[7]), z, k(c[6])),
+                z2,
+                _mm256_fmadd_ps(k(c[5]), z, k(c[4])),
+            );
+            _mm256_mul_ps(r, _mm256_fmadd_ps(b1, z4, b0))
+        };
+        while j + 8 <= m {
+            let part = |v: &[f64], o: usize| _mm256_loadu_pd(v.as_ptr().add(j + o));
+            let (qx0, qx1) = (
+                _mm256_sub_pd(part(xs, 0), cx),
+                _mm256_sub_pd(part(xs, 4), cx),
+            );
+            let (qy0, qy1) = (
+                _mm256_sub_pd(part(ys, 0), cy),
+                _mm256_sub_pd(part(ys, 4), cy),
+            );
+            let rho2 = |qx: __m256d, qy: __m256d| {
+                _mm256_add_pd(_mm256_mul_pd(qx, qx), _mm256_mul_pd(qy, qy))
+            };
+            let (rho0, rho1) = (rho2(qx0, qy0), rho2(qx1, qy1));
+            let (diff0, diff1) = (_mm256_sub_pd(rho0, vr2), _mm256_sub_pd(rho1, vr2));
+            let sure = |rho: __m256d, diff: __m256d| {
+                let a = _mm256_cmp_pd(_mm256_and_pd(diff, abs64), band, _CMP_GT_OQ);
+                let b = _mm256_cmp_pd(rho, tiny, _CMP_GT_OQ);
+                let c = _mm256_cmp_pd(rho, floor_, _CMP_GT_OQ);
+                _mm256_and_pd(_mm256_and_pd(a, b), c)
+            };
+            let ok = pack(sure(rho0, diff0), sure(rho1, diff1));
+            let dpos = to_ps(_mm256_max_pd(diff0, zero64), _mm256_max_pd(diff1, zero64));
+            let s = _mm256_sqrt_ps(dpos);
+            // atan2_f32_first_quadrant(R, s)
+            let swap_t = _mm256_cmp_ps(vr, s, _CMP_GT_OQ);
+            let num_t = _mm256_blendv_ps(vr, s, swap_t);
+            let den_t = _mm256_blendv_ps(s, vr, swap_t);
+            let at = atan_unit(_mm256_div_ps(num_t, den_t));
+            let half = _mm256_blendv_ps(at, _mm256_sub_ps(pi2, at), swap_t);
+            // atan2_f32(qy, qx)
+            let qx = to_ps(qx0, qx1);
+            let qy = to_ps(qy0, qy1);
+            let ax = _mm256_andnot_ps(sign, qx);
+            let ay = _mm256_andnot_ps(sign, qy);
+            let swap = _mm256_cmp_ps(ay, ax, _CMP_GT_OQ);
+            let num = _mm256_blendv_ps(ay, ax, swap);
+            let den = _mm256_max_ps(_mm256_blendv_ps(ax, ay, swap), minpos);
+            let a = atan_unit(_mm256_div_ps(num, den));
+            let a = _mm256_blendv_ps(a, _mm256_sub_ps(pi2, a), swap);
+            let xneg = _mm256_cmp_ps(qx, zero, _CMP_LT_OQ);
+            let a = _mm256_blendv_ps(a, _mm256_sub_ps(pi, a), xneg);
+            let beta = _mm256_or_ps(_mm256_andnot_ps(sign, a), _mm256_and_ps(sign, qy));
+            // the span
+            let mid = _mm256_mul_ps(beta, bpr);
+            let h = _mm256_mul_ps(half, bpr);
+            let (e1, e2) = (_mm256_sub_ps(mid, h), _mm256_add_ps(mid, h));
+            let ok = _mm256_and_ps(ok, _mm256_cmp_ps(e1, neg_nf, _CMP_GT_OQ));
+            let ok = _mm256_and_ps(ok, _mm256_cmp_ps(e2, nf, _CMP_LT_OQ));
+            let e1 = _mm256_blendv_ps(half_c, e1, ok);
+            let e2 = _mm256_blendv_ps(half_c, e2, ok);
+            let (f1, f2) = (_mm256_floor_ps(e1), _mm256_floor_ps(e2));
+            let d1 = _mm256_andnot_ps(sign, _mm256_sub_ps(_mm256_sub_ps(e1, f1), half_c));
+            let d2 = _mm256_andnot_ps(sign, _mm256_sub_ps(_mm256_sub_ps(e2, f2), half_c));
+            let ok = _mm256_and_ps(ok, _mm256_cmp_ps(_mm256_max_ps(d1, d2), lim, _CMP_LE_OQ));
+            let (i1, i2) = (_mm256_cvttps_epi32(f1), _mm256_cvttps_epi32(f2));
+            let first = _mm256_add_epi32(i1, first_off);
+            let count = _mm256_sub_epi32(i2, i1);
+            let first = _mm256_add_epi32(
+                first,
+                _mm256_and_si256(_mm256_cmpgt_epi32(izero, first), vn),
+            );
+            let over = _mm256_cmpgt_epi32(first, _mm256_sub_epi32(vn, _mm256_set1_epi32(1)));
+            let first = _mm256_sub_epi32(first, _mm256_and_si256(over, vn));
+            let filled = _mm256_cmpgt_epi32(count, izero);
+            let first = _mm256_and_si256(first, filled);
+            let count = _mm256_and_si256(count, filled);
+            let count = _mm256_blendv_epi8(minus_one, count, _mm256_castps_si256(ok));
+            _mm256_storeu_si256(firsts.as_mut_ptr().add(j) as *mut __m256i, first);
+            _mm256_storeu_si256(counts.as_mut_ptr().add(j) as *mut __m256i, count);
+            j += 8;
+        }
+    }
+    for i in j..m {
+        (firsts[i], counts[i]) = span_f32(ci, big_r, bins_per_rad, ni, margin, [xs[i], ys[i]]);
+    }
 }
 
 #[cfg(target_arch = "x86_64")]
@@ -279,7 +511,8 @@ pub(crate) fn span_of_edges(t1: f64, t2: f64, margin: f64, n: usize) -> (i32, i3
     (first, if ok { count } else { -1 })
 }
 
-/// The span `(first, count)` of [`span_of_edges`], or the exact path's when it has none.
+/// The span `(first, count)` of [`span_of_edges`] (or [`span_f32`]); when it has none, the
+/// double-precision estimate's, then the exact path's.
 #[inline(always)]
 fn span_or_exact(
     span: (i32, i32),
@@ -290,6 +523,26 @@ fn span_or_exact(
 ) -> (usize, usize) {
     if span.1 >= 0 {
         (span.0 as usize, span.1 as usize)
+    } else {
+        span_estimate_or_exact(grid, ci, p, d_s)
+    }
+}
+
+/// [`window_span`]'s two steps for one window: the double-precision estimate, then the exact
+/// path.
+#[inline(never)]
+fn span_estimate_or_exact(
+    grid: &DirectionGrid,
+    ci: &Circle,
+    p: [f64; 2],
+    d_s: f64,
+) -> (usize, usize) {
+    let n = grid.len();
+    let bins_per_rad = n as f64 / TAU;
+    let (t1, t2) = window_edges::<false>(bins_per_rad, n as f64, ci, p, d_s);
+    let (first, count) = span_of_edges(t1, t2, EDGE_MARGIN * bins_per_rad, n);
+    if count >= 0 {
+        (first as usize, count as usize)
     } else {
         window_span_exact(grid, ci, p, d_s)
     }
@@ -476,9 +729,17 @@ pub(crate) fn nearest_in_windows(
 #[derive(Debug, Clone, Default)]
 pub(crate) struct MinimumScratch {
     arcs: ArcMinimum,
-    spans: Vec<i32>,
+    spans: SpanScratch,
     sparse: Vec<(f64, [f64; 2])>,
     part: Vec<f64>,
+}
+
+/// Buffers of [`nearest_in_point_windows`]: the spans of one circle's windows and the points'
+/// coordinates; no allocation once warm.
+#[derive(Debug, Clone, Default)]
+pub(crate) struct SpanScratch {
+    spans: Vec<i32>,
+    coords: Vec<f64>,
 }
 
 /// In a dense scan, runs of at least this many members go through the sweep of
@@ -570,20 +831,26 @@ pub(crate) fn nearest_in_point_windows(
     near: &[(f64, [f64; 2])],
     limit: f64,
     table: &mut ArcMinimum,
-    spans: &mut Vec<i32>,
+    scratch: &mut SpanScratch,
     out: &mut Vec<f64>,
 ) {
     let n = grid.len();
     table.reset(n);
     let bins_per_rad = n as f64 / TAU;
     let m = near.len();
+    let SpanScratch { spans, coords } = scratch;
     if spans.len() < 2 * m {
         spans.resize(2 * m, 0);
     }
     let (firsts, counts) = spans[..2 * m].split_at_mut(m);
+    // the coordinates apart (contiguous loads for the single-precision estimates)
+    coords.clear();
+    coords.extend(near.iter().map(|e| e.1[0]));
+    coords.extend(near.iter().map(|e| e.1[1]));
+    let (xs, ys) = coords.split_at(m);
     for ci in circles {
         // the spans first, in a loop without branches (vectorised), then the records
-        estimate_spans(bins_per_rad, n, ci, near, d_s, firsts, counts);
+        estimate_spans(bins_per_rad, n, ci, near, xs, ys, d_s, firsts, counts);
         for ((&(d, p), &first), &count) in near.iter().zip(firsts.iter()).zip(counts.iter()) {
             if d >= limit {
                 continue;
@@ -1328,7 +1595,7 @@ mod tests {
                 &mut want,
             );
             let mut nearest = Vec::new();
-            let (mut table, mut edges) = (ArcMinimum::default(), Vec::new());
+            let (mut table, mut edges) = (ArcMinimum::default(), SpanScratch::default());
             // any order of the points gives the same minimum
             let shuffled: Vec<_> = near.iter().rev().copied().collect();
             nearest_in_point_windows(
@@ -1482,7 +1749,8 @@ mod tests {
         let mut rnd = uniform(0x0bad_cafe_1234_5678u64);
         let mut estimated = 0usize;
         let mut total = 0usize;
-        for &n in &[8usize, 360, 720, 1440] {
+        let mut vectorised = 0usize;
+        for &n in &[8usize, 360, 720, 1440, 4096, 8192] {
             let g = DirectionGrid::new(n).unwrap();
             let bins_per_rad = n as f64 / TAU;
             for case in 0..12 {
@@ -1505,6 +1773,12 @@ mod tests {
                             // an edge exactly on a bin
                             let half = (big_r / rho.max(big_r)).asin();
                             g.phi((rnd() * n as f64) as usize % n) + half
+                        } else if j % 5 == 0 {
+                            // an edge 1e-7 to 1e-1 bins from a bin, either side
+                            let half = (big_r / rho.max(big_r)).asin();
+                            let off = 10f64.powf(-1.0 - 6.0 * rnd()) * g.step();
+                            let off = if j % 2 == 0 { off } else { -off };
+                            g.phi((rnd() * n as f64) as usize % n) + half + off
                         } else {
                             TAU * rnd()
                         };
@@ -1516,9 +1790,32 @@ mod tests {
                 let (mut f, mut c) = (vec![0i32; m], vec![0i32; m]);
                 let (mut f0, mut c0) = (vec![0i32; m], vec![0i32; m]);
                 let (mut f1, mut c1) = (vec![0i32; m], vec![0i32; m]);
-                estimate_spans(bins_per_rad, n, &ci, &near, d_s, &mut f, &mut c);
+                let xs: Vec<f64> = near.iter().map(|e| e.1[0]).collect();
+                let ys: Vec<f64> = near.iter().map(|e| e.1[1]).collect();
+                estimate_spans(bins_per_rad, n, &ci, &near, &xs, &ys, d_s, &mut f, &mut c);
                 estimate_spans_loop::<false>(bins_per_rad, n, &ci, &near, d_s, &mut f0, &mut c0);
                 estimate_spans_loop::<true>(bins_per_rad, n, &ci, &near, d_s, &mut f1, &mut c1);
+                // the single-precision estimates one by one, and 8 at a time where the CPU can
+                let single: Vec<(i32, i32)> = near
+                    .iter()
+                    .map(|e| {
+                        let bpr = bins_per_rad as f32;
+                        span_f32(&ci, big_r, bpr, n as i32, margin_f32(n), e.1)
+                    })
+                    .collect();
+                #[cfg(target_arch = "x86_64")]
+                if n <= F32_MAX_DIRECTIONS
+                    && std::arch::is_x86_feature_detected!("avx2")
+                    && std::arch::is_x86_feature_detected!("fma")
+                {
+                    let (mut fv, mut cv) = (vec![0i32; m], vec![0i32; m]);
+                    // SAFETY: the CPU supports AVX2 and FMA (checked just above).
+                    unsafe { estimate_spans_f32_avx2(n, &ci, &xs, &ys, d_s, &mut fv, &mut cv) };
+                    for j in 0..m {
+                        assert_eq!((fv[j], cv[j]), single[j], "8 lanes: n {n} point {j}");
+                    }
+                    vectorised += 1;
+                }
                 let norm = |s: (usize, usize)| if s.1 == 0 { (0, 0) } else { s };
                 for (j, &(_, p)) in near.iter().enumerate() {
                     let want = norm(window_span_exact(&g, &ci, p, d_s));
@@ -1526,6 +1823,7 @@ mod tests {
                         ("batch", (f[j], c[j])),
                         ("plain", (f0[j], c0[j])),
                         ("fused", (f1[j], c1[j])),
+                        ("single", single[j]),
                     ] {
                         let got = norm(span_or_exact(span, &g, &ci, p, d_s));
                         assert_eq!(got, want, "{name}: n {n} case {case} point {j} {p:?}");
@@ -1533,7 +1831,7 @@ mod tests {
                             assert!((span.0 as usize) < n, "{name}: first {} of {n}", span.0);
                         }
                     }
-                    if j % 7 >= 3 && j % 11 != 0 {
+                    if j % 7 >= 3 && j % 11 != 0 && j % 5 != 0 {
                         total += 1;
                         estimated += (c[j] >= 0) as usize;
                     }
@@ -1541,11 +1839,16 @@ mod tests {
             }
         }
         // the special points (on the circle, at its centre, edges on bins) take the exact
-        // path; the others nearly all the estimate
+        // path; the others nearly all the first estimate
         assert!(
-            estimated * 10 > total * 6,
+            100 * estimated >= 95 * total,
             "{estimated} of {total} by the estimate"
         );
+        #[cfg(target_arch = "x86_64")]
+        if std::arch::is_x86_feature_detected!("avx2") && std::arch::is_x86_feature_detected!("fma")
+        {
+            assert!(vectorised > 0);
+        }
     }
 
     #[test]
