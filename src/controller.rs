@@ -137,6 +137,9 @@ pub struct Controller {
     free: Vec<f64>,
     /// Whether this cycle's scan is dense (the runs serve eq. 4 and eq. 15 too).
     dense: bool,
+    /// Tests: never take the runs for eq. 4 and 15 (to compare both ways).
+    #[cfg(test)]
+    force_sparse: bool,
     // memory of the default mode (D7): the last heading relative to the target direction, and
     // the committed side; unused in paper mode
     last_heading: Option<f64>,
@@ -181,6 +184,8 @@ impl Controller {
             minimum: translational::MinimumScratch::default(),
             free: Vec::new(),
             dense: false,
+            #[cfg(test)]
+            force_sparse: false,
             last_heading: None,
             side: 0,
         })
@@ -429,6 +434,10 @@ impl Controller {
             }
         }
         self.dense = self.near_t.len() >= translational::DENSE_POINTS_PER_BIN * self.grid.len();
+        #[cfg(test)]
+        if self.force_sparse {
+            self.dense = false;
+        }
     }
 
     /// Departure D8: the points the translation and the gate see: the real points within
@@ -844,6 +853,70 @@ fn check_goal(goal: [f64; 2]) -> Result<()> {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    /// A dense scan gives the same bits with the runs for eq. 4 and 15 as without them (the
+    /// two ways of the interval minimum), in both modes, over a few consecutive steps.
+    #[test]
+    fn dense_and_sparse_ways_agree() {
+        use crate::footprint::{Arm, Side};
+        use crate::params::Mode;
+        use crate::sim::{Lidar, LidarConfig, Obstacle, ObstacleShape, World};
+        let seg = |name: &str, a, b| Obstacle::new(name, ObstacleShape::Segment { a, b }).unwrap();
+        let world = World::new(vec![
+            seg("left", [-1.0, 1.2], [9.0, 1.2]),
+            seg("right", [-1.0, -1.2], [9.0, -1.2]),
+            Obstacle::new("box", ObstacleShape::from_ranges([3.8, 4.2], [0.1, 1.2])).unwrap(),
+        ])
+        .unwrap();
+        let arm = |side, y: f64| Arm {
+            side,
+            axis: [0.0, y],
+            length: 0.25,
+            radius: 0.25,
+            angle: 45f64.to_radians(),
+        };
+        let fp =
+            Footprint::with_arms(0.35, &[arm(Side::Left, 0.25), arm(Side::Right, -0.25)]).unwrap();
+        for (beams, noise) in [(4000, 0.0), (4000, 0.01)] {
+            let mut lidar = Lidar::new(LidarConfig {
+                beams,
+                fov: std::f64::consts::TAU,
+                range_max: 4.0,
+                noise_std: noise,
+                seed: 3,
+            })
+            .unwrap();
+            let ranges = lidar.scan(&world, [2.8, -0.2, 0.0], 0.0).to_vec();
+            let (angle_min, inc) = lidar.angles();
+            let scan = LaserScan::new(&ranges, angle_min, inc);
+            for mode in [Mode::Paper, Mode::Default] {
+                let params = Params {
+                    mode,
+                    directions: 360,
+                    ..Params::default()
+                };
+                let mut runs = Controller::new(fp.clone(), params).unwrap();
+                let mut points = Controller::new(fp.clone(), params).unwrap();
+                points.force_sparse = true;
+                for step in 0..3 {
+                    let goal = [4.2 - 0.1 * step as f64, 0.2];
+                    let a = runs.step_scan(&scan, goal).unwrap();
+                    let b = points.step_scan(&scan, goal).unwrap();
+                    assert!(runs.dense && !points.dense, "{beams} beams");
+                    assert_eq!(format!("{a:?}"), format!("{b:?}"), "{mode:?} step {step}");
+                    let (ma, mb) = (runs.memberships(), points.memberships());
+                    for (x, y) in [
+                        (&ma.t_mu_o, &mb.t_mu_o),
+                        (&ma.r_mu_e, &mb.r_mu_e),
+                        (&ma.w_e, &mb.w_e),
+                        (&ma.t_mu_mix, &mb.t_mu_mix),
+                    ] {
+                        assert!(x.iter().zip(y).all(|(p, q)| p.to_bits() == q.to_bits()));
+                    }
+                }
+            }
+        }
+    }
 
     /// `step_points` orders the points by (atan2, range, index) exactly, also where the angle
     /// estimates cannot tell points apart: signed zeros, the origin, +-pi, equal angles,

@@ -747,8 +747,12 @@ pub(crate) struct SpanScratch {
 pub(crate) const SWEEP_MIN_MEMBERS: usize = 32;
 
 /// A scan is dense (worth the runs for eq. 4 and 15) when it has at least this many points
-/// within `t_l_th` per direction bin.
-pub(crate) const DENSE_POINTS_PER_BIN: usize = 2;
+/// within `t_l_th` per direction bin. Only speed depends on it (both ways give the same bits).
+/// With the single-precision estimates the windows one by one are the faster way up to about
+/// 4 points per bin (corridor scene, paper mode: 2.7 per bin 58-60 -> 42-45 us, 3.8 per bin
+/// 120 -> 113-115 us; 7.6 per bin 97 against 107-118, 9.5 per bin 235 against 273-277 us for
+/// the runs); it was 2 before them.
+pub(crate) const DENSE_POINTS_PER_BIN: usize = 4;
 
 /// Interval minimum of eq. 4 / eq. 15 (see [`nearest_in_point_windows`]) over the points
 /// `near`. With `runs` (the same points as near-linear runs, for a dense scan) the long runs
