@@ -465,12 +465,25 @@ impl ArcMinimum {
             let (lower, upper) = self.table.split_at_mut(l * n);
             let below = &mut lower[(l - 1) * n..];
             let this = &mut upper[..width];
-            // three plain loops over disjoint slices (they vectorise)
-            for (b, &v) in below[..width].iter_mut().zip(this.iter()) {
+            // cell k of the row below takes block k (k < width) and block k - h (h <= k < h +
+            // width): three plain loops over the stretches where it takes one, both, one
+            // (they vectorise; each cell of the row below is read and written once)
+            let (lo, hi) = (h.min(width), h.max(width));
+            for (b, &v) in below[..lo].iter_mut().zip(&this[..lo]) {
                 *b = if v < *b { v } else { *b };
             }
-            for (b, &v) in below[h..h + width].iter_mut().zip(this.iter()) {
-                *b = if v < *b { v } else { *b };
+            if width > h {
+                for ((b, &v), &w) in below[h..width]
+                    .iter_mut()
+                    .zip(&this[h..width])
+                    .zip(&this[..width - h])
+                {
+                    let m = if w < v { w } else { v };
+                    *b = if m < *b { m } else { *b };
+                }
+            }
+            for (b, &w) in below[hi..h + width].iter_mut().zip(&this[hi - h..width]) {
+                *b = if w < *b { w } else { *b };
             }
             this.fill(f64::INFINITY);
         }
@@ -648,7 +661,7 @@ mod tests {
         };
         let mut t = ArcMinimum::default();
         let mut out = Vec::new();
-        for &n in &[8usize, 12, 360, 720, 1000] {
+        for &n in &[8usize, 12, 360, 513, 720, 1000, 1023, 1024] {
             for round in 0..20 {
                 t.reset(n);
                 let mut want = vec![5.0f64; n];
