@@ -124,6 +124,7 @@ pub struct Controller {
     sided: Vec<f64>,
     near_t: Vec<(f64, [f64; 2])>,
     near_tv: Vec<(f64, [f64; 2])>,
+    /// The points within `r_l_th` when it differs from `t_l_th` (else `near_t` holds them).
     near_r: Vec<(f64, [f64; 2])>,
     ring: Vec<[f64; 2]>,
     rotated: Vec<Circle>,
@@ -418,6 +419,8 @@ impl Controller {
         // hypot >= max(|x|, |y|): a point that far is beyond both thresholds, and only these
         // comparisons read its range (here and in close_gaps), so +inf stands for it
         let reach = p.t_threshold.max(p.r_threshold);
+        // with equal thresholds (the default) eq. 15 reads `near_t` (see `near_r`)
+        let same = p.r_threshold == p.t_threshold;
         for &q in &self.pts {
             let d = if q[0].abs().max(q[1].abs()) >= reach {
                 f64::INFINITY
@@ -430,7 +433,9 @@ impl Controller {
             }
             if d < p.r_threshold {
                 self.ring.push(q);
-                self.near_r.push((d, q));
+                if !same {
+                    self.near_r.push((d, q));
+                }
             }
         }
         self.dense = self.near_t.len() >= translational::DENSE_POINTS_PER_BIN * self.grid.len();
@@ -663,7 +668,11 @@ impl Controller {
                 &self.grid,
                 &band,
                 0.0,
-                &self.near_r,
+                if p.r_threshold == p.t_threshold {
+                    &self.near_t
+                } else {
+                    &self.near_r
+                },
                 runs,
                 false,
                 p.r_threshold,
