@@ -909,13 +909,21 @@ fn capsule_bins(grid: &DirectionGrid, run: &Run, c: [f64; 2], rad: f64) -> (isiz
     if segment_distance(run.a, run.d, run.x_lo, run.x_hi, c) <= rad * (1.0 + 1e-9) + 1e-9 {
         return (0, n);
     }
+    // the fast atan2 (error 2e-10 rad, and about 1e-8 rad for asin near 1 from the square
+    // root) is far inside the two bins to spare: the same bins can be reached
     let end = |x: f64| {
         let (px, py) = (
             run.a[0] + x * run.d[0] - c[0],
             run.a[1] + x * run.d[1] - c[1],
         );
-        let r = px.hypot(py);
-        (py.atan2(px), (rad / r).min(1.0).asin())
+        let r2 = px * px + py * py;
+        // asin(min(rad / r, 1))
+        let half = if rad * rad >= r2 {
+            FRAC_PI_2
+        } else {
+            atan2_fast_first_quadrant::<false>(rad, (r2 - rad * rad).sqrt())
+        };
+        (atan2_fast_with::<false>(py, px), half)
     };
     let (ta, ha) = end(run.x_lo);
     let (tb, hb) = end(run.x_hi);
