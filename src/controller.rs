@@ -416,13 +416,16 @@ impl Controller {
         self.near_r.clear();
         self.ring.clear();
         self.pts_d.clear();
-        // hypot >= max(|x|, |y|): a point that far is beyond both thresholds, and only these
-        // comparisons read its range (here and in close_gaps), so +inf stands for it
+        // a point whose x^2 + y^2 (three roundings, relative error below 4e-16) exceeds
+        // reach^2 by more than 1e-12 is beyond both thresholds (and so is its hypot, within an
+        // ulp of the true range); only these comparisons read its range (here and in
+        // close_gaps), so +inf stands for it
         let reach = p.t_threshold.max(p.r_threshold);
+        let reach2 = reach * reach * (1.0 + 1e-12);
         // with equal thresholds (the default) eq. 15 reads `near_t` (see `near_r`)
         let same = p.r_threshold == p.t_threshold;
         for &q in &self.pts {
-            let d = if q[0].abs().max(q[1].abs()) >= reach {
+            let d = if q[0] * q[0] + q[1] * q[1] >= reach2 {
                 f64::INFINITY
             } else {
                 q[0].hypot(q[1])
