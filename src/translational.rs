@@ -528,8 +528,8 @@ fn span_or_exact(
     }
 }
 
-/// [`window_span`]'s two steps for one window: the double-precision estimate, then the exact
-/// path.
+/// The two later steps of locating one window: the double-precision estimate
+/// ([`window_edges`], [`span_of_edges`]), then the exact path ([`window_span_exact`]).
 #[inline(never)]
 fn span_estimate_or_exact(
     grid: &DirectionGrid,
