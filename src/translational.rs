@@ -124,14 +124,15 @@ pub(crate) fn window_decides(ci: &Circle, p: [f64; 2], big_r: f64, c: f64, s: f6
     }
 }
 
-/// The window of every point of `near` as a span of bins ([`window_edges`], [`span_of_edges`])
-/// into `firsts`, `counts` (count -1: the exact path decides): a loop without branches that
-/// the compiler vectorises; on x86-64 CPUs with AVX2 and FMA (checked at run time) the same
-/// loop is compiled for 4 lanes instead of 2, with fused multiply-adds (not for AVX-512: 8
-/// lanes made paper mode 10 % faster but the default mode 3-5 % slower, the clock being lower
-/// after them; BENCHMARKS.md). The estimates only locate bins (see [`EDGE_MARGIN`]), so the
-/// results are the same on every CPU.
-#[inline]
+/// The window of eq. 3 of every point of `near` (coordinates also as `xs`, `ys`) as a span of
+/// bins into `firsts`, `counts` (count -1: the next path decides, [`span_or_exact`]). On x86-64
+/// CPUs with AVX2 and FMA (checked at run time), for N <= [`F32_MAX_DIRECTIONS`]: the
+/// single-precision estimates of [`span_f32`], 8 points at a time; otherwise
+/// [`window_edges`] and [`span_of_edges`] in a loop without branches that the compiler
+/// vectorises, for 4 lanes with fused multiply-adds where AVX2 and FMA are there, else for 2.
+/// (Not AVX-512: 8 lanes of `f64` made paper mode 10 % faster but the default mode 3-5 % slower,
+/// the clock being lower after them; BENCHMARKS.md.) The estimates only locate bins (see
+/// [`EDGE_MARGIN`], [`margin_f32`]), so the results are the same on every CPU.
 #[allow(clippy::too_many_arguments)]
 fn estimate_spans(
     bins_per_rad: f64,
@@ -176,11 +177,12 @@ fn margin_f32(n: usize) -> f32 {
     (rad * bins_per_rad + rounding) as f32
 }
 
-/// The span of [`span_of_edges`] from single-precision estimates: the point's offset from the
-/// circle's centre and `rho^2 - R^2` in double precision (as in [`window_edges`]), the two
-/// angles in single precision, 8 lanes in the AVX2 loop; `(first, -1)` when an edge lies within
-/// [`margin_f32`] of a bin (or on the circle, at its centre), for the double-precision estimate
-/// to decide ([`span_or_exact`]). `N <= F32_MAX_DIRECTIONS`, a multiple of 4.
+/// The span of [`span_of_edges`] (the window of eq. 3 in bins) from single-precision estimates:
+/// the point's offset from the circle's centre and `rho^2 - R^2` in double precision (as in
+/// [`window_edges`]), the two angles in single precision, 8 lanes in the AVX2 loop;
+/// `(first, -1)` when an edge lies within [`margin_f32`] of a bin (or on the circle, at its
+/// centre), for the double-precision estimate to decide ([`span_or_exact`]).
+/// `N <= F32_MAX_DIRECTIONS`, a multiple of 4.
 #[inline(always)]
 fn span_f32(
     ci: &Circle,
@@ -624,8 +626,8 @@ fn reach_interval(
 
 /// The interval minimum of eq. 4 (and of the free distance of eq. 15) on runs: for every bin,
 /// the smallest range `|P|` among the members of the runs of `runs` with at least `min_members`
-/// members, with `|P| < limit` (real points only unless `virtual_points`) whose window of eq. 3 (union over `circles`, inflated by `d_s`)
-/// holds the bin; `limit` where none does. The same values, bit for bit, as painting every
+/// members, with `|P| < limit` (real points only unless `virtual_points`) whose window of
+/// eq. 3 (union over `circles`, inflated by `d_s`) holds the bin; `limit` where none does. The same values, bit for bit, as painting every
 /// window in ascending order of range: for each run, circle and bin, members are visited
 /// outward from the run's point nearest the robot, within the positions that can lie in the
 /// window, until the run's line (less its deviation) is farther than the best range.
@@ -825,7 +827,8 @@ pub(crate) fn nearest_in_windows_of(
 /// `w_min / 2 + d_s` at the origin and `d_s = 0`): `out[k]` = the smallest `|P_j|` among the
 /// points `near` (`(|P|, P)`) whose window (union over `circles`, SPEC 3) holds bin k, or
 /// `limit` where none does (points at `limit` or farther are skipped). Each window is located
-/// in O(1) ([`window_edges`], [`span_of_edges`], in a vectorised loop) and recorded in O(1) ([`ArcMinimum`]); no sorting.
+/// in O(1) ([`estimate_spans`], in a vectorised loop) and recorded in O(1) ([`ArcMinimum`]); no
+/// sorting.
 #[allow(clippy::too_many_arguments)]
 #[inline(never)]
 pub(crate) fn nearest_in_point_windows(
