@@ -425,7 +425,8 @@ impl Controller {
         // with equal thresholds (the default) eq. 15 reads `near_t` (see `near_r`)
         let same = p.r_threshold == p.t_threshold;
         for &q in &self.pts {
-            let d = if q[0] * q[0] + q[1] * q[1] >= reach2 {
+            // (`>`: with reach^2 overflowing to +inf no point is skipped)
+            let d = if q[0] * q[0] + q[1] * q[1] > reach2 {
                 f64::INFINITY
             } else {
                 q[0].hypot(q[1])

@@ -1757,10 +1757,22 @@ mod tests {
         assert!(zero_cases > 10, "{zero_cases} D1 results with a bin at 0");
     }
 
+    /// A circle near the origin, `d_s` 0 or 0.2 by `case`, and the inflated radius.
+    fn random_circle(rnd: &mut impl FnMut() -> f64, case: usize) -> (Circle, f64, f64) {
+        let ci = Circle {
+            center: [rnd() - 0.5, rnd() - 0.5],
+            radius: 0.05 + 0.4 * rnd(),
+        };
+        let d_s = [0.0, 0.2][case % 2];
+        let big_r = ci.radius + d_s;
+        (ci, d_s, big_r)
+    }
+
     #[test]
     fn batch_spans_equal_the_exact_arcs() {
-        // the vectorised loop of whichever width this CPU takes (AVX-512, AVX2 or the
-        // baseline), and both scalar forms, against the exact path, over whole batches
+        // the loop this CPU takes (single precision, 8 lanes, with AVX2 and FMA; double
+        // precision otherwise), both double-precision forms and the single-precision one point
+        // by point, against the exact path, over whole batches
         let mut rnd = uniform(0x0bad_cafe_1234_5678u64);
         let mut estimated = 0usize;
         let mut total = 0usize;
@@ -1769,12 +1781,7 @@ mod tests {
             let g = DirectionGrid::new(n).unwrap();
             let bins_per_rad = n as f64 / TAU;
             for case in 0..12 {
-                let ci = Circle {
-                    center: [rnd() - 0.5, rnd() - 0.5],
-                    radius: 0.05 + 0.4 * rnd(),
-                };
-                let d_s = [0.0, 0.2][case % 2];
-                let big_r = ci.radius + d_s;
+                let (ci, d_s, big_r) = random_circle(&mut rnd, case);
                 let near: Vec<(f64, [f64; 2])> = (0..1003)
                     .map(|j| {
                         let rho = match j % 7 {
@@ -1876,12 +1883,7 @@ mod tests {
             let g = DirectionGrid::new(n).unwrap();
             let bins_per_rad = n as f64 / TAU;
             for case in 0..4000 {
-                let ci = Circle {
-                    center: [rnd() - 0.5, rnd() - 0.5],
-                    radius: 0.05 + 0.4 * rnd(),
-                };
-                let d_s = [0.0, 0.2][case % 2];
-                let big_r = ci.radius + d_s;
+                let (ci, d_s, big_r) = random_circle(&mut rnd, case);
                 let a = TAU * rnd();
                 let rho = match case % 6 {
                     0 => big_r,
