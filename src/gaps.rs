@@ -320,8 +320,10 @@ impl Runs {
             for i in s_..t_ {
                 let q = self.pts[i];
                 let x = (q[0] - a[0]) * d[0] + (q[1] - a[1]) * d[1];
-                x_lo = x_lo.min(x);
-                x_hi = x_hi.max(x);
+                // selects, not f64::min / max (whose NaN handling lengthens the chain; x is
+                // never NaN)
+                x_lo = if x < x_lo { x } else { x_lo };
+                x_hi = if x > x_hi { x } else { x_hi };
                 self.order.push((x, i as u32));
             }
             let members = &mut self.order[start as usize..];
