@@ -131,7 +131,7 @@ pub(crate) fn window_decides(ci: &Circle, p: [f64; 2], big_r: f64, c: f64, s: f6
 /// [`window_edges`] and [`span_of_edges`] in a loop without branches that the compiler
 /// vectorises, for 4 lanes with fused multiply-adds where AVX2 and FMA are there, else for 2.
 /// (Not AVX-512: 8 lanes of `f64` made paper mode 10 % faster but the default mode 3-5 % slower,
-/// the clock being lower after them; BENCHMARKS.md.) The estimates only locate bins (see
+/// likely from a lower clock after them; BENCHMARKS.md.) The estimates only locate bins (see
 /// [`EDGE_MARGIN`], [`margin_f32`]), so the results are the same on every CPU.
 #[allow(clippy::too_many_arguments)]
 fn estimate_spans(
