@@ -198,8 +198,9 @@ fn span_f32(
     let r2 = big_r * big_r;
     let diff = rho2 - r2;
     // (not within 1e-6 R of the centre, nor so near 0 that the offset is subnormal in single
-    // precision)
-    let sure = (diff.abs() > r2 * WINDOW_MARGIN) & (rho2 > r2 * 1e-12) & (rho2 > 1e-60);
+    // precision, nor so far that it overflows there)
+    let sure =
+        (diff.abs() > r2 * WINDOW_MARGIN) & (rho2 > r2 * 1e-12) & (rho2 > 1e-60) & (rho2 < 1e70);
     // inside the margin s = 0: the tangent is pi/2
     let s = (diff.max(0.0) as f32).sqrt();
     let half = atan2_f32_first_quadrant(big_r as f32, s);
@@ -258,6 +259,7 @@ fn estimate_spans_f32_avx2(
         let band = _mm256_set1_pd(r2 * WINDOW_MARGIN);
         let tiny = _mm256_set1_pd(r2 * 1e-12);
         let floor_ = _mm256_set1_pd(1e-60);
+        let ceiling = _mm256_set1_pd(1e70);
         let abs64 = _mm256_castsi256_pd(_mm256_set1_epi64x(i64::MAX));
         let zero64 = _mm256_setzero_pd();
         let sign = _mm256_castsi256_ps(_mm256_set1_epi32(i32::MIN));
@@ -325,7 +327,8 @@ fn estimate_spans_f32_avx2(
                 let a = _mm256_cmp_pd(_mm256_and_pd(diff, abs64), band, _CMP_GT_OQ);
                 let b = _mm256_cmp_pd(rho, tiny, _CMP_GT_OQ);
                 let c = _mm256_cmp_pd(rho, floor_, _CMP_GT_OQ);
-                _mm256_and_pd(_mm256_and_pd(a, b), c)
+                let d = _mm256_cmp_pd(rho, ceiling, _CMP_LT_OQ);
+                _mm256_and_pd(_mm256_and_pd(a, b), _mm256_and_pd(c, d))
             };
             let ok = pack(sure(rho0, diff0), sure(rho1, diff1));
             let dpos = to_ps(_mm256_max_pd(diff0, zero64), _mm256_max_pd(diff1, zero64));
@@ -1785,13 +1788,18 @@ mod tests {
                 let near: Vec<(f64, [f64; 2])> = (0..1003)
                     .map(|j| {
                         let rho = match j % 7 {
+                            // beyond single precision now and then
+                            0 if j % 3 == 0 => 1e39 * (1.0 + rnd()),
                             0 => big_r,
                             1 => big_r * (1.0 + 1e-8 * (rnd() - 0.5)),
                             2 => 0.0,
                             3 => big_r * rnd(),
                             _ => big_r + 3.0 * rnd(),
                         };
-                        let a = if j % 11 == 0 {
+                        let a = if rho > 1e30 {
+                            // one coordinate beyond single precision, the other not
+                            [0.01, PI - 0.01, -0.01, PI + 0.01][j % 4]
+                        } else if j % 11 == 0 {
                             // an edge exactly on a bin
                             let half = (big_r / rho.max(big_r)).asin();
                             g.phi((rnd() * n as f64) as usize % n) + half
