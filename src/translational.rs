@@ -426,30 +426,6 @@ fn estimate_spans_loop<const FMA: bool>(
 const EDGE_MARGIN: f64 = 1e-7;
 const _: () = assert!(EDGE_MARGIN > 50.0 * (2.0 * ATAN2_FAST_ERROR + 1e-9));
 
-/// The window of eq. 3 (SPEC 3) of circle `ci` for point `p` as a span of bins
-/// `(first, count)`, `first < N`, cyclic: the same bins as
-/// `grid.arc(circle_window(ci, p, d_s))`. The edges `beta -+ half` are estimated with
-/// [`atan2_fast`] ([`window_edges`]); an edge within [`EDGE_MARGIN`] of a bin, or a point on
-/// the inflated circle, takes the exact path.
-#[cfg(test)]
-pub(crate) fn window_span(
-    grid: &DirectionGrid,
-    bins_per_rad: f64,
-    ci: &Circle,
-    p: [f64; 2],
-    d_s: f64,
-) -> (usize, usize) {
-    let n = grid.len();
-    let (t1, t2) = window_edges::<false>(bins_per_rad, n as f64, ci, p, d_s);
-    span_or_exact(
-        span_of_edges(t1, t2, EDGE_MARGIN * bins_per_rad, n),
-        grid,
-        ci,
-        p,
-        d_s,
-    )
-}
-
 /// The estimated edges of the window of eq. 3 in bins, plus one turn (`N`) so that both are
 /// positive: bin k sits at `-pi + k / bins_per_rad`, and the window holds the bins strictly
 /// between the edges. `half = atan2(R, sqrt(rho^2 - R^2)) = asin(R / rho)` outside the
@@ -533,8 +509,11 @@ fn span_or_exact(
     }
 }
 
-/// The two later steps of locating one window: the double-precision estimate
-/// ([`window_edges`], [`span_of_edges`]), then the exact path ([`window_span_exact`]).
+/// The window of eq. 3 (SPEC 3) of circle `ci` for point `p` as a span of bins
+/// `(first, count)`, `first < N`, cyclic: the same bins as
+/// `grid.arc(circle_window(ci, p, d_s))`. The double-precision estimate ([`window_edges`],
+/// [`span_of_edges`]) decides unless an edge lies within [`EDGE_MARGIN`] of a bin, or the
+/// point is on the inflated circle; then the exact path ([`window_span_exact`]) does.
 #[inline(never)]
 fn span_estimate_or_exact(
     grid: &DirectionGrid,
@@ -587,16 +566,9 @@ fn circle_window_holds_exact(
 /// The interval of positions `x` along `run` where a member can lie in the window of eq. 3 of
 /// a circle (centre `c`, inflated radius `rp` = radius + d_s + the run's deviation) for the
 /// bin direction `(cs, sn)`: `|b(x)| <= rp` and `a(x) > -e`, with `a`, `b` the coordinates of
-/// the run's line point relative to `c` along and across the direction. Returns
-/// `(lo, hi, alpha, beta, a0, b0)` (`a(x) = a0 + alpha x`, `b(x) = b0 + beta x`), or `None`.
-#[inline]
-fn reach_interval(
-    run: &Run,
-    c: [f64; 2],
-    rp: f64,
-    cs: f64,
-    sn: f64,
-) -> Option<(f64, f64, f64, f64, f64, f64)> {
+/// the run's line point relative to `c` along and across the direction, or `None`.
+#[inline(always)]
+fn reach_interval(run: &Run, c: [f64; 2], rp: f64, cs: f64, sn: f64) -> Option<Reach> {
     let ac = [run.a[0] - c[0], run.a[1] - c[1]];
     let alpha = run.d[0] * cs + run.d[1] * sn;
     let beta = run.d[0] * sn - run.d[1] * cs;
@@ -604,15 +576,18 @@ fn reach_interval(
     let b0 = ac[0] * sn - ac[1] * cs;
     let (mut lo, mut hi) = (run.x_lo, run.x_hi);
     let slack = 1e-9 * (1.0 + lo.abs().max(hi.abs()));
-    if beta.abs() > 1e-12 {
+    let inv_b = if beta.abs() > 1e-12 {
         let inv = 1.0 / beta;
         let x1 = (-rp - b0) * inv;
         let x2 = (rp - b0) * inv;
         lo = lo.max(x1.min(x2) - slack);
         hi = hi.min(x1.max(x2) + slack);
+        inv
     } else if b0.abs() > rp * (1.0 + 1e-9) {
         return None;
-    }
+    } else {
+        0.0
+    };
     let ea = run.e * (1.0 + 1e-9) + 1e-12;
     if alpha.abs() > 1e-12 {
         let xa = (-ea - a0) / alpha;
@@ -624,7 +599,28 @@ fn reach_interval(
     } else if a0 < -ea - 1e-9 {
         return None;
     }
-    (lo <= hi).then_some((lo, hi, alpha, beta, a0, b0))
+    (lo <= hi).then_some(Reach {
+        lo,
+        hi,
+        alpha,
+        beta,
+        a0,
+        b0,
+        inv_b,
+    })
+}
+
+/// The result of [`reach_interval`]: the positions `[lo, hi]`, the lines
+/// `a(x) = a0 + alpha x`, `b(x) = b0 + beta x`, and `1 / beta` (0 for `beta` near 0).
+#[derive(Debug, Clone, Copy)]
+struct Reach {
+    lo: f64,
+    hi: f64,
+    alpha: f64,
+    beta: f64,
+    a0: f64,
+    b0: f64,
+    inv_b: f64,
 }
 
 /// The interval minimum of eq. 4 (and of the free distance of eq. 15) on runs: for every bin,
@@ -686,7 +682,7 @@ pub(crate) fn nearest_in_windows(
                     continue;
                 }
                 let (cs, sn) = (grid.cos(kk), grid.sin(kk));
-                let Some((lo, hi, ..)) = reach_interval(run, ci.center, rp, cs, sn) else {
+                let Some(Reach { lo, hi, .. }) = reach_interval(run, ci.center, rp, cs, sn) else {
                     continue;
                 };
                 let xc = x0.clamp(lo, hi);
@@ -1030,7 +1026,6 @@ pub(crate) fn obstacle_mf_travel_runs(
         let big_r = ci.radius + d_s;
         let rp = big_r + run.e;
         let rp2 = rp * rp * (1.0 + 1e-9);
-        let ac = [run.a[0] - ci.center[0], run.a[1] - ci.center[1]];
         // the bins where the circle can reach a member: the directions from the circle's
         // centre that meet the run's segment inflated by rp (a capsule)
         let (k0, count) = capsule_bins(grid, run, ci.center, rp);
@@ -1049,40 +1044,19 @@ pub(crate) fn obstacle_mf_travel_runs(
                 continue;
             }
             let (c, s) = (grid.cos(kk), grid.sin(kk));
-            let alpha = run.d[0] * c + run.d[1] * s;
-            let beta = run.d[0] * s - run.d[1] * c;
-            let a0 = ac[0] * c + ac[1] * s;
-            let b0 = ac[0] * s - ac[1] * c;
             // members that can be reached: |b(x)| <= rp and a(x) > -e
-            let (mut lo, mut hi) = (run.x_lo, run.x_hi);
-            let slack = 1e-9 * (1.0 + lo.abs().max(hi.abs()));
-            let inv_b = if beta.abs() > 1e-12 {
-                let inv = 1.0 / beta;
-                let x1 = (-rp - b0) * inv;
-                let x2 = (rp - b0) * inv;
-                lo = lo.max(x1.min(x2) - slack);
-                hi = hi.min(x1.max(x2) + slack);
-                inv
-            } else {
-                if b0.abs() > rp * (1.0 + 1e-9) {
-                    continue;
-                }
-                0.0
+            let Some(Reach {
+                lo,
+                hi,
+                alpha,
+                beta,
+                a0,
+                b0,
+                inv_b,
+            }) = reach_interval(run, ci.center, rp, c, s)
+            else {
+                continue;
             };
-            let ea = run.e * (1.0 + 1e-9) + 1e-12;
-            if alpha.abs() > 1e-12 {
-                let xa = (-ea - a0) / alpha;
-                if alpha > 0.0 {
-                    lo = lo.max(xa - slack);
-                } else {
-                    hi = hi.min(xa + slack);
-                }
-            } else if a0 < -ea - 1e-9 {
-                continue;
-            }
-            if lo > hi {
-                continue;
-            }
             // the minimum of the convex bound a(x) - sqrt(rp^2 - b(x)^2) over [lo, hi]
             let x_star = if beta.abs() > 1e-12 {
                 (-alpha * rp * beta.signum() - b0) * inv_b
@@ -1910,7 +1884,7 @@ mod tests {
                 };
                 let p = [ci.center[0] + rho * a.cos(), ci.center[1] + rho * a.sin()];
                 let want = window_span_exact(&g, &ci, p, d_s);
-                let got = window_span(&g, bins_per_rad, &ci, p, d_s);
+                let got = span_estimate_or_exact(&g, &ci, p, d_s);
                 let (t1, t2) = window_edges::<false>(bins_per_rad, n as f64, &ci, p, d_s);
                 if matches!(case % 6, 3 | 5) {
                     generic += 1;
