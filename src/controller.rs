@@ -122,9 +122,13 @@ pub struct Controller {
     travel_pairs: Vec<(f64, u32, u32)>,
     /// D7's values of the committed side (scratch).
     sided: Vec<f64>,
-    near_t: Vec<(f64, [f64; 2])>,
+    /// `(|P|, P)` of the points of the translation: the scan points within `t_l_th`
+    /// (`near_tv[..n_real]`, in angular order), then D8's virtual points.
     near_tv: Vec<(f64, [f64; 2])>,
-    /// The points within `r_l_th` when it differs from `t_l_th` (else `near_t` holds them).
+    /// How many of `near_tv` are scan points.
+    n_real: usize,
+    /// The points within `r_l_th` when it differs from `t_l_th` (else `near_tv[..n_real]`
+    /// holds them).
     near_r: Vec<(f64, [f64; 2])>,
     ring: Vec<[f64; 2]>,
     rotated: Vec<Circle>,
@@ -173,8 +177,8 @@ impl Controller {
             keys: Vec::new(),
             travel_pairs: Vec::new(),
             sided: Vec::new(),
-            near_t: Vec::new(),
             near_tv: Vec::new(),
+            n_real: 0,
             near_r: Vec::new(),
             ring: Vec::new(),
             rotated,
@@ -412,7 +416,7 @@ impl Controller {
     /// decide whether the scan is dense (see [`translational::DENSE_POINTS_PER_BIN`]).
     #[inline(never)]
     fn select_points(&mut self, p: &Params) {
-        self.near_t.clear();
+        self.near_tv.clear();
         self.near_r.clear();
         self.ring.clear();
         self.pts_d.clear();
@@ -422,7 +426,7 @@ impl Controller {
         // close_gaps), so +inf stands for it
         let reach = p.t_threshold.max(p.r_threshold);
         let reach2 = reach * reach * (1.0 + 1e-12);
-        // with equal thresholds (the default) eq. 15 reads `near_t` (see `near_r`)
+        // with equal thresholds (the default) eq. 15 reads `near_tv[..n_real]` (see `near_r`)
         let same = p.r_threshold == p.t_threshold;
         for &q in &self.pts {
             // (`>`: with reach^2 overflowing to +inf no point is skipped)
@@ -433,7 +437,7 @@ impl Controller {
             };
             self.pts_d.push(d);
             if d < p.t_threshold {
-                self.near_t.push((d, q));
+                self.near_tv.push((d, q));
             }
             if d < p.r_threshold {
                 self.ring.push(q);
@@ -442,7 +446,8 @@ impl Controller {
                 }
             }
         }
-        self.dense = self.near_t.len() >= translational::DENSE_POINTS_PER_BIN * self.grid.len();
+        self.n_real = self.near_tv.len();
+        self.dense = self.n_real >= translational::DENSE_POINTS_PER_BIN * self.grid.len();
         #[cfg(test)]
         if self.force_sparse {
             self.dense = false;
@@ -458,8 +463,8 @@ impl Controller {
     fn close_gaps(&mut self) {
         let p = self.params;
         let dep = p.active_departures();
-        self.near_tv.clear();
-        self.near_tv.extend_from_slice(&self.near_t);
+        // (the virtual points go after the scan points of `select_points`)
+        self.near_tv.truncate(self.n_real);
         self.runs.clear();
         // the runs serve D1 and D4, and eq. 4 and 15 in a dense scan
         let use_runs = self.dense || dep.travel_distance || (dep.rotation_check && p.rotation);
@@ -673,7 +678,7 @@ impl Controller {
                 &band,
                 0.0,
                 if p.r_threshold == p.t_threshold {
-                    &self.near_t
+                    &self.near_tv[..self.n_real]
                 } else {
                     &self.near_r
                 },
