@@ -106,10 +106,12 @@ fn atan_unit<const FMA: bool>(r: f64) -> f64 {
 
 /// Largest error \[rad\] of [`atan2_f32`] and [`atan2_f32_first_quadrant`] (measured: below
 /// 4e-7, polynomial and single-precision rounding together; see the test `atan2_f32_error`).
+#[cfg(any(target_arch = "x86_64", test))]
 pub(crate) const ATAN2_F32_ERROR: f64 = 6e-7;
 
 /// Coefficients of `atan(x) / x` as a polynomial in `x^2` on `[0, 1]` in single precision
 /// (weighted least squares towards the minimax fit, degree 7: 4e-8 in exact arithmetic).
+#[cfg(any(target_arch = "x86_64", test))]
 pub(crate) const ATAN_POLY_F32: [f32; 8] = [
     0.999_999_34,
     -0.333_298_6,
@@ -123,6 +125,7 @@ pub(crate) const ATAN_POLY_F32: [f32; 8] = [
 
 /// `atan(r)`, `r` in `[0, 1]`, in single precision with fused multiply-adds (Estrin's scheme).
 #[inline(always)]
+#[cfg(any(target_arch = "x86_64", test))]
 fn atan_unit_f32(r: f32) -> f32 {
     let c = &ATAN_POLY_F32;
     let z = r * r;
@@ -137,6 +140,7 @@ fn atan_unit_f32(r: f32) -> f32 {
 /// conventions of [`atan2_fast`]; for code compiled with the `fma` target feature (otherwise
 /// `mul_add` is a library call). An estimate for locating bins, as [`atan2_fast`] is.
 #[inline(always)]
+#[cfg(any(target_arch = "x86_64", test))]
 pub(crate) fn atan2_f32(y: f32, x: f32) -> f32 {
     let (ax, ay) = (x.abs(), y.abs());
     let swap = ay > ax;
@@ -154,6 +158,7 @@ pub(crate) fn atan2_f32(y: f32, x: f32) -> f32 {
 
 /// [`atan2_f32`] for `y > 0`, `x >= 0`: fewer operations, `pi/2` (rounded) for `x = 0`.
 #[inline(always)]
+#[cfg(any(target_arch = "x86_64", test))]
 pub(crate) fn atan2_f32_first_quadrant(y: f32, x: f32) -> f32 {
     let swap = y > x;
     let num = if swap { x } else { y };

@@ -111,8 +111,8 @@ pub struct Controller {
     runs: Runs,
     /// Per-bin scratch of the sweeps.
     scratch: Vec<f64>,
-    /// `(sin, cos)` of each beam of the last scan layout (see [`Controller::step_scan`]).
-    beam_trig: Vec<(f64, f64)>,
+    /// `[cos, sin]` of each beam of the last scan layout (see [`Controller::step_scan`]).
+    beam_trig: Vec<[f64; 2]>,
     /// The layout `beam_trig` holds: bits of mount yaw, angle_min, angle_increment; beam count.
     beam_key: Option<(u64, u64, u64, usize)>,
     order: Vec<(f64, u32)>,
@@ -313,16 +313,25 @@ impl Controller {
             self.beam_trig.clear();
             self.beam_trig.extend((0..n).map(|k| {
                 let a = myaw + scan.angle_min + k as f64 * scan.angle_increment;
-                a.sin_cos()
+                let (s, c) = a.sin_cos();
+                [c, s]
             }));
             self.beam_key = Some(key);
         }
-        self.pts.clear();
-        for (&r, &(s, c)) in scan.ranges.iter().zip(&self.beam_trig) {
-            if scan.is_valid_range(r) {
-                self.pts.push([mx + r * c, my + r * s]);
-            }
+        // every beam's point is written, a valid one kept (branch-free compaction into a buffer
+        // that only grows): the same test as `LaserScan::is_valid_range`, the same arithmetic
+        // as `LaserScan::points_into`
+        grow(&mut self.pts, n, [0.0; 2]);
+        // (a validated scan has a finite `range_min`: `r >= lo` fails for NaN and -inf, and
+        // `r <= hi` for +inf, so the test needs no `is_finite`)
+        let (lo, hi) = (scan.range_min, scan.range_max.min(f64::MAX));
+        let out = &mut self.pts[..n];
+        let mut len = 0;
+        for (&r, &[c, s]) in scan.ranges.iter().zip(&self.beam_trig) {
+            out[len] = [mx + r * c, my + r * s];
+            len += ((r >= lo) & (r <= hi)) as usize;
         }
+        self.pts.truncate(len);
     }
 
     /// The inference proper on `self.pts` (angular order).
@@ -416,36 +425,58 @@ impl Controller {
     /// decide whether the scan is dense (see [`translational::DENSE_POINTS_PER_BIN`]).
     #[inline(never)]
     fn select_points(&mut self, p: &Params) {
-        self.near_tv.clear();
-        self.near_r.clear();
-        self.ring.clear();
-        self.pts_d.clear();
+        let n = self.pts.len();
         // a point whose x^2 + y^2 (three roundings, relative error below 4e-16) exceeds
         // reach^2 by more than 1e-12 is beyond both thresholds (and so is its hypot, within an
         // ulp of the true range); only these comparisons read its range (here and in
         // close_gaps), so +inf stands for it
         let reach = p.t_threshold.max(p.r_threshold);
         let reach2 = reach * reach * (1.0 + 1e-12);
-        // with equal thresholds (the default) eq. 15 reads `near_tv[..n_real]` (see `near_r`)
-        let same = p.r_threshold == p.t_threshold;
-        for &q in &self.pts {
+        let range = |q: [f64; 2]| {
             // (`>`: with reach^2 overflowing to +inf no point is skipped)
-            let d = if q[0] * q[0] + q[1] * q[1] > reach2 {
+            if q[0] * q[0] + q[1] * q[1] > reach2 {
                 f64::INFINITY
             } else {
                 q[0].hypot(q[1])
-            };
-            self.pts_d.push(d);
-            if d < p.t_threshold {
-                self.near_tv.push((d, q));
             }
-            if d < p.r_threshold {
-                self.ring.push(q);
-                if !same {
-                    self.near_r.push((d, q));
-                }
+        };
+        // every point is written to each list and kept where it belongs (branch-free
+        // compaction into buffers that only grow, then cut to the kept length)
+        let (t_th, r_th) = (p.t_threshold, p.r_threshold);
+        grow(&mut self.pts_d, n, 0.0);
+        grow(&mut self.near_tv, n, (0.0, [0.0; 2]));
+        grow(&mut self.ring, n, [0.0; 2]);
+        self.near_r.clear();
+        let (near_tv, ring) = (&mut self.near_tv[..n], &mut self.ring[..n]);
+        let (mut n_t, mut n_r) = (0, 0);
+        if r_th == t_th {
+            // (the default) `ring` holds the points of `near_tv`, and eq. 15 reads
+            // `near_tv[..n_real]` (see `near_r`)
+            for (&q, d_out) in self.pts.iter().zip(&mut self.pts_d[..n]) {
+                let d = range(q);
+                *d_out = d;
+                near_tv[n_t] = (d, q);
+                ring[n_t] = q;
+                n_t += (d < t_th) as usize;
             }
+            n_r = n_t;
+        } else {
+            grow(&mut self.near_r, n, (0.0, [0.0; 2]));
+            let near_r = &mut self.near_r[..n];
+            for (&q, d_out) in self.pts.iter().zip(&mut self.pts_d[..n]) {
+                let d = range(q);
+                *d_out = d;
+                near_tv[n_t] = (d, q);
+                ring[n_r] = q;
+                near_r[n_r] = (d, q);
+                n_t += (d < t_th) as usize;
+                n_r += (d < r_th) as usize;
+            }
+            self.near_r.truncate(n_r);
         }
+        self.pts_d.truncate(n);
+        self.near_tv.truncate(n_t);
+        self.ring.truncate(n_r);
         self.n_real = self.near_tv.len();
         self.dense = self.n_real >= translational::DENSE_POINTS_PER_BIN * self.grid.len();
         #[cfg(test)]
@@ -763,6 +794,13 @@ impl Controller {
     }
 }
 
+/// Make `v` at least `n` long (appending `fill`); a longer `v` is left as it is.
+fn grow<T: Copy>(v: &mut Vec<T>, n: usize, fill: T) {
+    if v.len() < n {
+        v.resize(n, fill);
+    }
+}
+
 /// `points` in the order of `(atan2(y, x), |P|, index)` (SPEC 2), into `pts` (`keys`, `order`:
 /// scratch). The keys come from [`atan2_fast`](crate::angle::atan2_fast); two keys closer than
 /// twice its error are compared by `atan2` itself, equal angles by `hypot`, so the order is
@@ -1014,6 +1052,108 @@ mod tests {
         for (n, v) in arrangements.iter().enumerate() {
             ctrl.step(v, [3.0, 0.0]).unwrap();
             assert_eq!(bits(&ctrl.pts), bits(&reference(v)), "arrangement {n}");
+        }
+    }
+
+    /// `step_scan` keeps exactly the returns of `LaserScan::points_into` (NaN, +-inf, ranges
+    /// outside `[range_min, range_max]` dropped, both bounds included), and `select_points`
+    /// splits them as its definition says, for equal and unequal thresholds and scans whose
+    /// beam count and returns change from one step to the next.
+    #[test]
+    fn scan_points_and_lists_follow_their_definitions() {
+        let fp = Footprint::from_circles(vec![Circle {
+            center: [0.0, 0.0],
+            radius: 0.2,
+        }])
+        .unwrap();
+        let bits = |v: &[[f64; 2]]| -> Vec<[u64; 2]> {
+            v.iter().map(|q| [q[0].to_bits(), q[1].to_bits()]).collect()
+        };
+        let pair_bits = |v: &[(f64, [f64; 2])]| -> Vec<[u64; 3]> {
+            v.iter()
+                .map(|&(d, q)| [d.to_bits(), q[0].to_bits(), q[1].to_bits()])
+                .collect()
+        };
+        let special = [
+            f64::NAN,
+            f64::INFINITY,
+            f64::NEG_INFINITY,
+            -1.0,
+            0.0,
+            0.05,
+            0.1,
+            1.9999999999999998,
+            2.0,
+            2.0000000000000004,
+            2.5,
+            3.0,
+            3.0000000000000004,
+            1e300,
+        ];
+        for (t_threshold, r_threshold) in [(2.0, 2.0), (2.0, 2.5), (2.5, 2.0)] {
+            let params = Params {
+                t_threshold,
+                r_threshold,
+                ..Params::default()
+            };
+            let mut ctrl = Controller::new(fp.clone(), params).unwrap();
+            let mut seed = 7u64;
+            for (step, beams) in [360usize, 720, 101, 720, 1440, 3, 0, 360]
+                .into_iter()
+                .enumerate()
+            {
+                let ranges: Vec<f64> = (0..beams)
+                    .map(|_| {
+                        seed = seed.wrapping_mul(6364136223846793005).wrapping_add(1);
+                        let u = (seed >> 11) as f64 / (1u64 << 53) as f64;
+                        if u < 0.3 {
+                            special[(seed >> 40) as usize % special.len()]
+                        } else {
+                            0.3 + 3.5 * u
+                        }
+                    })
+                    .collect();
+                let mut scan =
+                    LaserScan::new(&ranges, -PI, std::f64::consts::TAU / beams.max(1) as f64);
+                if step % 2 == 1 {
+                    scan.range_min = 0.1;
+                    scan.range_max = 3.0;
+                    scan.mount = Some([0.1, -0.05, 0.3]);
+                }
+                let mut want = Vec::new();
+                scan.points_into(&mut want);
+                ctrl.step_scan(&scan, [3.0, 0.5]).unwrap();
+                assert_eq!(bits(&ctrl.pts), bits(&want), "step {step}");
+                // the ranges; +inf may stand for one beyond both thresholds
+                let d: Vec<f64> = want.iter().map(|q| q[0].hypot(q[1])).collect();
+                assert_eq!(ctrl.pts_d.len(), d.len());
+                for (&got, &d) in ctrl.pts_d.iter().zip(&d) {
+                    let beyond = got == f64::INFINITY && d > t_threshold.max(r_threshold);
+                    assert!(got.to_bits() == d.to_bits() || beyond, "{got} for {d}");
+                }
+                let within = |th: f64| -> Vec<(f64, [f64; 2])> {
+                    d.iter()
+                        .zip(&want)
+                        .filter(|e| *e.0 < th)
+                        .map(|(&d, &q)| (d, q))
+                        .collect()
+                };
+                let near_t = within(t_threshold);
+                let near_r = within(r_threshold);
+                assert_eq!(ctrl.n_real, near_t.len());
+                assert_eq!(
+                    pair_bits(&ctrl.near_tv[..ctrl.n_real]),
+                    pair_bits(&near_t),
+                    "step {step}"
+                );
+                let ring: Vec<[f64; 2]> = near_r.iter().map(|e| e.1).collect();
+                assert_eq!(bits(&ctrl.ring), bits(&ring), "step {step}");
+                if r_threshold == t_threshold {
+                    assert!(ctrl.near_r.is_empty());
+                } else {
+                    assert_eq!(pair_bits(&ctrl.near_r), pair_bits(&near_r), "step {step}");
+                }
+            }
         }
     }
 }

@@ -55,57 +55,104 @@ fn farther_than(a: [f64; 2], b: [f64; 2], lim: f64) -> bool {
     }
 }
 
+/// Points per block of [`nearest_in`]'s first pass: a block is read with fixed-length loops
+/// (unrolled and vectorised), and only the few blocks that can hold the nearest point are
+/// read again point by point (16 takes fewer instructions than 8 or 32).
+const BLOCK: usize = 16;
+
+/// Consecutive pairs per block of the edge pass of [`GapFinder::find_gaps`], likewise (8
+/// takes fewer instructions than 16).
+const EDGE_BLOCK: usize = 8;
+
+/// `|from - c|^2` (the squared distance the candidates are picked by; `c - from` is exactly
+/// `-(from - c)`, so the square is the same, and it subtracts from the point as loaded).
+#[inline(always)]
+fn sq_dist(from: [f64; 2], c: [f64; 2]) -> f64 {
+    let (dx, dy) = (c[0] - from[0], c[1] - from[1]);
+    dx * dx + dy * dy
+}
+
+/// The smallest squared distance from `from` to the points of one block, by selects on `<`
+/// (`inf` if all are NaN). Squares are never -0 and a NaN is never selected, so the result does
+/// not depend on the order: four independent minima keep the chain of comparisons short.
+#[inline(always)]
+fn block_min_sq(block: &[[f64; 2]; BLOCK], from: [f64; 2]) -> f64 {
+    let mut acc = [f64::INFINITY; 4];
+    for c in block.chunks_exact(4) {
+        for (a, p) in acc.iter_mut().zip(c) {
+            let v = sq_dist(from, *p);
+            *a = if v < *a { v } else { *a };
+        }
+    }
+    let (l, r) = (
+        if acc[1] < acc[0] { acc[1] } else { acc[0] },
+        if acc[3] < acc[2] { acc[3] } else { acc[2] },
+    );
+    if r < l {
+        r
+    } else {
+        l
+    }
+}
+
 /// The first point of `pts[start..start + len]` (indices modulo `pts.len()`) nearest to `from`
 /// and its distance, exactly as a scan with `dist` and strict `<` finds it; `(none, inf)` for
 /// an empty range. Squared distances pick the candidates (within 1e-9 of the smallest); `dist`
-/// decides among them.
+/// decides among them. `block_min` is scratch space: the smallest squared distance of every
+/// block of [`BLOCK`] points, so that only the blocks holding a candidate are read again.
 fn nearest_in(
     pts: &[[f64; 2]],
     start: usize,
     len: usize,
     from: [f64; 2],
     none: [f64; 2],
+    block_min: &mut Vec<f64>,
 ) -> ([f64; 2], f64) {
     let m = pts.len();
-    let sq = |c: &[f64; 2]| {
-        let (dx, dy) = (from[0] - c[0], from[1] - c[1]);
-        dx * dx + dy * dy
-    };
     // the range as at most two slices, in order (no index wrap inside the loops)
     let first = &pts[start..(start + len).min(m)];
     let second = &pts[..(start + len).saturating_sub(m)];
-    // four independent minima (the minimum of a set does not depend on the order; squares
-    // are never NaN or -0), so the loop is not one long chain of dependent comparisons
-    let mut acc = [f64::INFINITY; 4];
-    for part in [first, second] {
-        let chunks = part.chunks_exact(4);
-        let rest = chunks.remainder();
-        for c in chunks {
-            for (a, p) in acc.iter_mut().zip(c) {
-                let v = sq(p);
-                *a = if v < *a { v } else { *a };
-            }
+    let n_first = first.len().div_ceil(BLOCK);
+    block_min.clear();
+    block_min.resize(n_first + second.len().div_ceil(BLOCK), 0.0);
+    let (min_first, min_second) = block_min.split_at_mut(n_first);
+    for (part, mins) in [(first, min_first), (second, min_second)] {
+        let blocks = part.chunks_exact(BLOCK);
+        let rest = blocks.remainder();
+        let (full, tail) = mins.split_at_mut(part.len() / BLOCK);
+        for (block, slot) in blocks.zip(full) {
+            *slot = block_min_sq(block.try_into().expect("a block"), from);
         }
-        for (a, p) in acc.iter_mut().zip(rest) {
-            let v = sq(p);
-            *a = if v < *a { v } else { *a };
+        if let Some(slot) = tail.first_mut() {
+            *slot = rest
+                .iter()
+                .map(|c| sq_dist(from, *c))
+                .fold(f64::INFINITY, |m, v| if v < m { v } else { m });
         }
     }
-    let best_sq = acc
+    // (the minimum of the block minima is the minimum of all squares)
+    let best_sq = block_min
         .iter()
         .copied()
         .fold(f64::INFINITY, |m, v| if v < m { v } else { m });
     let cut = best_sq * (1.0 + 1e-9);
     let (mut q, mut dq) = (none, f64::INFINITY);
-    for part in [first, second] {
-        for c in part {
-            if sq(c) <= cut {
-                let d = dist(from, *c);
-                if d < dq {
-                    dq = d;
-                    q = *c;
+    // the candidates (`sq <= cut`) in order: a block whose minimum exceeds `cut` holds none
+    let (min_first, min_second) = block_min.split_at(n_first);
+    for (part, mins) in [(first, min_first), (second, min_second)] {
+        let mut i = 0;
+        while let Some(k) = mins[i..].iter().position(|&bm| bm <= cut) {
+            i += k;
+            for c in &part[i * BLOCK..part.len().min((i + 1) * BLOCK)] {
+                if sq_dist(from, *c) <= cut {
+                    let d = dist(from, *c);
+                    if d < dq {
+                        dq = d;
+                        q = *c;
+                    }
                 }
             }
+            i += 1;
         }
     }
     (q, dq)
@@ -115,6 +162,10 @@ fn nearest_in(
 #[derive(Debug, Clone, Default)]
 pub struct GapFinder {
     edges: Vec<usize>,
+    /// Per block of consecutive pairs: whether one may be an edge.
+    block_hit: Vec<bool>,
+    /// Per block of points: the smallest squared distance (see [`nearest_in`]).
+    block_min: Vec<f64>,
 }
 
 impl GapFinder {
@@ -130,12 +181,46 @@ impl GapFinder {
         if m < 2 {
             return;
         }
-        let last = if cyclic { m } else { m - 1 };
-        for j in 0..last {
-            let next = if j + 1 == m { 0 } else { j + 1 };
-            if farther_than(pts[j], pts[next], 2.0 * d_s) {
+        let lim = 2.0 * d_s;
+        // `farther_than` is false below `lo` (the same bound, computed the same way); a block
+        // of pairs all below it holds no edge and is not read again
+        let lo = lim * lim * (1.0 - 1e-9);
+        // pairs (j, j + 1), j < m - 1, in blocks of EDGE_BLOCK: whether any is not below `lo`
+        // (NaN included)
+        let n_blocks = (m - 1) / EDGE_BLOCK;
+        self.block_hit.clear();
+        self.block_hit.resize(n_blocks, false);
+        let pairs = pts
+            .chunks_exact(EDGE_BLOCK)
+            .zip(pts[1..].chunks_exact(EDGE_BLOCK));
+        for ((p, q), hit) in pairs.zip(self.block_hit.iter_mut()) {
+            let (p, q): (&[[f64; 2]; EDGE_BLOCK], &[[f64; 2]; EDGE_BLOCK]) = (
+                p.try_into().expect("a block"),
+                q.try_into().expect("a block"),
+            );
+            let mut below = true;
+            for i in 0..EDGE_BLOCK {
+                below &= sq_dist(p[i], q[i]) < lo;
+            }
+            *hit = !below;
+        }
+        let mut b = 0;
+        while let Some(k) = self.block_hit[b..].iter().position(|&hit| hit) {
+            b += k;
+            for j in b * EDGE_BLOCK..(b + 1) * EDGE_BLOCK {
+                if farther_than(pts[j], pts[j + 1], lim) {
+                    self.edges.push(j);
+                }
+            }
+            b += 1;
+        }
+        for j in n_blocks * EDGE_BLOCK..m - 1 {
+            if farther_than(pts[j], pts[j + 1], lim) {
                 self.edges.push(j);
             }
+        }
+        if cyclic && farther_than(pts[m - 1], pts[0], lim) {
+            self.edges.push(m - 1);
         }
         let ne = self.edges.len();
         if ne == 0 {
@@ -168,8 +253,8 @@ impl GapFinder {
             };
             let a = pts[j];
             let b = pts[b_start];
-            let (q, dq) = nearest_in(pts, b_start, b_len, a, b);
-            let (p, dp) = nearest_in(pts, a_start, a_len, b, a);
+            let (q, dq) = nearest_in(pts, b_start, b_len, a, b, &mut self.block_min);
+            let (p, dp) = nearest_in(pts, a_start, a_len, b, a, &mut self.block_min);
             out.push(if dq <= dp {
                 Gap::new(a, q)
             } else {
@@ -470,6 +555,107 @@ mod tests {
         assert!(dp < dq);
         assert_eq!(out[0].a, [0.0, 0.9]);
         assert_eq!(out[0].b, [0.2, 1.3]);
+    }
+
+    /// The gaps by the definitions alone: an edge where `dist > 2 d_s`, and the first nearest
+    /// point by `dist` and strict `<`.
+    fn reference_gaps(pts: &[[f64; 2]], cyclic: bool, d_s: f64) -> Vec<Gap> {
+        let m = pts.len();
+        let mut out = Vec::new();
+        if m < 2 {
+            return out;
+        }
+        let last = if cyclic { m } else { m - 1 };
+        let edges: Vec<usize> = (0..last)
+            .filter(|&j| dist(pts[j], pts[(j + 1) % m]) > 2.0 * d_s)
+            .collect();
+        let ne = edges.len();
+        if ne == 0 {
+            return out;
+        }
+        if cyclic && ne == 1 {
+            out.push(Gap::new(pts[edges[0]], pts[(edges[0] + 1) % m]));
+            return out;
+        }
+        let nearest = |start: usize, len: usize, from: [f64; 2], none: [f64; 2]| {
+            let (mut q, mut dq) = (none, f64::INFINITY);
+            for i in start..start + len {
+                let d = dist(from, pts[i % m]);
+                if d < dq {
+                    (q, dq) = (pts[i % m], d);
+                }
+            }
+            (q, dq)
+        };
+        for e in 0..ne {
+            let j = edges[e];
+            let (a_start, a_len) = if e > 0 {
+                (edges[e - 1] + 1, j - edges[e - 1])
+            } else if cyclic {
+                ((edges[ne - 1] + 1) % m, (j + m - edges[ne - 1]) % m)
+            } else {
+                (0, j + 1)
+            };
+            let b_start = (j + 1) % m;
+            let b_len = if e + 1 < ne {
+                edges[e + 1] - j
+            } else if cyclic {
+                (edges[0] + m - j) % m
+            } else {
+                m - 1 - j
+            };
+            let (a, b) = (pts[j], pts[b_start]);
+            let (q, dq) = nearest(b_start, b_len, a, b);
+            let (p, dp) = nearest(a_start, a_len, b, a);
+            out.push(if dq <= dp {
+                Gap::new(a, q)
+            } else {
+                Gap::new(p, b)
+            });
+        }
+        out
+    }
+
+    #[test]
+    fn block_passes_match_the_definitions() {
+        // walks on a grid of 1/8 with d_s = 1/4: many consecutive pairs exactly 2 d_s apart
+        // (no edge), and many equal distances (the first point wins); some points off the grid
+        // within 1e-12 of 2 d_s from the previous one; the lengths cross the block sizes of
+        // both passes
+        let mut state = 0x9e37_79b9_7f4a_7c15u64;
+        let mut next = |n: u64| {
+            state ^= state << 13;
+            state ^= state >> 7;
+            state ^= state << 17;
+            state % n
+        };
+        let mut gf = GapFinder::default();
+        let (mut out, mut gaps_seen) = (Vec::new(), 0);
+        for case in 0..600 {
+            let m = (case % 120) as usize;
+            let mut p = [0.0f64, 0.0];
+            let pts: Vec<[f64; 2]> = (0..m)
+                .map(|_| {
+                    if next(8) == 0 {
+                        // off the grid, within 1e-12 of 2 d_s from the previous point: only
+                        // `hypot` tells whether this is an edge
+                        let f = [1.0 - 1e-12, 1.0, 1.0 + 1e-12][next(3) as usize];
+                        return [p[0] + 0.5 * f, p[1]];
+                    }
+                    let jump = if next(10) == 0 { 8.0 } else { 1.0 };
+                    for c in &mut p {
+                        *c += (next(9) as f64 - 4.0) * 0.125 * jump;
+                    }
+                    p
+                })
+                .collect();
+            for cyclic in [false, true] {
+                gf.find_gaps(&pts, cyclic, 0.25, &mut out);
+                assert_eq!(out, reference_gaps(&pts, cyclic, 0.25), "{pts:?} {cyclic}");
+                gaps_seen += out.len();
+            }
+        }
+        assert!(gaps_seen > 1000);
     }
 
     #[test]

@@ -52,6 +52,71 @@ pub(crate) fn max_of(values: &[f64], start: f64) -> f64 {
     m8.iter().fold(start, |a, &b| a.max(b))
 }
 
+#[cfg(target_arch = "x86_64")]
+#[target_feature(enable = "avx2")]
+fn argmax_slice_avx2(phis: &[f64], values: &[f64], preferred: f64, tol: f64) -> usize {
+    argmax_slice(phis, values, preferred, tol)
+}
+
+/// [`DirectionGrid::argmax_within`] of `values` (`values[k]` for the bin at angle `phis[k]`,
+/// as many of each): the same bin, with the maximum by [`max_of`] and the bins within `tol` of
+/// it sought eight at a time (one vector test for the eight, nearly always none), in loops
+/// that vectorise. For callers compiled for AVX2 as well as for the baseline target.
+#[inline(always)]
+pub(crate) fn argmax_slice(phis: &[f64], values: &[f64], preferred: f64, tol: f64) -> usize {
+    let threshold = max_of(values, f64::NEG_INFINITY) - tol;
+    let phis = &phis[..values.len()];
+    if preferred.abs() <= PI {
+        // phi_k - preferred + pi lies in [-pi, 3 pi]: wrap_near is wrap_diff (no remainder,
+        // which the compiler would compute for every lane of the vectorised search)
+        nearest_candidate(phis, values, threshold, |phi| {
+            wrap_diff(phi - preferred).abs()
+        })
+    } else {
+        nearest_candidate(phis, values, threshold, |phi| {
+            wrap_near(phi - preferred).abs()
+        })
+    }
+}
+
+/// The first bin k with `values[k] >= threshold` and the smallest `distance(phis[k])`, 0 if
+/// none ([`argmax_slice`]).
+#[inline(always)]
+fn nearest_candidate(
+    phis: &[f64],
+    values: &[f64],
+    threshold: f64,
+    distance: impl Fn(f64) -> f64,
+) -> usize {
+    let mut best = 0;
+    let mut best_d = f64::INFINITY;
+    // the candidates in increasing k, the nearest kept (the first of equals)
+    let mut consider = |k: usize, v: f64| {
+        if v >= threshold {
+            let d = distance(phis[k]);
+            if d < best_d {
+                best_d = d;
+                best = k;
+            }
+        }
+    };
+    let mut chunks = values.chunks_exact(8);
+    let mut k = 0;
+    for c in &mut chunks {
+        // no short-circuit: eight comparisons and one test
+        if c.iter().fold(false, |any, &v| any | (v >= threshold)) {
+            for (j, &v) in c.iter().enumerate() {
+                consider(k + j, v);
+            }
+        }
+        k += 8;
+    }
+    for (j, &v) in chunks.remainder().iter().enumerate() {
+        consider(k + j, v);
+    }
+    best
+}
+
 /// [`wrap_half_near`] where `a + pi/2` lies in `(-pi, 2 pi)` (as for `a = phi - delta`, `phi`
 /// in `[-pi, pi]`, `delta` in `[-pi/2, pi/2)`): selects instead of branches.
 #[inline(always)]
@@ -198,6 +263,25 @@ impl DirectionGrid {
             }
         }
         best
+    }
+
+    /// [`DirectionGrid::argmax_within`] of `values` (`values[k]` for bin k, values beyond the
+    /// last bin ignored): the same bin, by [`argmax_slice`], compiled for 4 lanes on x86-64
+    /// CPUs with AVX2 (checked at run time).
+    ///
+    /// # Panics
+    ///
+    /// If `values` holds fewer values than there are bins.
+    pub(crate) fn argmax_of(&self, values: &[f64], preferred: f64, tol: f64) -> usize {
+        let values = &values[..self.len()];
+        #[cfg(target_arch = "x86_64")]
+        {
+            if std::arch::is_x86_feature_detected!("avx2") {
+                // SAFETY: the CPU supports AVX2 (checked just above).
+                return unsafe { argmax_slice_avx2(&self.phi, values, preferred, tol) };
+            }
+        }
+        argmax_slice(&self.phi, values, preferred, tol)
     }
 
     /// The bins k with `|wrap(phi_k - center)| < half` (strict), `0 <= half <= pi/2`,
@@ -453,52 +537,135 @@ impl ArcMinimum {
         self.paint(first, count, v);
     }
 
-    /// `out[k] = min(limit, values of the arcs covering bin k)`; clears the table.
+    /// `out[k] = min(limit, values of the arcs covering bin k)`; clears the table. On x86-64
+    /// CPUs with AVX2 (checked at run time) the loops are compiled for 4 lanes; the same values
+    /// on every CPU (minima only).
     pub fn finish(&mut self, limit: f64, out: &mut Vec<f64>) {
-        let n = self.n;
         // every level (tracking the highest one written cost more in `paint` than it saved),
         // none when nothing was recorded
         let levels = if self.painted { self.levels } else { 0 };
-        for l in (1..levels).rev() {
-            let h = 1usize << (l - 1);
-            let width = n + 1 - (1 << l);
-            let (lower, upper) = self.table.split_at_mut(l * n);
-            let below = &mut lower[(l - 1) * n..];
-            let this = &mut upper[..width];
-            // cell k of the row below takes block k (k < width) and block k - h (h <= k < h +
-            // width): three plain loops over the stretches where it takes one, both, one
-            // (they vectorise; each cell of the row below is read and written once)
-            let (lo, hi) = (h.min(width), h.max(width));
-            for (b, &v) in below[..lo].iter_mut().zip(&this[..lo]) {
-                *b = if v < *b { v } else { *b };
-            }
-            if width > h {
-                for ((b, &v), &w) in below[h..width]
-                    .iter_mut()
-                    .zip(&this[h..width])
-                    .zip(&this[..width - h])
-                {
-                    let m = if w < v { w } else { v };
-                    *b = if m < *b { m } else { *b };
-                }
-            }
-            for (b, &w) in below[hi..h + width].iter_mut().zip(&this[hi - h..width]) {
-                *b = if w < *b { w } else { *b };
-            }
-            this.fill(f64::INFINITY);
-        }
         let base = limit.min(self.full);
         out.clear();
-        let row0 = &mut self.table[..n];
-        out.extend(row0.iter().map(|&a| if a < base { a } else { base }));
-        row0.fill(f64::INFINITY);
+        #[cfg(target_arch = "x86_64")]
+        let done = if std::arch::is_x86_feature_detected!("avx2") {
+            // SAFETY: the CPU supports AVX2 (checked just above).
+            unsafe { push_down_avx2(&mut self.table, self.n, levels, base, out) };
+            true
+        } else {
+            false
+        };
+        #[cfg(not(target_arch = "x86_64"))]
+        let done = false;
+        if !done {
+            push_down::<false>(&mut self.table, self.n, levels, base, out);
+        }
         self.full = f64::INFINITY;
         self.painted = false;
     }
 }
 
+#[cfg(target_arch = "x86_64")]
+#[target_feature(enable = "avx2")]
+fn push_down_avx2(table: &mut [f64], n: usize, levels: usize, base: f64, out: &mut Vec<f64>) {
+    push_down::<true>(table, n, levels, base, out);
+}
+
+/// The work of [`ArcMinimum::finish`] on the table of `levels` rows of `n` cells: the blocks
+/// pushed down to row 0, `min(base, row 0 cell k)` appended to `out` for each k, every cell
+/// reset to infinity. `AVX` only in code compiled for AVX2 ([`push_down_avx2`]).
+#[inline(always)]
+fn push_down<const AVX: bool>(
+    table: &mut [f64],
+    n: usize,
+    levels: usize,
+    base: f64,
+    out: &mut Vec<f64>,
+) {
+    for l in (1..levels).rev() {
+        let h = 1usize << (l - 1);
+        let width = n + 1 - (1 << l);
+        let (lower, upper) = table.split_at_mut(l * n);
+        let below = &mut lower[(l - 1) * n..];
+        let this = &mut upper[..width];
+        // cell k of the row below takes block k (k < width) and block k - h (h <= k < h +
+        // width): three plain loops over the stretches where it takes one, both, one
+        // (each cell of the row below is read and written once)
+        let (lo, hi) = (h.min(width), h.max(width));
+        min_assign::<AVX>(&mut below[..lo], &this[..lo], None);
+        if width > h {
+            min_assign::<AVX>(
+                &mut below[h..width],
+                &this[h..width],
+                Some(&this[..width - h]),
+            );
+        }
+        min_assign::<AVX>(&mut below[hi..h + width], &this[hi - h..width], None);
+        this.fill(f64::INFINITY);
+    }
+    let row0 = &mut table[..n];
+    out.extend(row0.iter().map(|&a| if a < base { a } else { base }));
+    row0.fill(f64::INFINITY);
+}
+
+/// `dst[k] = sel(src[k], dst[k])`, with `also` `sel(sel(also[k], src[k]), dst[k])`, where
+/// `sel(a, b) = if a < b { a } else { b }` (a minimum). The slices have the same length. With `AVX` (only in code compiled for AVX2) 4 cells at a time by `vminpd`,
+/// which is that select also for zeros and NaN, and a plain store (the compiler makes a masked
+/// store of the select's loop, slow on some CPUs); the last 4 cells are taken again where the
+/// length is no multiple of 4 (a second minimum changes nothing).
+#[inline(always)]
+fn min_assign<const AVX: bool>(dst: &mut [f64], src: &[f64], also: Option<&[f64]>) {
+    let m = dst.len();
+    let src = &src[..m];
+    let also = also.map(|a| &a[..m]);
+    #[cfg(target_arch = "x86_64")]
+    if AVX && m >= 4 {
+        use std::arch::x86_64::{_mm256_loadu_pd, _mm256_min_pd, _mm256_storeu_pd};
+        let (d, s) = (dst.as_mut_ptr(), src.as_ptr());
+        let a = also.map(|a| a.as_ptr());
+        // SAFETY (each call): cells k..k + 4 lie in each slice (k + 4 <= m, the length of
+        // each); AVX is set only in code compiled for AVX2, which runs on CPUs that have it
+        // (`ArcMinimum::finish`)
+        let four = |k: usize| unsafe {
+            let mut v = _mm256_loadu_pd(s.add(k));
+            if let Some(a) = a {
+                v = _mm256_min_pd(_mm256_loadu_pd(a.add(k)), v);
+            }
+            _mm256_storeu_pd(d.add(k), _mm256_min_pd(v, _mm256_loadu_pd(d.add(k))));
+        };
+        let mut k = 0;
+        while k + 16 <= m {
+            four(k);
+            four(k + 4);
+            four(k + 8);
+            four(k + 12);
+            k += 16;
+        }
+        while k + 4 <= m {
+            four(k);
+            k += 4;
+        }
+        if k < m {
+            four(m - 4);
+        }
+        return;
+    }
+    match also {
+        Some(a) => {
+            for ((b, &v), &w) in dst.iter_mut().zip(src).zip(a) {
+                let m = if w < v { w } else { v };
+                *b = if m < *b { m } else { *b };
+            }
+        }
+        None => {
+            for (b, &v) in dst.iter_mut().zip(src) {
+                *b = if v < *b { v } else { *b };
+            }
+        }
+    }
+}
+
 #[cfg(test)]
-mod tests {
+pub(crate) mod tests {
     use super::*;
 
     #[test]
@@ -647,6 +814,73 @@ mod tests {
             g.argmax_with_ties(|k| if k == 3 || k == 5 { 1.0 } else { 0.0 }, 0.0),
             3
         );
+    }
+
+    /// A value for the bit-for-bit tests of the AVX2 loops: mostly in [-1, 2], now and then a
+    /// signed zero, an infinity or NaN (whose selects differ from `f64::min` and `f64::max`).
+    #[cfg(target_arch = "x86_64")]
+    pub(crate) fn odd_value(rnd: &mut dyn FnMut() -> u64) -> f64 {
+        match rnd() % 16 {
+            0 => 0.0,
+            1 => -0.0,
+            2 => f64::NAN,
+            3 => f64::INFINITY,
+            4 => 1.0,
+            _ => (rnd() % 3000) as f64 / 1000.0 - 1.0,
+        }
+    }
+
+    #[cfg(target_arch = "x86_64")]
+    pub(crate) fn xorshift(mut seed: u64) -> impl FnMut() -> u64 {
+        move || {
+            seed ^= seed << 13;
+            seed ^= seed >> 7;
+            seed ^= seed << 17;
+            seed
+        }
+    }
+
+    #[test]
+    fn avx2_loops_equal_the_plain_ones() {
+        #[cfg(target_arch = "x86_64")]
+        if std::arch::is_x86_feature_detected!("avx2") {
+            let mut rnd = xorshift(0x9e37_79b9_7f4a_7c15);
+            for &n in &[8usize, 12, 20, 360, 513, 720, 1023, 1024] {
+                let g = DirectionGrid::new(n - n % 4).unwrap();
+                for round in 0..40 {
+                    // the push-down of ArcMinimum::finish, on a table of arbitrary cells
+                    let levels = (usize::BITS - n.leading_zeros()) as usize;
+                    let cells: Vec<f64> = (0..levels * n).map(|_| odd_value(&mut rnd)).collect();
+                    let base = odd_value(&mut rnd);
+                    let (mut plain, mut fast) = (cells.clone(), cells);
+                    let (mut want, mut got) = (Vec::new(), Vec::new());
+                    push_down::<false>(&mut plain, n, levels, base, &mut want);
+                    // SAFETY: the CPU supports AVX2 (checked above).
+                    unsafe { push_down_avx2(&mut fast, n, levels, base, &mut got) };
+                    let bits = |v: &[f64]| v.iter().map(|x| x.to_bits()).collect::<Vec<_>>();
+                    assert_eq!(bits(&got), bits(&want), "push-down: n {n} round {round}");
+                    assert_eq!(bits(&fast), bits(&plain), "table: n {n} round {round}");
+                    // the argmax with ties
+                    let m = g.len();
+                    let mut values: Vec<f64> = (0..m).map(|_| odd_value(&mut rnd)).collect();
+                    if round % 2 == 0 {
+                        // many ties
+                        values
+                            .iter_mut()
+                            .for_each(|v| *v = (*v * 2.0).round() / 2.0);
+                    }
+                    let preferred = [0.3, -3.1, PI, -PI, 7.0, -20.0][round % 6];
+                    for tol in [TIE_EPS, 0.1, 0.0, 1.5] {
+                        let want = g.argmax_within(|k| values[k], preferred, tol);
+                        assert_eq!(argmax_slice(g.phis(), &values, preferred, tol), want);
+                        // SAFETY: as above.
+                        let got = unsafe { argmax_slice_avx2(g.phis(), &values, preferred, tol) };
+                        assert_eq!(got, want, "argmax: n {m} round {round} tol {tol}");
+                        assert_eq!(g.argmax_of(&values, preferred, tol), want);
+                    }
+                }
+            }
+        }
     }
 
     #[test]

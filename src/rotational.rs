@@ -93,9 +93,32 @@ pub fn environment_mf(
     let n = grid.len();
     let off = grid.shift(0, tables.k_star as isize - (n / 2) as isize);
     let num = tables.w_min + 2.0 * d_s;
+    let (out, w_e) = (&mut out[..n], &w_e[..n]);
+    #[cfg(target_arch = "x86_64")]
+    {
+        if std::arch::is_x86_feature_detected!("avx2") {
+            // SAFETY: the CPU supports AVX2 (checked just above).
+            unsafe { environment_mf_avx2(w_e, off, num, out) };
+            return;
+        }
+    }
+    environment_mf_in(w_e, off, num, out);
+}
+
+#[cfg(target_arch = "x86_64")]
+#[target_feature(enable = "avx2")]
+fn environment_mf_avx2(w_e: &[f64], off: usize, num: f64, out: &mut [f64]) {
+    environment_mf_in(w_e, off, num, out);
+}
+
+/// `out[k] = min(1, num / w_e[k + off])` (indices modulo N, 1 where `w_E` is not positive), the
+/// loops of [`environment_mf`] (eq. 15); they vectorise (for 4 lanes in
+/// [`environment_mf_avx2`]).
+#[inline(always)]
+fn environment_mf_in(w_e: &[f64], off: usize, num: f64, out: &mut [f64]) {
     let mf = |w: f64| if w > 0.0 { (num / w).min(1.0) } else { 1.0 };
     // bin k reads w_E at k + off (mod N): two contiguous stretches
-    let (out, w_e) = (&mut out[..n], &w_e[..n]);
+    let n = out.len();
     let (head, tail) = out.split_at_mut(n - off);
     for (o, &w) in head.iter_mut().zip(&w_e[off..]) {
         *o = mf(w);
@@ -128,18 +151,55 @@ pub fn gap_mf(
     passage: bool,
     out: &mut [f64],
 ) {
-    out.fill(0.0);
+    if gaps.is_empty() || grades.is_empty() {
+        out.fill(0.0);
+        return;
+    }
+    let n = out.len().min(grid.len());
+    // beyond the grid (never so in the controller) no triangle reaches
+    out[n..].fill(0.0);
+    let (out, phis) = (&mut out[..n], &grid.phis()[..n]);
     let norm = grades.iter().copied().fold(1.0f64, f64::max);
-    for (gap, &g) in gaps.iter().zip(grades) {
+    for (i, (gap, &g)) in gaps.iter().zip(grades).enumerate() {
         let mu = g / norm;
         let delta_k = gap_center(gap, phi_star, passage);
-        // delta_k lies in [-pi/2, pi/2): the wrap without branches (vectorises), the same
-        // values as `triangle`
-        for (o, &phi) in out.iter_mut().zip(grid.phis()) {
-            let v = mu * (1.0 - wrap_half_diff(phi - delta_k).abs() / FRAC_PI_2).max(0.0);
-            // a select, not a conditional store (which compiles to a branch per lane)
-            *o = if v > *o { v } else { *o };
+        // the first triangle against the zeros the MF starts from, without reading them
+        #[cfg(target_arch = "x86_64")]
+        {
+            if std::arch::is_x86_feature_detected!("avx2") {
+                // SAFETY: the CPU supports AVX2 (checked just above).
+                unsafe { max_triangle_avx2(phis, mu, delta_k, i == 0, out) };
+                continue;
+            }
         }
+        if i == 0 {
+            max_triangle::<true>(phis, mu, delta_k, out);
+        } else {
+            max_triangle::<false>(phis, mu, delta_k, out);
+        }
+    }
+}
+
+#[cfg(target_arch = "x86_64")]
+#[target_feature(enable = "avx2")]
+fn max_triangle_avx2(phis: &[f64], mu: f64, delta_k: f64, first: bool, out: &mut [f64]) {
+    if first {
+        max_triangle::<true>(phis, mu, delta_k, out);
+    } else {
+        max_triangle::<false>(phis, mu, delta_k, out);
+    }
+}
+
+/// `out[k] = max(out[k], triangle of eq. 14 at phis[k])` for `delta_k` in `[-pi/2, pi/2)`, or
+/// with `FIRST` `max(0, triangle)` (`out` not read): the wrap without branches, so that the
+/// loop vectorises (for 4 lanes in [`max_triangle_avx2`]); the same values as `triangle`.
+#[inline(always)]
+fn max_triangle<const FIRST: bool>(phis: &[f64], mu: f64, delta_k: f64, out: &mut [f64]) {
+    for (o, &phi) in out.iter_mut().zip(phis) {
+        let v = mu * (1.0 - wrap_half_diff(phi - delta_k).abs() / FRAC_PI_2).max(0.0);
+        let cur = if FIRST { 0.0 } else { *o };
+        // a select, not a conditional store (which compiles to a branch per lane)
+        *o = if v > cur { v } else { cur };
     }
 }
 
@@ -230,10 +290,11 @@ pub fn mix_and_defuzzify(
     obstacle: &[f64],
     mix: &mut [f64],
 ) -> usize {
-    for k in 0..mix.len() {
-        mix[k] = goal[k].max(obstacle[k]);
+    let n = mix.len();
+    for ((m, &g), &o) in mix.iter_mut().zip(&goal[..n]).zip(&obstacle[..n]) {
+        *m = g.max(o);
     }
-    grid.argmax_with_ties(|k| mix[k], 0.0)
+    grid.argmax_of(mix, 0.0, crate::grid::TIE_EPS)
 }
 
 /// Turn rate (eq. 21): `omega = phi_ori / saturation * omega_max`, clamped to `omega_max`.
@@ -420,6 +481,48 @@ fn capped_clearance(
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn avx2_loops_equal_the_plain_ones() {
+        #[cfg(target_arch = "x86_64")]
+        if std::arch::is_x86_feature_detected!("avx2") {
+            use crate::grid::tests::{odd_value, xorshift};
+            let mut rnd = xorshift(0x51_7cc1_b727_220a);
+            let bits = |v: &[f64]| v.iter().map(|x| x.to_bits()).collect::<Vec<_>>();
+            for &n in &[8usize, 12, 20, 360, 720, 1024] {
+                let g = DirectionGrid::new(n).unwrap();
+                let vals = |rnd: &mut dyn FnMut() -> u64| -> Vec<f64> {
+                    (0..n).map(|_| odd_value(&mut *rnd)).collect()
+                };
+                for round in 0..40 {
+                    let a = vals(&mut rnd);
+                    // eq. 14, the first triangle and a later one
+                    let mu = [0.7, 0.0, -0.0, 1.0][round % 4];
+                    let delta_k =
+                        -FRAC_PI_2 + std::f64::consts::PI * (rnd() % 1000) as f64 / 1000.0;
+                    for first in [true, false] {
+                        let (mut want, mut got) = (a.clone(), a.clone());
+                        if first {
+                            max_triangle::<true>(g.phis(), mu, delta_k, &mut want);
+                        } else {
+                            max_triangle::<false>(g.phis(), mu, delta_k, &mut want);
+                        }
+                        // SAFETY: the CPU supports AVX2 (checked above).
+                        unsafe { max_triangle_avx2(g.phis(), mu, delta_k, first, &mut got) };
+                        assert_eq!(bits(&got), bits(&want), "eq. 14: n {n} round {round}");
+                    }
+                    // eq. 15
+                    let off = (rnd() % n as u64) as usize;
+                    let num = [0.9, 0.0, f64::NAN][round % 3];
+                    let (mut want, mut got) = (vec![0.0; n], vec![0.0; n]);
+                    environment_mf_in(&a, off, num, &mut want);
+                    // SAFETY: as above.
+                    unsafe { environment_mf_avx2(&a, off, num, &mut got) };
+                    assert_eq!(bits(&got), bits(&want), "eq. 15: n {n} round {round}");
+                }
+            }
+        }
+    }
 
     #[test]
     fn fix_and_goal_height() {

@@ -1,10 +1,9 @@
 //! Translational motion (paper section 3.1, SPEC section 3): collision windows and the
 //! obstacle MF (eq. 3, 4), the goal MF (eq. 5, 6), mixing and defuzzification (eq. 7-9).
 
-use crate::angle::{
-    atan2_f32, atan2_f32_first_quadrant, atan2_fast_first_quadrant, atan2_fast_with, wrap,
-    ATAN2_F32_ERROR, ATAN2_FAST_ERROR,
-};
+#[cfg(any(target_arch = "x86_64", test))]
+use crate::angle::{atan2_f32, atan2_f32_first_quadrant, ATAN2_F32_ERROR};
+use crate::angle::{atan2_fast_first_quadrant, atan2_fast_with, wrap, ATAN2_FAST_ERROR};
 use crate::footprint::{Circle, FootprintTables};
 use crate::gaps::{segment_distance, Run, Runs};
 use crate::grid::{wrap_diff, wrap_near, ArcMinimum, DirectionGrid, MinPainter};
@@ -159,17 +158,21 @@ fn estimate_spans(
             return;
         }
     }
+    // (the single-precision loop, which reads the coordinates apart, is x86-64 only)
+    let _ = (xs, ys);
     estimate_spans_loop::<false>(bins_per_rad, n, ci, near, d_s, firsts, counts);
 }
 
 /// Grids up to this many bins take the single-precision estimates ([`span_f32`]); finer grids
 /// would send too many windows to the second estimate (the margin grows with N).
+#[cfg(target_arch = "x86_64")]
 const F32_MAX_DIRECTIONS: usize = 4096;
 
 /// Margin \[bins\] of the single-precision estimates ([`span_f32`]) for a grid of `n` bins:
 /// more than ten times their largest error, [`ATAN2_F32_ERROR`] for each of the two angles
 /// plus the rounding of the point to single precision (`2^-24` rad) times `N / 2 pi`, and four
 /// roundings of a value below `N` in bins.
+#[cfg(any(target_arch = "x86_64", test))]
 fn margin_f32(n: usize) -> f32 {
     let bins_per_rad = n as f64 / TAU;
     let rad = 10.0 * (2.0 * ATAN2_F32_ERROR + 2.0 * 2f64.powi(-24));
@@ -184,6 +187,7 @@ fn margin_f32(n: usize) -> f32 {
 /// centre), for the double-precision estimate to decide ([`span_or_exact`]).
 /// `N <= F32_MAX_DIRECTIONS`, a multiple of 4.
 #[inline(always)]
+#[cfg(any(target_arch = "x86_64", test))]
 fn span_f32(
     ci: &Circle,
     big_r: f64,
@@ -970,14 +974,45 @@ pub(crate) fn obstacle_mf_from_nearest(
     t_threshold: f64,
     out: &mut [f64],
 ) {
-    for k in 0..out.len() {
-        let d = nearest[k];
-        out[k] = if d < t_threshold {
-            let l = tables.contour[k];
-            obstacle_grade(d - l - d_s, l, d_s, t_threshold)
-        } else {
-            1.0
-        };
+    let n = out.len();
+    let (nearest, contour) = (&nearest[..n], &tables.contour[..n]);
+    #[cfg(target_arch = "x86_64")]
+    {
+        if std::arch::is_x86_feature_detected!("avx2") {
+            // SAFETY: the CPU supports AVX2 (checked just above).
+            unsafe { grades_from_nearest_avx2(contour, nearest, d_s, t_threshold, out) };
+            return;
+        }
+    }
+    grades_from_nearest(contour, nearest, d_s, t_threshold, out);
+}
+
+#[cfg(target_arch = "x86_64")]
+#[target_feature(enable = "avx2")]
+fn grades_from_nearest_avx2(
+    contour: &[f64],
+    nearest: &[f64],
+    d_s: f64,
+    t_threshold: f64,
+    out: &mut [f64],
+) {
+    grades_from_nearest(contour, nearest, d_s, t_threshold, out);
+}
+
+/// The loop of [`obstacle_mf_from_nearest`] (eq. 3, 4): the grade of every bin computed and
+/// kept where a window holds the bin, a select instead of a branch, so that it vectorises (for
+/// 4 lanes in [`grades_from_nearest_avx2`]).
+#[inline(always)]
+fn grades_from_nearest(
+    contour: &[f64],
+    nearest: &[f64],
+    d_s: f64,
+    t_threshold: f64,
+    out: &mut [f64],
+) {
+    for ((o, &d), &l) in out.iter_mut().zip(nearest).zip(contour) {
+        let grade = obstacle_grade(d - l - d_s, l, d_s, t_threshold);
+        *o = if d < t_threshold { grade } else { 1.0 };
     }
 }
 
@@ -1215,17 +1250,38 @@ pub(crate) fn goal_triangle(
 ) {
     let gmin = eta * gmax;
     if phi_g.abs() <= PI {
-        // phi_k - phi_g lies in [-2 pi, 2 pi]: the wrap without branches (vectorises)
-        for (o, &phi) in out.iter_mut().zip(grid.phis()) {
-            let v = gmax - (gmax - gmin) * wrap_diff(phi - phi_g).abs() / PI;
-            // the rounding can pass gmin by an ulp at the opposite direction (|wrap| = pi)
-            *o = if v < gmin { gmin } else { v };
+        // phi_k - phi_g lies in [-2 pi, 2 pi]: the wrap without branches (vectorises; for 4
+        // lanes on x86-64 CPUs with AVX2, checked at run time, with the same values)
+        #[cfg(target_arch = "x86_64")]
+        {
+            if std::arch::is_x86_feature_detected!("avx2") {
+                // SAFETY: the CPU supports AVX2 (checked just above).
+                unsafe { triangle_near_avx2(grid.phis(), gmax, gmin, phi_g, out) };
+                return;
+            }
         }
+        triangle_near(grid.phis(), gmax, gmin, phi_g, out);
     } else {
         for (k, o) in out.iter_mut().enumerate() {
             let v = gmax - (gmax - gmin) * wrap_near(grid.phi(k) - phi_g).abs() / PI;
             *o = if v < gmin { gmin } else { v };
         }
+    }
+}
+
+#[cfg(target_arch = "x86_64")]
+#[target_feature(enable = "avx2")]
+fn triangle_near_avx2(phis: &[f64], gmax: f64, gmin: f64, phi_g: f64, out: &mut [f64]) {
+    triangle_near(phis, gmax, gmin, phi_g, out);
+}
+
+/// The triangle of eq. 6 over the bins at `phis` for `|phi_g| <= pi` (see [`goal_triangle`]).
+#[inline(always)]
+fn triangle_near(phis: &[f64], gmax: f64, gmin: f64, phi_g: f64, out: &mut [f64]) {
+    for (o, &phi) in out.iter_mut().zip(phis) {
+        let v = gmax - (gmax - gmin) * wrap_diff(phi - phi_g).abs() / PI;
+        // the rounding can pass gmin by an ulp at the opposite direction (|wrap| = pi)
+        *o = if v < gmin { gmin } else { v };
     }
 }
 
@@ -1242,23 +1298,26 @@ pub fn mix_and_defuzzify(
     keep: Option<(f64, f64)>,
     mix: &mut [f64],
 ) -> (usize, f64) {
-    for k in 0..mix.len() {
-        mix[k] = goal[k] * obstacle[k];
-    }
+    self::mix(goal, obstacle, mix);
     let k = match keep {
         Some((prev, band)) => {
             let max = mix.iter().copied().fold(0.0, f64::max);
-            grid.argmax_within(|k| mix[k], prev, (band * max).max(crate::grid::TIE_EPS))
+            grid.argmax_of(mix, prev, (band * max).max(crate::grid::TIE_EPS))
         }
-        None => grid.argmax_with_ties(|k| mix[k], phi_g),
+        None => grid.argmax_of(mix, phi_g, crate::grid::TIE_EPS),
     };
     (k, mix[k] * v_max)
 }
 
 /// Mix (eq. 7) only, into `mix`.
+///
+/// # Panics
+///
+/// If `goal` or `obstacle` is shorter than `mix`.
 pub fn mix(goal: &[f64], obstacle: &[f64], mix: &mut [f64]) {
-    for k in 0..mix.len() {
-        mix[k] = goal[k] * obstacle[k];
+    let n = mix.len();
+    for ((m, &g), &o) in mix.iter_mut().zip(&goal[..n]).zip(&obstacle[..n]) {
+        *m = g * o;
     }
 }
 
@@ -1280,7 +1339,8 @@ pub fn committed_argmax(
 }
 
 /// [`committed_argmax`] with a buffer for the committed side's values (no allocation once
-/// warm).
+/// warm); on x86-64 CPUs with AVX2 (checked at run time) its loops are compiled for 4 lanes,
+/// with the same result.
 #[inline(never)]
 pub(crate) fn committed_argmax_into(
     grid: &DirectionGrid,
@@ -1291,7 +1351,43 @@ pub(crate) fn committed_argmax_into(
     side: i8,
     sided: &mut Vec<f64>,
 ) -> (usize, i8) {
-    let best_all = grid.argmax_within(|k| mix[k], prev, band * max_from_zero(mix));
+    #[cfg(target_arch = "x86_64")]
+    {
+        if std::arch::is_x86_feature_detected!("avx2") {
+            // SAFETY: the CPU supports AVX2 (checked just above).
+            return unsafe { committed_argmax_avx2(grid, mix, phi_t, prev, band, side, sided) };
+        }
+    }
+    committed_argmax_in(grid, mix, phi_t, prev, band, side, sided)
+}
+
+#[cfg(target_arch = "x86_64")]
+#[target_feature(enable = "avx2")]
+fn committed_argmax_avx2(
+    grid: &DirectionGrid,
+    mix: &[f64],
+    phi_t: f64,
+    prev: f64,
+    band: f64,
+    side: i8,
+    sided: &mut Vec<f64>,
+) -> (usize, i8) {
+    committed_argmax_in(grid, mix, phi_t, prev, band, side, sided)
+}
+
+/// The work of [`committed_argmax_into`].
+#[inline(always)]
+fn committed_argmax_in(
+    grid: &DirectionGrid,
+    mix: &[f64],
+    phi_t: f64,
+    prev: f64,
+    band: f64,
+    side: i8,
+    sided: &mut Vec<f64>,
+) -> (usize, i8) {
+    let (phis, n) = (grid.phis(), grid.len());
+    let best_all = crate::grid::argmax_slice(phis, &mix[..n], prev, band * max_from_zero(mix));
     let off = |k: usize| wrap_near(grid.phi(k) - phi_t);
     let mut side = side;
     if side != 0 {
@@ -1300,23 +1396,32 @@ pub(crate) fn committed_argmax_into(
         // branches: for phi_t in [-pi, pi], as from atan2, wrap_near is wrap_diff)
         sided.clear();
         sided.resize(mix.len(), 0.0);
-        let in_range = (-PI..=PI).contains(&phi_t);
-        let keep = |phi: f64| {
-            let o = if in_range {
-                wrap_diff(phi - phi_t)
-            } else {
-                wrap_near(phi - phi_t)
-            };
-            s * o >= -SIDE_EXCLUDE
-        };
-        for ((o, &phi), &v) in sided.iter_mut().zip(grid.phis()).zip(mix) {
-            *o = if keep(phi) { v } else { -1.0 };
+        // (two loops: the remainder of wrap_near would be computed for every lane)
+        let cells = sided.iter_mut().zip(phis).zip(mix);
+        if (-PI..=PI).contains(&phi_t) {
+            for ((o, &phi), &v) in cells {
+                *o = if s * wrap_diff(phi - phi_t) >= -SIDE_EXCLUDE {
+                    v
+                } else {
+                    -1.0
+                };
+            }
+        } else {
+            for ((o, &phi), &v) in cells {
+                *o = if s * wrap_near(phi - phi_t) >= -SIDE_EXCLUDE {
+                    v
+                } else {
+                    -1.0
+                };
+            }
         }
+        let sided = &sided[..];
         let max_side = max_from_zero(sided);
         let max_all = mix[best_all];
         if max_side >= 0.5 * max_all && max_side > 0.0 {
-            let k = grid.argmax_within(
-                |k| sided[k],
+            let k = crate::grid::argmax_slice(
+                phis,
+                &sided[..n],
                 prev,
                 (band * max_side).max(crate::grid::TIE_EPS),
             );
@@ -1347,6 +1452,67 @@ pub const SIDE_EXCLUDE: f64 = 10.0 * PI / 180.0;
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn avx2_loops_equal_the_plain_ones() {
+        #[cfg(target_arch = "x86_64")]
+        if std::arch::is_x86_feature_detected!("avx2") {
+            use crate::grid::tests::{odd_value, xorshift};
+            let mut rnd = xorshift(0x2d35_8dcc_aa6c_78a5);
+            let bits = |v: &[f64]| v.iter().map(|x| x.to_bits()).collect::<Vec<_>>();
+            for &n in &[8usize, 12, 20, 360, 720, 1024] {
+                let g = DirectionGrid::new(n).unwrap();
+                for round in 0..60 {
+                    let a: Vec<f64> = (0..n).map(|_| odd_value(&mut rnd)).collect();
+                    let b: Vec<f64> = (0..n).map(|_| odd_value(&mut rnd)).collect();
+                    let angle = |rnd: &mut dyn FnMut() -> u64| {
+                        -PI + TAU * (rnd() % 100_000) as f64 / 100_000.0
+                    };
+                    // eq. 6, phi_g on a bin, at +-pi and between bins
+                    let phi_g = match round % 4 {
+                        0 => g.phi((rnd() % n as u64) as usize),
+                        1 => PI,
+                        2 => -PI,
+                        _ => angle(&mut rnd),
+                    };
+                    let (gmax, gmin) = ([1.0, 0.37, 0.0][round % 3], [0.1, 0.0, -0.0][round % 3]);
+                    let (mut want, mut got) = (vec![0.0; n], vec![0.0; n]);
+                    triangle_near(g.phis(), gmax, gmin, phi_g, &mut want);
+                    // SAFETY: the CPU supports AVX2 (checked above).
+                    unsafe { triangle_near_avx2(g.phis(), gmax, gmin, phi_g, &mut got) };
+                    assert_eq!(bits(&got), bits(&want), "eq. 6: n {n} round {round}");
+                    // eq. 3, 4 from the nearest points
+                    let (d_s, t_th) = (0.2, [2.0, 0.5, f64::INFINITY][round % 3]);
+                    grades_from_nearest(&a, &b, d_s, t_th, &mut want);
+                    // SAFETY: as above.
+                    unsafe { grades_from_nearest_avx2(&a, &b, d_s, t_th, &mut got) };
+                    assert_eq!(bits(&got), bits(&want), "eq. 3: n {n} round {round}");
+                    // D7, on a side and not, phi_t inside and outside [-pi, pi]
+                    let phi_t = [angle(&mut rnd), PI, -PI, 4.0, -7.5][round % 5];
+                    let prev = angle(&mut rnd);
+                    let band = [0.05, 0.0, 0.5][round % 3];
+                    let mix: Vec<f64> = a.iter().map(|v| v.abs() * 0.5).collect();
+                    for side in [-1i8, 0, 1] {
+                        let want =
+                            committed_argmax_in(&g, &mix, phi_t, prev, band, side, &mut Vec::new());
+                        // SAFETY: as above.
+                        let got = unsafe {
+                            committed_argmax_avx2(
+                                &g,
+                                &mix,
+                                phi_t,
+                                prev,
+                                band,
+                                side,
+                                &mut Vec::new(),
+                            )
+                        };
+                        assert_eq!(got, want, "D7: n {n} round {round} side {side}");
+                    }
+                }
+            }
+        }
+    }
 
     fn body() -> Vec<Circle> {
         vec![Circle {
@@ -1753,6 +1919,7 @@ mod tests {
         let mut rnd = uniform(0x0bad_cafe_1234_5678u64);
         let mut estimated = 0usize;
         let mut total = 0usize;
+        #[cfg(target_arch = "x86_64")]
         let mut vectorised = 0usize;
         for &n in &[8usize, 360, 720, 1440, 4096, 8192] {
             let g = DirectionGrid::new(n).unwrap();
