@@ -500,11 +500,8 @@ impl Controller {
         // the runs serve D1 and D4, and eq. 4 and 15 in a dense scan
         let use_runs = self.dense || dep.travel_distance || (dep.rotation_check && p.rotation);
         if use_runs {
-            for (&q, &d) in self.pts.iter().zip(&self.pts_d) {
-                if d < p.t_threshold {
-                    self.runs.push(q, d, false);
-                }
-            }
+            // (the points within t_l_th, in scan order)
+            self.runs.extend(&self.near_tv[..self.n_real]);
             self.runs.start_virtual();
         }
         if dep.close_gaps {

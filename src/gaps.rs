@@ -342,6 +342,36 @@ impl Runs {
         self.first_virtual = self.pts.len();
     }
 
+    /// Add `(range, point)` pairs, each as [`Runs::push`] adds it without `break_chain` (one
+    /// pass for the chains, then the copies).
+    pub fn extend(&mut self, pts: &[(f64, [f64; 2])]) {
+        let base = self.pts.len();
+        let mut prev = self.pts.last().copied();
+        for (k, &(_, p)) in pts.iter().enumerate() {
+            let i = (base + k) as u32;
+            let jump = match prev {
+                Some(q) => {
+                    let (dx, dy) = (p[0] - q[0], p[1] - q[1]);
+                    dx * dx + dy * dy > RUN_JUMP * RUN_JUMP
+                }
+                None => true,
+            };
+            prev = Some(p);
+            if jump || i as usize == self.first_virtual || self.chains.is_empty() {
+                // (the chain before ends here)
+                if let Some(last) = self.chains.last_mut() {
+                    last.1 = i;
+                }
+                self.chains.push((i, i + 1));
+            }
+        }
+        if !pts.is_empty() {
+            self.chains.last_mut().expect("a chain").1 = (base + pts.len()) as u32;
+        }
+        self.pts.extend(pts.iter().map(|&(_, p)| p));
+        self.dist.extend(pts.iter().map(|&(d, _)| d));
+    }
+
     /// Add a point with its range; consecutive points form chains, `break_chain` starts a new
     /// one before this point.
     #[inline]
@@ -384,15 +414,8 @@ impl Runs {
             } else {
                 [1.0, 0.0]
             };
-            let (mut worst, mut worst_i) = (0.0f64, s_);
-            for i in s_..t_ {
-                let q = self.pts[i];
-                let n = ((q[0] - a[0]) * d[1] - (q[1] - a[1]) * d[0]).abs();
-                if n > worst {
-                    worst = n;
-                    worst_i = i;
-                }
-            }
+            let (worst, worst_i) = deviation(&self.pts[s_..t_], a, d);
+            let worst_i = s_ + worst_i;
             if worst > RUN_DEVIATION && t_ - s_ > 2 {
                 // split at the farthest point (it ends the first piece)
                 let cut = (worst_i.max(s_ + 1).min(t_ - 2) + 1) as u32;
@@ -402,23 +425,23 @@ impl Runs {
             }
             let start = self.order.len() as u32;
             let (mut x_lo, mut x_hi) = (f64::INFINITY, f64::NEG_INFINITY);
-            for i in s_..t_ {
-                let q = self.pts[i];
-                let x = (q[0] - a[0]) * d[0] + (q[1] - a[1]) * d[1];
-                // selects, not f64::min / max (whose NaN handling lengthens the chain; x is
-                // never NaN)
-                x_lo = if x < x_lo { x } else { x_lo };
-                x_hi = if x > x_hi { x } else { x_hi };
-                self.order.push((x, i as u32));
-            }
+            let mut prev = f64::NEG_INFINITY;
+            let mut sorted = true;
+            self.order
+                .extend(self.pts[s_..t_].iter().zip(s..t).map(|(&q, i)| {
+                    let x = (q[0] - a[0]) * d[0] + (q[1] - a[1]) * d[1];
+                    // selects, not f64::min / max (whose NaN handling lengthens the chain; x is
+                    // never NaN)
+                    x_lo = if x < x_lo { x } else { x_lo };
+                    x_hi = if x > x_hi { x } else { x_hi };
+                    sorted &= prev <= x; // (the sort's own test, x never NaN)
+                    prev = x;
+                    (x, i)
+                }));
             let members = &mut self.order[start as usize..];
-            // nearly always sorted already: insertion sort
-            for i in 1..members.len() {
-                let mut j = i;
-                while j > 0 && members[j - 1].0 > members[j].0 {
-                    members.swap(j - 1, j);
-                    j -= 1;
-                }
+            // nearly always sorted already (scan order along a wall); else insertion sort
+            if !sorted {
+                insertion_sort(members);
             }
             self.line2.extend(members.iter().map(|&(x, _)| {
                 let (px, py) = (a[0] + x * d[0], a[1] + x * d[1]);
@@ -441,6 +464,53 @@ impl Runs {
             });
         }
         self.runs.sort_unstable_by(|p, q| p.near.total_cmp(&q.near));
+    }
+}
+
+/// The largest `|(q - a) x d|` over `pts` (at least 0) and the first index holding it (0 if
+/// it is 0), exactly as a scan with strict `>` finds them: four lanes, each keeping the first
+/// index of its own maximum (the maximum of non-NaN values does not depend on the order, and the
+/// first of the lanes' indices holding it is the first overall).
+#[inline]
+fn deviation(pts: &[[f64; 2]], a: [f64; 2], d: [f64; 2]) -> (f64, usize) {
+    let dev = |q: [f64; 2]| ((q[0] - a[0]) * d[1] - (q[1] - a[1]) * d[0]).abs();
+    let (mut acc, mut at) = ([0.0f64; 4], [0usize; 4]);
+    let blocks = pts.chunks_exact(4);
+    let rest = blocks.remainder();
+    for (b, c) in blocks.enumerate() {
+        for k in 0..4 {
+            let n = dev(c[k]);
+            let hit = n > acc[k];
+            acc[k] = if hit { n } else { acc[k] };
+            at[k] = if hit { 4 * b + k } else { at[k] };
+        }
+    }
+    let (mut worst, mut worst_i) = (0.0f64, 0);
+    for k in 0..4 {
+        if acc[k] > worst || (acc[k] == worst && at[k] < worst_i) {
+            worst = acc[k];
+            worst_i = at[k];
+        }
+    }
+    let base = pts.len() - rest.len();
+    for (k, &q) in rest.iter().enumerate() {
+        let n = dev(q);
+        if n > worst {
+            worst = n;
+            worst_i = base + k;
+        }
+    }
+    (worst, worst_i)
+}
+
+/// Sort by the first field, equal keys keeping their order (no NaN keys).
+fn insertion_sort(members: &mut [(f64, u32)]) {
+    for i in 1..members.len() {
+        let mut j = i;
+        while j > 0 && members[j - 1].0 > members[j].0 {
+            members.swap(j - 1, j);
+            j -= 1;
+        }
     }
 }
 
@@ -656,6 +726,109 @@ mod tests {
             }
         }
         assert!(gaps_seen > 1000);
+    }
+
+    #[test]
+    fn deviation_matches_a_scan() {
+        let mut state = 0x2545_f491_4f6c_dd1du64;
+        let mut next = |n: u64| {
+            state ^= state << 13;
+            state ^= state >> 7;
+            state ^= state << 17;
+            state % n
+        };
+        for case in 0..400 {
+            let m = case % 23;
+            // coordinates on a coarse grid: many equal deviations (the first wins), and lines
+            // every point lies on (deviation 0)
+            let pts: Vec<[f64; 2]> = (0..m)
+                .map(|_| [next(5) as f64 * 0.25, next(5) as f64 * 0.25])
+                .collect();
+            let a = [next(3) as f64, 0.0];
+            let d = [[1.0, 0.0], [0.0, 1.0], [0.6, 0.8]][case % 3];
+            let (mut worst, mut worst_i) = (0.0f64, 0);
+            for (i, q) in pts.iter().enumerate() {
+                let n = ((q[0] - a[0]) * d[1] - (q[1] - a[1]) * d[0]).abs();
+                if n > worst {
+                    (worst, worst_i) = (n, i);
+                }
+            }
+            let (w, wi) = deviation(&pts, a, d);
+            assert_eq!((w.to_bits(), wi), (worst.to_bits(), worst_i), "{pts:?}");
+        }
+    }
+
+    #[test]
+    fn bulk_points_and_sorted_members_match_the_plain_path() {
+        let mut state = 0x9e37_79b9_7f4a_7c15u64;
+        let mut next = |n: u64| {
+            state ^= state << 13;
+            state ^= state >> 7;
+            state ^= state << 17;
+            state % n
+        };
+        let (mut bulk, mut plain) = (Runs::default(), Runs::default());
+        let mut unsorted = 0;
+        for case in 0..300 {
+            // walks along a few directions, stepping back now and then (members out of order
+            // along the line, so the sort runs) and jumping now and then (new chains)
+            let m = case % 90;
+            let mut p = [1.0f64, -1.0];
+            let dir = [[0.05, 0.0], [0.0, 0.04], [0.03, 0.03]][case % 3];
+            let pts: Vec<(f64, [f64; 2])> = (0..m)
+                .map(|_| {
+                    let f = match next(12) {
+                        0 => -1.0,
+                        1 => 10.0,
+                        _ => 1.0,
+                    };
+                    p = [
+                        p[0] + f * dir[0],
+                        p[1] + f * dir[1] + next(3) as f64 * 0.002,
+                    ];
+                    (p[0].hypot(p[1]), p)
+                })
+                .collect();
+            bulk.clear();
+            plain.clear();
+            bulk.extend(&pts);
+            for &(d, q) in &pts {
+                plain.push(q, d, false);
+            }
+            for r in [&mut bulk, &mut plain] {
+                r.start_virtual();
+                r.push([0.5, 0.5], 0.5f64.hypot(0.5), true);
+                r.push([0.55, 0.5], 0.55f64.hypot(0.5), false);
+            }
+            assert_eq!(bulk.chains, plain.chains);
+            assert_eq!(bulk.pts, plain.pts);
+            assert_eq!(bulk.dist, plain.dist);
+            bulk.build();
+            // the plain path: a scan for the deviation, every run's members insertion-sorted
+            plain.build();
+            let key = |v: &[(f64, u32)]| v.iter().map(|e| (e.0.to_bits(), e.1)).collect::<Vec<_>>();
+            for run in &plain.runs {
+                let (s, e) = (run.start as usize, run.end as usize);
+                let mut want: Vec<(f64, u32)> = plain.order[s..e]
+                    .iter()
+                    .map(|&(_, i)| {
+                        let q = plain.pts[i as usize];
+                        let x = (q[0] - run.a[0]) * run.d[0] + (q[1] - run.a[1]) * run.d[1];
+                        (x, i)
+                    })
+                    .collect();
+                // the members in the order pushed, then sorted
+                want.sort_by_key(|&(_, i)| i);
+                if want.windows(2).any(|w| w[0].0 > w[1].0) {
+                    unsorted += 1;
+                }
+                insertion_sort(&mut want);
+                assert_eq!(key(&plain.order[s..e]), key(&want));
+            }
+            assert_eq!(key(&bulk.order), key(&plain.order));
+            assert_eq!(bulk.line2, plain.line2);
+        }
+        assert!(unsorted > 20, "{unsorted}");
     }
 
     #[test]

@@ -201,6 +201,18 @@ impl DirectionGrid {
         &self.phi
     }
 
+    /// `cos(phi_k)` of every bin.
+    #[inline]
+    pub(crate) fn cos_table(&self) -> &[f64] {
+        &self.cos
+    }
+
+    /// `sin(phi_k)` of every bin.
+    #[inline]
+    pub(crate) fn sin_table(&self) -> &[f64] {
+        &self.sin
+    }
+
     /// `cos(phi_k)`.
     #[inline]
     pub fn cos(&self, k: usize) -> f64 {

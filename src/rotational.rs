@@ -429,7 +429,19 @@ fn capped_clearance(
     for ci in circles {
         let cx = tx + c * ci.center[0] - s * ci.center[1];
         let cy = ty + s * ci.center[0] + c * ci.center[1];
-        for run in runs.runs.iter().filter(|r| !r.virtual_points) {
+        // |c| from above (sqrt is correctly rounded, the square within 3 ulp)
+        let c_up = (cx * cx + cy * cy).sqrt() * (1.0 + 1e-12);
+        for run in &runs.runs {
+            // a member P is at least |P| - |c| >= near - |c| from the centre, and the runs
+            // come nearest first: once that bound, less the radius, is past `best` (by a margin
+            // far above the rounding of the clearance), no later run can lower it
+            let far = run.near - c_up - ci.radius;
+            if far > best + 1e-9 * (run.near.abs() + c_up + ci.radius + best.abs()) {
+                break;
+            }
+            if run.virtual_points {
+                continue;
+            }
             // members are no nearer to the centre than the run's segment, less e
             let (wx, wy) = (cx - run.a[0], cy - run.a[1]);
             let x0 = wx * run.d[0] + wy * run.d[1];

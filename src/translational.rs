@@ -567,54 +567,91 @@ fn circle_window_holds_exact(
     grid.arc(beta, half).contains(k)
 }
 
-/// The interval of positions `x` along `run` where a member can lie in the window of eq. 3 of
-/// a circle (centre `c`, inflated radius `rp` = radius + d_s + the run's deviation) for the
-/// bin direction `(cs, sn)`: `|b(x)| <= rp` and `a(x) > -e`, with `a`, `b` the coordinates of
-/// the run's line point relative to `c` along and across the direction, or `None`.
-#[inline(always)]
-fn reach_interval(run: &Run, c: [f64; 2], rp: f64, cs: f64, sn: f64) -> Option<Reach> {
-    let ac = [run.a[0] - c[0], run.a[1] - c[1]];
-    let alpha = run.d[0] * cs + run.d[1] * sn;
-    let beta = run.d[0] * sn - run.d[1] * cs;
-    let a0 = ac[0] * cs + ac[1] * sn;
-    let b0 = ac[0] * sn - ac[1] * cs;
-    let (mut lo, mut hi) = (run.x_lo, run.x_hi);
-    let slack = 1e-9 * (1.0 + lo.abs().max(hi.abs()));
-    let inv_b = if beta.abs() > 1e-12 {
-        let inv = 1.0 / beta;
-        let x1 = (-rp - b0) * inv;
-        let x2 = (rp - b0) * inv;
-        lo = lo.max(x1.min(x2) - slack);
-        hi = hi.min(x1.max(x2) + slack);
-        inv
-    } else if b0.abs() > rp * (1.0 + 1e-9) {
-        return None;
-    } else {
-        0.0
-    };
-    let ea = run.e * (1.0 + 1e-9) + 1e-12;
-    if alpha.abs() > 1e-12 {
-        let xa = (-ea - a0) / alpha;
-        if alpha > 0.0 {
-            lo = lo.max(xa - slack);
-        } else {
-            hi = hi.min(xa + slack);
-        }
-    } else if a0 < -ea - 1e-9 {
-        return None;
-    }
-    (lo <= hi).then_some(Reach {
-        lo,
-        hi,
-        alpha,
-        beta,
-        a0,
-        b0,
-        inv_b,
-    })
+/// A run and a circle (centre `c`, inflated radius `rp` = radius + d_s + the run's deviation),
+/// with everything of [`ReachPair::interval`] that does not depend on the bin.
+#[derive(Debug, Clone, Copy)]
+struct ReachPair {
+    /// The run's origin relative to the circle's centre.
+    ac: [f64; 2],
+    /// The run's unit direction.
+    d: [f64; 2],
+    x_lo: f64,
+    x_hi: f64,
+    rp: f64,
+    slack: f64,
+    /// The run's deviation with its rounding margin.
+    ea: f64,
 }
 
-/// The result of [`reach_interval`]: the positions `[lo, hi]`, the lines
+impl ReachPair {
+    /// The pair of `run` and the circle of centre `c`, inflated radius `rp`.
+    #[inline(always)]
+    fn new(run: &Run, c: [f64; 2], rp: f64) -> Self {
+        let (lo, hi) = (run.x_lo, run.x_hi);
+        ReachPair {
+            ac: [run.a[0] - c[0], run.a[1] - c[1]],
+            d: run.d,
+            x_lo: lo,
+            x_hi: hi,
+            rp,
+            slack: 1e-9 * (1.0 + lo.abs().max(hi.abs())),
+            ea: run.e * (1.0 + 1e-9) + 1e-12,
+        }
+    }
+
+    /// The interval of positions `x` along the run where a member can lie in the window of
+    /// eq. 3 of the circle for the bin direction `(cs, sn)`: `|b(x)| <= rp` and `a(x) > -e`,
+    /// with `a`, `b` the coordinates of the run's line point relative to the circle's centre
+    /// along and across the direction, or `None`.
+    #[inline(always)]
+    fn interval(&self, cs: f64, sn: f64) -> Option<Reach> {
+        let (ac, d, rp, slack, ea) = (self.ac, self.d, self.rp, self.slack, self.ea);
+        let alpha = d[0] * cs + d[1] * sn;
+        let beta = d[0] * sn - d[1] * cs;
+        let a0 = ac[0] * cs + ac[1] * sn;
+        let b0 = ac[0] * sn - ac[1] * cs;
+        let (mut lo, mut hi) = (self.x_lo, self.x_hi);
+        // the values are finite (finite points): plain comparisons give what `f64::max` and
+        // `f64::min` give, in one instruction each
+        let inv_b = if beta.abs() > 1e-12 {
+            let inv = 1.0 / beta;
+            let x1 = (-rp - b0) * inv;
+            let x2 = (rp - b0) * inv;
+            let (x_min, x_max) = if x1 < x2 { (x1, x2) } else { (x2, x1) };
+            let (l, h) = (x_min - slack, x_max + slack);
+            lo = if l > lo { l } else { lo };
+            hi = if h < hi { h } else { hi };
+            inv
+        } else if b0.abs() > rp * (1.0 + 1e-9) {
+            return None;
+        } else {
+            0.0
+        };
+        if alpha.abs() > 1e-12 {
+            let xa = (-ea - a0) / alpha;
+            if alpha > 0.0 {
+                let l = xa - slack;
+                lo = if l > lo { l } else { lo };
+            } else {
+                let h = xa + slack;
+                hi = if h < hi { h } else { hi };
+            }
+        } else if a0 < -ea - 1e-9 {
+            return None;
+        }
+        (lo <= hi).then_some(Reach {
+            lo,
+            hi,
+            alpha,
+            beta,
+            a0,
+            b0,
+            inv_b,
+        })
+    }
+}
+
+/// The result of [`ReachPair::interval`]: the positions `[lo, hi]`, the lines
 /// `a(x) = a0 + alpha x`, `b(x) = b0 + beta x`, and `1 / beta` (0 for `beta` near 0).
 #[derive(Debug, Clone, Copy)]
 struct Reach {
@@ -673,6 +710,7 @@ pub(crate) fn nearest_in_windows(
             let big_r = ci.radius + d_s;
             let rp = big_r + run.e;
             let (k0, count) = capsule_bins(grid, run, ci.center, rp);
+            let geom = ReachPair::new(run, ci.center, rp);
             let mut cur = pos0;
             let mut k = k0.rem_euclid(n as isize) as usize;
             for _ in 0..count {
@@ -686,7 +724,7 @@ pub(crate) fn nearest_in_windows(
                     continue;
                 }
                 let (cs, sn) = (grid.cos(kk), grid.sin(kk));
-                let Some(Reach { lo, hi, .. }) = reach_interval(run, ci.center, rp, cs, sn) else {
+                let Some(Reach { lo, hi, .. }) = geom.interval(cs, sn) else {
                     continue;
                 };
                 let xc = x0.clamp(lo, hi);
@@ -1065,83 +1103,105 @@ pub(crate) fn obstacle_mf_travel_runs(
         // centre that meet the run's segment inflated by rp (a capsule)
         let (k0, count) = capsule_bins(grid, run, ci.center, rp);
         let mut cur = members.len() / 2;
-        let mut k = k0.rem_euclid(n as isize) as usize;
-        for _ in 0..count {
-            let kk = k;
-            k += 1;
-            if k == n {
-                k = 0;
-            }
-            let bk = best[kk];
-            // travels are >= 0: a bin already at 0 (a member inside the margin ahead) is
-            // settled
-            if reach_lb.max(0.0) >= bk {
-                continue;
-            }
-            let (c, s) = (grid.cos(kk), grid.sin(kk));
-            // members that can be reached: |b(x)| <= rp and a(x) > -e
-            let Some(Reach {
-                lo,
-                hi,
-                alpha,
-                beta,
-                a0,
-                b0,
-                inv_b,
-            }) = reach_interval(run, ci.center, rp, c, s)
-            else {
-                continue;
-            };
-            // the minimum of the convex bound a(x) - sqrt(rp^2 - b(x)^2) over [lo, hi]
-            let x_star = if beta.abs() > 1e-12 {
-                (-alpha * rp * beta.signum() - b0) * inv_b
-            } else if alpha > 0.0 {
-                lo
-            } else {
-                hi
-            };
-            let xc = x_star.clamp(lo, hi);
-            // lower bound at x below `bound`? (no square root)
-            let below = |x: f64, bound: f64| {
-                let a = a0 + alpha * x;
-                let b = b0 + beta * x;
-                let t = a - bound;
-                t < 0.0 || t * t < rp2 - b * b
-            };
-            let margin = 1e-9 * (1.0 + bk.abs());
-            if !below(xc, bk + margin) {
-                continue;
-            }
-            let visit = |idx: u32, best_k: &mut f64| {
-                let p = runs.pts[idx as usize];
-                if let Some(v) = circle_travel(ci, p, d_s, c, s) {
-                    // circle i's own window, decided here, is what window_holds tries
-                    // first; the call is left for the other circles and the edge cases
-                    if v < *best_k
-                        && (window_decides(ci, p, big_r, c, s) == Some(true)
-                            || window_holds(grid, circles, p, d_s, kk, i))
-                    {
-                        *best_k = v;
+        let geom = ReachPair::new(run, ci.center, rp);
+        let lb = reach_lb.max(0.0);
+        // the cyclic range of bins as (at most) two plain ranges
+        let k0 = k0.rem_euclid(n as isize) as usize;
+        let head = count.min(n - k0);
+        for (start, len) in [(k0, head), (0, count - head)] {
+            let end = start + len;
+            let (cos, sin) = (&grid.cos_table()[start..end], &grid.sin_table()[start..end]);
+            for (kk, ((best_kk, &c), &s)) in
+                (start..end).zip(best[start..end].iter_mut().zip(cos).zip(sin))
+            {
+                let bk = *best_kk;
+                // travels are >= 0: a bin already at 0 (a member inside the margin ahead) is
+                // settled
+                if lb >= bk {
+                    continue;
+                }
+                // members that can be reached: |b(x)| <= rp and a(x) > -e
+                let Some(Reach {
+                    lo,
+                    hi,
+                    alpha,
+                    beta,
+                    a0,
+                    b0,
+                    inv_b,
+                }) = geom.interval(c, s)
+                else {
+                    continue;
+                };
+                // the minimum of the convex bound a(x) - sqrt(rp^2 - b(x)^2) over [lo, hi]
+                // (-alpha rp sign(beta), the sign taken by a branch)
+                let x_star = if beta.abs() > 1e-12 {
+                    let arp = alpha * rp;
+                    let toward = if beta > 0.0 { -arp } else { arp };
+                    (toward - b0) * inv_b
+                } else if alpha > 0.0 {
+                    lo
+                } else {
+                    hi
+                };
+                let xc = x_star.clamp(lo, hi);
+                // lower bound at x below `bound`? (no square root)
+                let below = |x: f64, bound: f64| {
+                    let a = a0 + alpha * x;
+                    let b = b0 + beta * x;
+                    let t = a - bound;
+                    t < 0.0 || t * t < rp2 - b * b
+                };
+                let mut bound = bk + 1e-9 * (1.0 + bk.abs());
+                if !below(xc, bound) {
+                    continue;
+                }
+                // whether the member improves the bin's best travel (then in `best_k`)
+                let visit = |idx: u32, best_k: &mut f64| {
+                    let p = runs.pts[idx as usize];
+                    if let Some(v) = circle_travel(ci, p, d_s, c, s) {
+                        // circle i's own window, decided here, is what window_holds tries
+                        // first; the call is left for the other circles and the edge cases
+                        if v < *best_k
+                            && (window_decides(ci, p, big_r, c, s) == Some(true)
+                                || window_holds(grid, circles, p, d_s, kk, i))
+                        {
+                            *best_k = v;
+                            return true;
+                        }
+                    }
+                    false
+                };
+                let mut best_k = bk;
+                cur = track_position(members, cur, xc);
+                let pos = cur;
+                // `bound` follows `best_k`, and a travel of 0 cannot be beaten (bk > 0 here)
+                'walk: {
+                    for &(x, idx) in &members[pos..] {
+                        if x > hi || !below(x, bound) {
+                            break;
+                        }
+                        if visit(idx, &mut best_k) {
+                            if best_k <= 0.0 {
+                                break 'walk;
+                            }
+                            bound = best_k + 1e-9 * (1.0 + best_k.abs());
+                        }
+                    }
+                    for &(x, idx) in members[..pos].iter().rev() {
+                        if x < lo || !below(x, bound) {
+                            break;
+                        }
+                        if visit(idx, &mut best_k) {
+                            if best_k <= 0.0 {
+                                break 'walk;
+                            }
+                            bound = best_k + 1e-9 * (1.0 + best_k.abs());
+                        }
                     }
                 }
-            };
-            let mut best_k = bk;
-            cur = track_position(members, cur, xc);
-            let pos = cur;
-            // (a travel of 0 cannot be beaten)
-            for &(x, idx) in &members[pos..] {
-                if best_k <= 0.0 || x > hi || !below(x, best_k + 1e-9 * (1.0 + best_k.abs())) {
-                    break;
-                }
-                visit(idx, &mut best_k);
+                *best_kk = best_k;
             }
-            for &(x, idx) in members[..pos].iter().rev() {
-                if best_k <= 0.0 || x < lo || !below(x, best_k + 1e-9 * (1.0 + best_k.abs())) {
-                    break;
-                }
-                visit(idx, &mut best_k);
-            }
-            best[kk] = best_k;
         }
     }
     for k in 0..n {
