@@ -1099,6 +1099,13 @@ pub(crate) fn obstacle_mf_travel_runs(
         let big_r = ci.radius + d_s;
         let rp = big_r + run.e;
         let rp2 = rp * rp * (1.0 + 1e-9);
+        // the squared radius and the thresholds of window_decides
+        let r2 = big_r * big_r;
+        let (r2_lo, r2_hi, r2_far) = (
+            r2 * (1.0 - WINDOW_MARGIN),
+            r2 * (1.0 + WINDOW_MARGIN),
+            r2 * 1e10,
+        );
         // the bins where the circle can reach a member: the directions from the circle's
         // centre that meet the run's segment inflated by rp (a capsule)
         let (k0, count) = capsule_bins(grid, run, ci.center, rp);
@@ -1159,11 +1166,37 @@ pub(crate) fn obstacle_mf_travel_runs(
                 // whether the member improves the bin's best travel (then in `best_k`)
                 let visit = |idx: u32, best_k: &mut f64| {
                     let p = runs.pts[idx as usize];
-                    if let Some(v) = circle_travel(ci, p, d_s, c, s) {
-                        // circle i's own window, decided here, is what window_holds tries
-                        // first; the call is left for the other circles and the edge cases
+                    // circle_travel and circle i's own window (window_decides), sharing the
+                    // products; the window is what window_holds tries first, the call is left
+                    // for the other circles and the edge cases
+                    let qx = p[0] - ci.center[0];
+                    let qy = p[1] - ci.center[1];
+                    let along = qx * c + qy * s;
+                    let cross = qx * s - qy * c;
+                    let rho2 = qx * qx + qy * qy;
+                    let cross2 = cross * cross;
+                    if rho2 <= r2 {
+                        // circle_travel's margin case; window_decides' second case (the
+                        // point is not at the centre when along * along > 0)
+                        let ahead = if rho2 == 0.0 { c } else { along };
+                        if ahead <= 0.0 || *best_k <= 0.0 {
+                            return false;
+                        }
+                        if (rho2 < r2_lo && along * along > rho2 * 1e-14)
+                            || window_holds(grid, circles, p, d_s, kk, i)
+                        {
+                            *best_k = 0.0;
+                            return true;
+                        }
+                    } else {
+                        let disc = r2 - cross2;
+                        if !(along > 0.0 && disc > 0.0) {
+                            return false;
+                        }
+                        let v = (along - disc.sqrt()).max(0.0);
+                        // window_decides' first case, with along > 0
                         if v < *best_k
-                            && (window_decides(ci, p, big_r, c, s) == Some(true)
+                            && ((rho2 > r2_hi && rho2 < r2_far && cross2 < r2_lo)
                                 || window_holds(grid, circles, p, d_s, kk, i))
                         {
                             *best_k = v;
