@@ -319,17 +319,13 @@ impl Controller {
             self.beam_key = Some(key);
         }
         // every beam's point is written, a valid one kept (branch-free compaction into a buffer
-        // that only grows): the same test as `LaserScan::is_valid_range`, the same arithmetic
-        // as `LaserScan::points_into`
+        // that only grows): the same arithmetic as `LaserScan::points_into`
         grow(&mut self.pts, n, [0.0; 2]);
-        // (a validated scan has a finite `range_min`: `r >= lo` fails for NaN and -inf, and
-        // `r <= hi` for +inf, so the test needs no `is_finite`)
-        let (lo, hi) = (scan.range_min, scan.range_max.min(f64::MAX));
         let out = &mut self.pts[..n];
         let mut len = 0;
         for (&r, &[c, s]) in scan.ranges.iter().zip(&self.beam_trig) {
             out[len] = [mx + r * c, my + r * s];
-            len += ((r >= lo) & (r <= hi)) as usize;
+            len += scan.is_valid_range(r) as usize;
         }
         self.pts.truncate(len);
     }

@@ -692,13 +692,8 @@ mod tests {
         // (no edge), and many equal distances (the first point wins); some points off the grid
         // within 1e-12 of 2 d_s from the previous one; the lengths cross the block sizes of
         // both passes
-        let mut state = 0x9e37_79b9_7f4a_7c15u64;
-        let mut next = |n: u64| {
-            state ^= state << 13;
-            state ^= state >> 7;
-            state ^= state << 17;
-            state % n
-        };
+        let mut rnd = crate::grid::tests::xorshift(0x9e37_79b9_7f4a_7c15u64);
+        let mut next = |n: u64| rnd() % n;
         let mut gf = GapFinder::default();
         let (mut out, mut gaps_seen) = (Vec::new(), 0);
         for case in 0..600 {
@@ -730,13 +725,8 @@ mod tests {
 
     #[test]
     fn deviation_matches_a_scan() {
-        let mut state = 0x2545_f491_4f6c_dd1du64;
-        let mut next = |n: u64| {
-            state ^= state << 13;
-            state ^= state >> 7;
-            state ^= state << 17;
-            state % n
-        };
+        let mut rnd = crate::grid::tests::xorshift(0x2545_f491_4f6c_dd1du64);
+        let mut next = |n: u64| rnd() % n;
         for case in 0..400 {
             let m = case % 23;
             // coordinates on a coarse grid: many equal deviations (the first wins), and lines
@@ -760,13 +750,8 @@ mod tests {
 
     #[test]
     fn bulk_points_and_sorted_members_match_the_plain_path() {
-        let mut state = 0x9e37_79b9_7f4a_7c15u64;
-        let mut next = |n: u64| {
-            state ^= state << 13;
-            state ^= state >> 7;
-            state ^= state << 17;
-            state % n
-        };
+        let mut rnd = crate::grid::tests::xorshift(0x9e37_79b9_7f4a_7c15u64);
+        let mut next = |n: u64| rnd() % n;
         let (mut bulk, mut plain) = (Runs::default(), Runs::default());
         let mut unsorted = 0;
         for case in 0..300 {

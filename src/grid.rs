@@ -842,7 +842,7 @@ pub(crate) mod tests {
         }
     }
 
-    #[cfg(target_arch = "x86_64")]
+    /// A xorshift generator (the tests' random numbers).
     pub(crate) fn xorshift(mut seed: u64) -> impl FnMut() -> u64 {
         move || {
             seed ^= seed << 13;

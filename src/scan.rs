@@ -112,7 +112,9 @@ impl<'a> LaserScan<'a> {
     /// Whether beam range `r` is a return (ROS meaning).
     #[inline]
     pub fn is_valid_range(&self, r: f64) -> bool {
-        r.is_finite() && r >= self.range_min && r <= self.range_max
+        // finite, `range_min <= r <= range_max`: comparisons without branches for the per-beam
+        // loops (NaN fails every one; `r > -inf` and `r <= f64::MAX` stand for `is_finite`)
+        (r > f64::NEG_INFINITY) & (r >= self.range_min) & (r <= self.range_max.min(f64::MAX))
     }
 
     /// Append the valid returns as robot-frame points, in scan order. No validation.
