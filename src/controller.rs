@@ -298,10 +298,7 @@ impl Controller {
     /// the same numbers, computed once.
     #[inline(never)]
     fn scan_points(&mut self, scan: &LaserScan) {
-        let (mx, my, myaw) = match scan.mount {
-            Some([x, y, yaw]) => (x, y, yaw),
-            None => (0.0, 0.0, 0.0),
-        };
+        let myaw = scan.mount.map_or(0.0, |m| m[2]);
         let n = scan.ranges.len();
         let key = (
             myaw.to_bits(),
@@ -318,15 +315,9 @@ impl Controller {
             }));
             self.beam_key = Some(key);
         }
-        // every beam's point is written, a valid one kept (branch-free compaction into a buffer
-        // that only grows): the same arithmetic as `LaserScan::points_into`
+        // (into a buffer that only grows, then cut to the kept length)
         grow(&mut self.pts, n, [0.0; 2]);
-        let out = &mut self.pts[..n];
-        let mut len = 0;
-        for (&r, &[c, s]) in scan.ranges.iter().zip(&self.beam_trig) {
-            out[len] = [mx + r * c, my + r * s];
-            len += scan.is_valid_range(r) as usize;
-        }
+        let len = scan.points_with(&self.beam_trig, &mut self.pts);
         self.pts.truncate(len);
     }
 

@@ -134,6 +134,102 @@ impl<'a> LaserScan<'a> {
         }
     }
 
+    /// [`LaserScan::points_into`] with the beams' `[cos, sin]` given (`trig[k]` for beam k, of
+    /// the angle `mount yaw + angle_min + k * angle_increment`): the valid returns' points,
+    /// in scan order, written to the front of `out` (at least as long as the scan); returns
+    /// how many. The same arithmetic, so the same points. On x86-64 CPUs with AVX2 (checked at
+    /// run time) four beams at a time. No validation; `trig` as long as the scan.
+    pub(crate) fn points_with(&self, trig: &[[f64; 2]], out: &mut [[f64; 2]]) -> usize {
+        let n = self.ranges.len();
+        let (trig, out) = (&trig[..n], &mut out[..n]);
+        #[cfg(target_arch = "x86_64")]
+        if std::arch::is_x86_feature_detected!("avx2") {
+            // SAFETY: the CPU supports AVX2 (checked just above).
+            return unsafe { self.points_with_avx2(trig, out) };
+        }
+        self.points_with_from(0, 0, trig, out)
+    }
+
+    /// The plain loop of [`LaserScan::points_with`] from beam `k`, `len` points kept so far
+    /// (every beam's point is written, a valid one kept: compaction without branches).
+    fn points_with_from(
+        &self,
+        k: usize,
+        mut len: usize,
+        trig: &[[f64; 2]],
+        out: &mut [[f64; 2]],
+    ) -> usize {
+        let (mx, my) = self.mount.map_or((0.0, 0.0), |m| (m[0], m[1]));
+        for (&r, &[c, s]) in self.ranges[k..].iter().zip(&trig[k..]) {
+            out[len] = [mx + r * c, my + r * s];
+            len += self.is_valid_range(r) as usize;
+        }
+        len
+    }
+
+    /// [`LaserScan::points_with`] four beams at a time: the four points in two vectors (`mx +
+    /// r * c`, `my + r * s`, each a rounded product and a rounded sum, as the plain loop), stored
+    /// as a whole when all four beams are valid, else one by one.
+    #[cfg(target_arch = "x86_64")]
+    #[target_feature(enable = "avx2")]
+    fn points_with_avx2(&self, trig: &[[f64; 2]], out: &mut [[f64; 2]]) -> usize {
+        use std::arch::x86_64::*;
+        let n = self.ranges.len().min(trig.len()).min(out.len());
+        let (mx, my) = self.mount.map_or((0.0, 0.0), |m| (m[0], m[1]));
+        let mut len = 0;
+        let mut k = 0;
+        let r_ptr = self.ranges.as_ptr();
+        let t_ptr = trig.as_ptr() as *const f64;
+        let o_ptr = out.as_mut_ptr() as *mut f64;
+        // SAFETY: AVX2 is enabled for this function; beams k..k + 4 lie in `ranges` and
+        // `trig` (k + 4 <= n), and the points kept so far (`len <= k`) plus four lie in `out`
+        unsafe {
+            let mxy = _mm256_setr_pd(mx, my, mx, my);
+            let lo = _mm256_set1_pd(f64::NEG_INFINITY);
+            let rmin = _mm256_set1_pd(self.range_min);
+            let rmax = _mm256_set1_pd(self.range_max.min(f64::MAX));
+            while k + 4 <= n {
+                let r = _mm256_loadu_pd(r_ptr.add(k));
+                let r01 = _mm256_permute4x64_pd(r, 0b01_01_00_00);
+                let r23 = _mm256_permute4x64_pd(r, 0b11_11_10_10);
+                let p01 = _mm256_add_pd(mxy, _mm256_mul_pd(r01, _mm256_loadu_pd(t_ptr.add(2 * k))));
+                let p23 = _mm256_add_pd(
+                    mxy,
+                    _mm256_mul_pd(r23, _mm256_loadu_pd(t_ptr.add(2 * k + 4))),
+                );
+                // is_valid_range, lane by lane (NaN fails every comparison)
+                let ok = _mm256_and_pd(
+                    _mm256_and_pd(
+                        _mm256_cmp_pd(r, lo, _CMP_GT_OQ),
+                        _mm256_cmp_pd(r, rmin, _CMP_GE_OQ),
+                    ),
+                    _mm256_cmp_pd(r, rmax, _CMP_LE_OQ),
+                );
+                let mask = _mm256_movemask_pd(ok);
+                let o = o_ptr.add(2 * len);
+                if mask == 0b1111 {
+                    _mm256_storeu_pd(o, p01);
+                    _mm256_storeu_pd(o.add(4), p23);
+                    len += 4;
+                } else {
+                    let mut o = o;
+                    let mut keep = |p: __m128d, bit: i32| {
+                        _mm_storeu_pd(o, p);
+                        let b = ((mask >> bit) & 1) as usize;
+                        o = o.add(2 * b);
+                        len += b;
+                    };
+                    keep(_mm256_castpd256_pd128(p01), 0);
+                    keep(_mm256_extractf128_pd(p01, 1), 1);
+                    keep(_mm256_castpd256_pd128(p23), 2);
+                    keep(_mm256_extractf128_pd(p23, 1), 3);
+                }
+                k += 4;
+            }
+        }
+        self.points_with_from(k, len, trig, out)
+    }
+
     /// Number of beams that are returns.
     pub fn valid_count(&self) -> usize {
         self.ranges
@@ -173,6 +269,69 @@ pub fn as_points(flat: &[f64]) -> Result<&[[f64; 2]]> {
 mod tests {
     use super::*;
     use std::f64::consts::PI;
+
+    #[test]
+    fn points_with_equals_points_into() {
+        let special = [
+            f64::NAN,
+            f64::INFINITY,
+            f64::NEG_INFINITY,
+            -1.0,
+            0.0,
+            0.1,
+            3.0,
+            1e300,
+        ];
+        let mut seed = 11u64;
+        let mut rnd = move || {
+            seed = seed
+                .wrapping_mul(6364136223846793005)
+                .wrapping_add(1442695040888963407);
+            (seed >> 11) as f64 / (1u64 << 53) as f64
+        };
+        for (case, beams) in [0usize, 1, 3, 4, 5, 8, 31, 360, 1081, 1440]
+            .into_iter()
+            .enumerate()
+        {
+            // blocks of valid beams, of invalid ones and of mixtures
+            let invalid_share = [0.0, 0.02, 0.3, 0.9][case % 4];
+            let ranges: Vec<f64> = (0..beams)
+                .map(|_| {
+                    let u = rnd();
+                    if u < invalid_share {
+                        special[(rnd() * special.len() as f64) as usize]
+                    } else {
+                        0.05 + 4.0 * rnd()
+                    }
+                })
+                .collect();
+            let mut scan = LaserScan::new(&ranges, -3.0, 6.0 / beams.max(1) as f64);
+            if case % 2 == 1 {
+                scan.range_min = 0.1;
+                scan.range_max = 3.0;
+                scan.mount = Some([0.1, -0.05, 0.3]);
+            }
+            let yaw = scan.mount.map_or(0.0, |m| m[2]);
+            let trig: Vec<[f64; 2]> = (0..beams)
+                .map(|k| {
+                    let (s, c) = (yaw + scan.angle_min + k as f64 * scan.angle_increment).sin_cos();
+                    [c, s]
+                })
+                .collect();
+            let mut want = Vec::new();
+            scan.points_into(&mut want);
+            let bits = |v: &[[f64; 2]]| -> Vec<[u64; 2]> {
+                v.iter().map(|q| [q[0].to_bits(), q[1].to_bits()]).collect()
+            };
+            // the dispatched loop (AVX2 where the CPU has it) and the plain one
+            let mut out = vec![[7.0, 7.0]; beams];
+            let len = scan.points_with(&trig, &mut out);
+            assert_eq!(bits(&out[..len]), bits(&want), "case {case}");
+            let mut out = vec![[7.0, 7.0]; beams];
+            let len = scan.points_with_from(0, 0, &trig, &mut out);
+            assert_eq!(bits(&out[..len]), bits(&want), "case {case} (plain)");
+        }
+    }
 
     #[test]
     fn ros_invalid_beams_are_dropped() {
