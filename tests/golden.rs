@@ -17,7 +17,7 @@
 //! runs of equal values are written `value*count`.
 //!
 //! The file is captured on x86-64. On other targets (aarch64, run under emulation by
-//! `scripts/test-aarch64.sh`) the commands and the episodes are compared the same way, but the
+//! `scripts/test-emulated.sh`) the commands and the episodes are compared the same way, but the
 //! membership arrays are only counted where they differ: libm's last bits differ there (glibc
 //! on aarch64 evaluates with fused multiply-adds), and in the mirror-symmetric scenes of this
 //! file a tie between two candidate points (eq. 11: two gap edges at the same distance) can
@@ -430,7 +430,11 @@ fn tokens(line: &str) -> Vec<String> {
 #[test]
 fn golden_outputs() {
     let got = generate();
-    let path = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join(EXPECTED);
+    // (GOLDEN_FILE: another file, for comparing two builds or CPUs; see scripts/test-emulated.sh)
+    let path = match std::env::var_os("GOLDEN_FILE") {
+        Some(f) => std::path::PathBuf::from(f),
+        None => std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join(EXPECTED),
+    };
     if std::env::var_os("GOLDEN_BLESS").is_some() {
         std::fs::create_dir_all(path.parent().unwrap()).unwrap();
         std::fs::write(&path, &got).unwrap();
