@@ -2,11 +2,12 @@
 # Run the Rust test suite on CPUs this machine is not, under qemu's user-mode emulation (only
 # correctness is checked this way: emulated time means nothing):
 #
-# 1. x86-64 without AVX2 and FMA (`qemu-x86_64 -cpu Denverton`, an Atom C3000 as in many small
-#    robot computers): every loop takes its plain form instead of its AVX2 one. Besides the
-#    suite, the golden outputs must be bit-identical to those of this machine's own CPU, with
-#    glibc kept to its baseline variants on both (`GLIBC_TUNABLES`): the AVX2 loops promise the
-#    plain loops' values, and libm's FMA variants differ from its baseline ones in last bits.
+# 1. x86-64 without AVX2 and FMA (`qemu-x86_64 -cpu Nehalem`: SSE4.2 but no AVX, as the Atom
+#    and Celeron chips of many small robot computers): every loop takes its plain form instead
+#    of its AVX2 one. Besides the suite, the golden outputs must be bit-identical to those of
+#    this machine's own CPU, with glibc kept to its baseline variants on both
+#    (`GLIBC_TUNABLES`): the AVX2 loops promise the plain loops' values, and libm's FMA
+#    variants differ from its baseline ones in last bits.
 # 2. 64-bit ARM (`aarch64-unknown-linux-gnu`, a Raspberry Pi 4 or 5, a Jetson), cross-linked
 #    with Debian's aarch64 gcc.
 #
@@ -38,7 +39,7 @@ install() {
 # ---- 1. x86-64 without AVX2
 if [ "$(uname -m)" = x86_64 ]; then
     if command -v qemu-x86_64 >/dev/null 2>&1 || install qemu-user; then
-        cpu="qemu-x86_64 -cpu Denverton"
+        cpu="qemu-x86_64 -cpu Nehalem"
         baseline=glibc.cpu.hwcaps=-AVX2,-FMA
         golden="$(mktemp -d)"
         echo "test-emulated: x86-64 without AVX2 ($cpu)"
