@@ -234,6 +234,9 @@ fn span_f32(
 
 /// [`span_f32`] for every point `(xs[j], ys[j])`, 8 at a time with AVX2 and FMA
 /// intrinsics, operation for operation as [`span_f32`] computes it (the same bits; tested).
+/// Two loops: the window edges in bins (kept in the span buffers, NaN where the estimate is
+/// not sure), then the spans from them; one loop with both was held up by its long chain of
+/// dependent operations per iteration (about 5 % of a paper-mode corridor step; BENCHMARKS.md).
 #[cfg(target_arch = "x86_64")]
 #[target_feature(enable = "avx2,fma")]
 fn estimate_spans_f32_avx2(
@@ -356,10 +359,30 @@ fn estimate_spans_f32_avx2(
             let xneg = _mm256_cmp_ps(qx, zero, _CMP_LT_OQ);
             let a = _mm256_blendv_ps(a, _mm256_sub_ps(pi, a), xneg);
             let beta = _mm256_or_ps(_mm256_andnot_ps(sign, a), _mm256_and_ps(sign, qy));
-            // the span
+            // the edges (NaN where not sure), kept in the span buffers until the second loop
             let mid = _mm256_mul_ps(beta, bpr);
             let h = _mm256_mul_ps(half, bpr);
             let (e1, e2) = (_mm256_sub_ps(mid, h), _mm256_add_ps(mid, h));
+            let nan = _mm256_set1_ps(f32::NAN);
+            let e1 = _mm256_blendv_ps(nan, e1, ok);
+            _mm256_storeu_si256(
+                firsts.as_mut_ptr().add(j) as *mut __m256i,
+                _mm256_castps_si256(e1),
+            );
+            _mm256_storeu_si256(
+                counts.as_mut_ptr().add(j) as *mut __m256i,
+                _mm256_castps_si256(e2),
+            );
+            j += 8;
+        }
+        // the spans from the edges, in a second loop (shorter chains per iteration)
+        let mut i = 0;
+        while i + 8 <= j {
+            let e1 =
+                _mm256_castsi256_ps(_mm256_loadu_si256(firsts.as_ptr().add(i) as *const __m256i));
+            let e2 =
+                _mm256_castsi256_ps(_mm256_loadu_si256(counts.as_ptr().add(i) as *const __m256i));
+            let ok = _mm256_cmp_ps(e1, e1, _CMP_ORD_Q);
             let ok = _mm256_and_ps(ok, _mm256_cmp_ps(e1, neg_nf, _CMP_GT_OQ));
             let ok = _mm256_and_ps(ok, _mm256_cmp_ps(e2, nf, _CMP_LT_OQ));
             let e1 = _mm256_blendv_ps(half_c, e1, ok);
@@ -381,9 +404,9 @@ fn estimate_spans_f32_avx2(
             let first = _mm256_and_si256(first, filled);
             let count = _mm256_and_si256(count, filled);
             let count = _mm256_blendv_epi8(minus_one, count, _mm256_castps_si256(ok));
-            _mm256_storeu_si256(firsts.as_mut_ptr().add(j) as *mut __m256i, first);
-            _mm256_storeu_si256(counts.as_mut_ptr().add(j) as *mut __m256i, count);
-            j += 8;
+            _mm256_storeu_si256(firsts.as_mut_ptr().add(i) as *mut __m256i, first);
+            _mm256_storeu_si256(counts.as_mut_ptr().add(i) as *mut __m256i, count);
+            i += 8;
         }
     }
     for i in j..m {
