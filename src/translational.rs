@@ -806,6 +806,8 @@ pub(crate) struct MinimumScratch {
 pub(crate) struct SpanScratch {
     spans: Vec<i32>,
     coords: Vec<f64>,
+    /// The windows of one circle to record, a bit each ([`windows_to_record`]).
+    record: Vec<u64>,
 }
 
 /// In a dense scan, runs of at least this many members go through the sweep of
@@ -909,28 +911,187 @@ pub(crate) fn nearest_in_point_windows(
     table.reset(n);
     let bins_per_rad = n as f64 / TAU;
     let m = near.len();
-    let SpanScratch { spans, coords } = scratch;
+    let SpanScratch {
+        spans,
+        coords,
+        record,
+    } = scratch;
     if spans.len() < 2 * m {
         spans.resize(2 * m, 0);
     }
     let (firsts, counts) = spans[..2 * m].split_at_mut(m);
-    // the coordinates apart (contiguous loads for the single-precision estimates)
+    // the coordinates and ranges apart (contiguous loads for the single-precision estimates
+    // and for the neighbours' test)
     coords.clear();
     coords.extend(near.iter().map(|e| e.1[0]));
     coords.extend(near.iter().map(|e| e.1[1]));
-    let (xs, ys) = coords.split_at(m);
+    coords.extend(near.iter().map(|e| e.0));
+    let (xs, rest) = coords.split_at(m);
+    let (ys, ds) = rest.split_at(m);
     for ci in circles {
-        // the spans first, in a loop without branches (vectorised), then the records
+        // the spans first, in a loop without branches (vectorised), then the windows to
+        // record (a neighbour's holding none of them), then their records
         estimate_spans(bins_per_rad, n, ci, near, xs, ys, d_s, firsts, counts);
-        for ((&(d, p), &first), &count) in near.iter().zip(firsts.iter()).zip(counts.iter()) {
-            if d >= limit {
-                continue;
+        windows_to_record(n, firsts, counts, ds, limit, record);
+        for (w, &word) in record.iter().enumerate() {
+            let mut bits = word;
+            while bits != 0 {
+                let j = (w << 6) | bits.trailing_zeros() as usize;
+                bits &= bits - 1;
+                let (d, p) = near[j];
+                let (first, count) = span_or_exact((firsts[j], counts[j]), grid, ci, p, d_s);
+                table.paint(first, count, d);
             }
-            let (first, count) = span_or_exact((first, count), grid, ci, p, d_s);
-            table.paint(first, count, d);
         }
     }
     table.finish(limit, out);
+}
+
+/// Whether the window of span `(fa, ca)` holds the window of span `(fb, cb)` (cyclic spans of
+/// a grid of `n` bins, counts below `n`; a count of -1, a span not yet decided, holds nothing
+/// and is held by nothing).
+#[inline(always)]
+fn span_holds(n: i32, fa: i32, ca: i32, fb: i32, cb: i32) -> bool {
+    let off = fb - fa;
+    let off = if off < 0 { off + n } else { off };
+    (ca >= 0) & (cb >= 0) & (off + cb <= ca)
+}
+
+/// Whether window j (of spans `firsts`, `counts` and ranges `ds`, in the order of the points)
+/// is to be recorded: its range is below `limit` and no neighbour's window that comes before
+/// it in the order (range, index) holds it (that of j - 1 with `ds[j - 1] <= ds[j]`, or of
+/// j + 1 with `ds[j + 1] < ds[j]`).
+#[inline(always)]
+fn records_window(
+    n: i32,
+    firsts: &[i32],
+    counts: &[i32],
+    ds: &[f64],
+    limit: f64,
+    j: usize,
+) -> bool {
+    let m = ds.len();
+    let (f, c, d) = (firsts[j], counts[j], ds[j]);
+    let before = j > 0 && span_holds(n, firsts[j - 1], counts[j - 1], f, c) && ds[j - 1] <= d;
+    let after = j + 1 < m && span_holds(n, firsts[j + 1], counts[j + 1], f, c) && ds[j + 1] < d;
+    !(before || after || d >= limit)
+}
+
+/// The windows of one circle to record for the interval minimum (eq. 4, 15), one bit each
+/// (bit `j % 64` of `bits[j / 64]`, see [`records_window`]): those a neighbour's window holds
+/// are left out. That changes no bin's minimum: following the neighbours down the order
+/// (range, index) ends at a window that is recorded, holds the one left out, and has a
+/// range no larger (or one at `limit` or beyond, and then so is the range of the window left
+/// out). Along a wall the windows of neighbouring beams often hold the same bins (their edges
+/// move by less than a bin from beam to beam): 57-67 % of the windows of the corridor scene.
+/// On x86-64 CPUs with AVX2 (checked at run time) eight windows at a time; the same bits.
+fn windows_to_record(
+    n: usize,
+    firsts: &[i32],
+    counts: &[i32],
+    ds: &[f64],
+    limit: f64,
+    bits: &mut Vec<u64>,
+) {
+    let m = firsts.len().min(counts.len()).min(ds.len());
+    let (firsts, counts, ds) = (&firsts[..m], &counts[..m], &ds[..m]);
+    bits.clear();
+    bits.resize(m.div_ceil(64), 0);
+    let mut j = 0;
+    #[cfg(target_arch = "x86_64")]
+    {
+        if std::arch::is_x86_feature_detected!("avx2") {
+            // SAFETY: the CPU supports AVX2 (checked just above).
+            j = unsafe { windows_to_record_avx2(n, firsts, counts, ds, limit, bits) };
+        }
+    }
+    let ni = n as i32;
+    for i in j..m {
+        bits[i >> 6] |= (records_window(ni, firsts, counts, ds, limit, i) as u64) << (i & 63);
+    }
+}
+
+/// [`records_window`] for the windows 8 to `8 k - 1` (the largest `k` with `8 k < m`), eight at a
+/// time; the rest (the first eight and the last ones) are left to the caller. Returns `8 k`.
+#[cfg(target_arch = "x86_64")]
+#[target_feature(enable = "avx2")]
+fn windows_to_record_avx2(
+    n: usize,
+    firsts: &[i32],
+    counts: &[i32],
+    ds: &[f64],
+    limit: f64,
+    bits: &mut [u64],
+) -> usize {
+    use std::arch::x86_64::*;
+    let m = firsts.len().min(counts.len()).min(ds.len());
+    let ni = n as i32;
+    for i in 0..8.min(m) {
+        bits[i >> 6] |= (records_window(ni, firsts, counts, ds, limit, i) as u64) << (i & 63);
+    }
+    if m < 8 {
+        return m;
+    }
+    let mut i = 8;
+    // SAFETY: AVX2 is enabled for this function; every load reads 8 elements (4 for the
+    // ranges) from index i - 1 >= 7 up to i + 8 < m of slices at least m long, and the
+    // masks go to word i / 64 < bits.len() (bit i % 64, a multiple of 8, and the 7 above it).
+    unsafe {
+        let vn = _mm256_set1_epi32(ni);
+        let minus_one = _mm256_set1_epi32(-1);
+        let vlimit = _mm256_set1_pd(limit);
+        let load = |v: &[i32], o: usize| _mm256_loadu_si256(v.as_ptr().add(o) as *const __m256i);
+        let loadd = |o: usize| _mm256_loadu_pd(ds.as_ptr().add(o));
+        // span_holds, 8 lanes (all ones where a holds b)
+        let holds = |fa: __m256i, ca: __m256i, fb: __m256i, cb: __m256i| {
+            let off = _mm256_sub_epi32(fb, fa);
+            let off = _mm256_add_epi32(
+                off,
+                _mm256_and_si256(_mm256_cmpgt_epi32(_mm256_setzero_si256(), off), vn),
+            );
+            let decided = _mm256_and_si256(
+                _mm256_cmpgt_epi32(ca, minus_one),
+                _mm256_cmpgt_epi32(cb, minus_one),
+            );
+            _mm256_andnot_si256(_mm256_cmpgt_epi32(_mm256_add_epi32(off, cb), ca), decided)
+        };
+        // the low 32 bits of each 64-bit lane of two masks as one 8-lane mask
+        let pack = |lo: __m256d, hi: __m256d| {
+            let idx = _mm256_setr_epi32(0, 2, 4, 6, 1, 3, 5, 7);
+            let l = _mm256_permutevar8x32_epi32(_mm256_castpd_si256(lo), idx);
+            let h = _mm256_permutevar8x32_epi32(_mm256_castpd_si256(hi), idx);
+            _mm256_permute2x128_si256(l, h, 0x20)
+        };
+        while i + 8 < m {
+            let (fc, cc) = (load(firsts, i), load(counts, i));
+            let before = holds(load(firsts, i - 1), load(counts, i - 1), fc, cc);
+            let after = holds(load(firsts, i + 1), load(counts, i + 1), fc, cc);
+            let (d0, d1) = (loadd(i), loadd(i + 4));
+            let before_d = pack(
+                _mm256_cmp_pd(loadd(i - 1), d0, _CMP_LE_OQ),
+                _mm256_cmp_pd(loadd(i + 3), d1, _CMP_LE_OQ),
+            );
+            let after_d = pack(
+                _mm256_cmp_pd(loadd(i + 1), d0, _CMP_LT_OQ),
+                _mm256_cmp_pd(loadd(i + 5), d1, _CMP_LT_OQ),
+            );
+            let far = pack(
+                _mm256_cmp_pd(d0, vlimit, _CMP_GE_OQ),
+                _mm256_cmp_pd(d1, vlimit, _CMP_GE_OQ),
+            );
+            let skip = _mm256_or_si256(
+                _mm256_or_si256(
+                    _mm256_and_si256(before, before_d),
+                    _mm256_and_si256(after, after_d),
+                ),
+                far,
+            );
+            let keep = !_mm256_movemask_ps(_mm256_castsi256_ps(skip)) as u64 & 0xff;
+            bits[i >> 6] |= keep << (i & 63);
+            i += 8;
+        }
+    }
+    i
 }
 
 /// Whether some circle's window of eq. 3 for `p` holds bin `k` (the test `blocks` makes on the
@@ -1770,6 +1931,134 @@ mod tests {
                 })
                 .fold(1.0, f64::min);
             assert!((out[k] - brute).abs() < 1e-15, "k={k}");
+        }
+    }
+
+    /// Scans in beam order (walls, noisy walls, repeated points, equal ranges, points inside
+    /// the margin): leaving out the windows a neighbour's holds must leave every bin's minimum
+    /// as recording them all does (brute force over the exact arcs), bit for bit; and it must
+    /// leave many out (else the test says nothing).
+    #[test]
+    fn windows_held_by_neighbours_change_no_minimum() {
+        let mut rnd = uniform(0x9E37_79B9_7F4A_7C15);
+        let (mut held, mut total) = (0usize, 0usize);
+        for case in 0..48 {
+            let n = [72usize, 360, 720, 1440][case % 4];
+            let g = DirectionGrid::new(n).unwrap();
+            let mut circles = vec![Circle {
+                center: [0.0, 0.0],
+                radius: 0.2 + 0.3 * rnd(),
+            }];
+            for _ in 0..(case % 3) {
+                circles.push(Circle {
+                    center: [0.6 * rnd() - 0.3, 0.8 * rnd() - 0.4],
+                    radius: 0.1 + 0.2 * rnd(),
+                });
+            }
+            let d_s = [0.0, 0.1, 0.2][case % 3];
+            let limit = 1.5 + 2.0 * rnd();
+            let beams = 200 + (rnd() * 1300.0) as usize;
+            let noise = [0.0, 0.0, 0.003, 0.02][case % 4];
+            let (wall_y, wall_x) = (0.3 + rnd(), 0.4 + rnd());
+            let mut near = Vec::new();
+            for k in 0..beams {
+                let a = -PI + TAU * k as f64 / beams as f64;
+                let (sa, ca) = a.sin_cos();
+                let mut r = f64::INFINITY;
+                if sa.abs() > 1e-9 {
+                    r = r.min(wall_y / sa.abs());
+                }
+                if ca > 1e-9 {
+                    r = r.min(wall_x / ca);
+                }
+                let r = r + noise * (rnd() - 0.5);
+                if !(r.is_finite() && r < 4.0) {
+                    continue;
+                }
+                let q = [r * ca, r * sa];
+                let d = q[0].hypot(q[1]);
+                near.push((d, q));
+                // a repeated point, and a point at the same range
+                if case % 5 == 0 && k % 9 == 0 {
+                    near.push((d, q));
+                }
+                if case % 5 == 1 && k % 11 == 0 {
+                    near.push((d, [q[1].abs() * ca.signum(), q[0].abs() * sa.signum()]));
+                }
+            }
+            let mut got = Vec::new();
+            let (mut table, mut scratch) = (ArcMinimum::default(), SpanScratch::default());
+            nearest_in_point_windows(
+                &g,
+                &circles,
+                d_s,
+                &near,
+                limit,
+                &mut table,
+                &mut scratch,
+                &mut got,
+            );
+            for (k, &v) in got.iter().enumerate() {
+                let want = near
+                    .iter()
+                    .filter(|&&(d, p)| {
+                        d < limit
+                            && circles.iter().any(|ci| {
+                                let (beta, half) = circle_window(ci, p, d_s);
+                                g.arc(beta, half).contains(k)
+                            })
+                    })
+                    .map(|e| e.0)
+                    .fold(limit, f64::min);
+                assert_eq!(v.to_bits(), want.to_bits(), "case {case} bin {k}");
+            }
+            // how many were left out (the last circle's windows)
+            let recorded: u32 = scratch.record.iter().map(|w| w.count_ones()).sum();
+            let within = near.iter().filter(|e| e.0 < limit).count();
+            held += within - recorded as usize;
+            total += within;
+        }
+        assert!(held * 3 > total, "{held} of {total} windows left out");
+    }
+
+    /// The AVX2 loop of `windows_to_record` gives the bits of the plain one: spans across bin
+    /// 0, undecided (-1), empty, equal and NaN ranges, ranges at the limit.
+    #[test]
+    fn windows_to_record_avx2_equals_plain() {
+        let mut rnd = uniform(0x1234_5678_9ABC_DEF1);
+        for case in 0..400 {
+            let n = [8usize, 72, 720][case % 3];
+            let m = (rnd() * 300.0) as usize;
+            let mut firsts = Vec::new();
+            let mut counts = Vec::new();
+            let mut ds = Vec::new();
+            let (mut f, mut d) = ((rnd() * n as f64) as i32, 1.0);
+            for _ in 0..m {
+                // neighbours that mostly overlap
+                f = (f + (rnd() * 3.0) as i32 - 1).rem_euclid(n as i32);
+                let c = match (rnd() * 20.0) as u32 {
+                    0 => -1,
+                    1 => 0,
+                    _ => (rnd() * (n as f64 / 2.0)) as i32,
+                };
+                d = match (rnd() * 12.0) as u32 {
+                    0 => f64::NAN,
+                    1 => 2.0,
+                    2 => d,
+                    _ => d + 0.1 * (rnd() - 0.5),
+                };
+                firsts.push(f);
+                counts.push(c);
+                ds.push(d);
+            }
+            let mut want = vec![0u64; m.div_ceil(64)];
+            for i in 0..m {
+                want[i >> 6] |=
+                    (records_window(n as i32, &firsts, &counts, &ds, 2.0, i) as u64) << (i & 63);
+            }
+            let mut got = Vec::new();
+            windows_to_record(n, &firsts, &counts, &ds, 2.0, &mut got);
+            assert_eq!(got, want, "case {case}");
         }
     }
 
