@@ -997,14 +997,15 @@ fn windows_to_record(
     let (firsts, counts, ds) = (&firsts[..m], &counts[..m], &ds[..m]);
     bits.clear();
     bits.resize(m.div_ceil(64), 0);
-    let mut j = 0;
     #[cfg(target_arch = "x86_64")]
-    {
-        if std::arch::is_x86_feature_detected!("avx2") {
-            // SAFETY: the CPU supports AVX2 (checked just above).
-            j = unsafe { windows_to_record_avx2(n, firsts, counts, ds, limit, bits) };
-        }
-    }
+    let j = if std::arch::is_x86_feature_detected!("avx2") {
+        // SAFETY: the CPU supports AVX2 (checked just above).
+        unsafe { windows_to_record_avx2(n, firsts, counts, ds, limit, bits) }
+    } else {
+        0
+    };
+    #[cfg(not(target_arch = "x86_64"))]
+    let j = 0;
     let ni = n as i32;
     for i in j..m {
         bits[i >> 6] |= (records_window(ni, firsts, counts, ds, limit, i) as u64) << (i & 63);
