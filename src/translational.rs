@@ -1946,16 +1946,7 @@ mod tests {
         for case in 0..48 {
             let n = [72usize, 360, 720, 1440][case % 4];
             let g = DirectionGrid::new(n).unwrap();
-            let mut circles = vec![Circle {
-                center: [0.0, 0.0],
-                radius: 0.2 + 0.3 * rnd(),
-            }];
-            for _ in 0..(case % 3) {
-                circles.push(Circle {
-                    center: [0.6 * rnd() - 0.3, 0.8 * rnd() - 0.4],
-                    radius: 0.1 + 0.2 * rnd(),
-                });
-            }
+            let circles = random_circles(&mut rnd, case % 3);
             let d_s = [0.0, 0.1, 0.2][case % 3];
             let limit = 1.5 + 2.0 * rnd();
             let beams = 200 + (rnd() * 1300.0) as usize;
@@ -2063,6 +2054,21 @@ mod tests {
         }
     }
 
+    /// A random footprint: a body at the origin and `arms` circles around it.
+    fn random_circles(rnd: &mut impl FnMut() -> f64, arms: usize) -> Vec<Circle> {
+        let mut circles = vec![Circle {
+            center: [0.0, 0.0],
+            radius: 0.2 + 0.3 * rnd(),
+        }];
+        for _ in 0..arms {
+            circles.push(Circle {
+                center: [0.6 * rnd() - 0.3, 0.8 * rnd() - 0.4],
+                radius: 0.1 + 0.2 * rnd(),
+            });
+        }
+        circles
+    }
+
     /// A xorshift generator of numbers in [0, 1) (deterministic test scenes).
     fn uniform(mut seed: u64) -> impl FnMut() -> f64 {
         move || {
@@ -2085,16 +2091,7 @@ mod tests {
         for case in 0..60 {
             let n = [8usize, 72, 360, 720][case % 4];
             let g = DirectionGrid::new(n).unwrap();
-            let mut circles = vec![Circle {
-                center: [0.0, 0.0],
-                radius: 0.2 + 0.3 * rnd(),
-            }];
-            for _ in 0..(case % 3) {
-                circles.push(Circle {
-                    center: [0.6 * rnd() - 0.3, 0.8 * rnd() - 0.4],
-                    radius: 0.1 + 0.2 * rnd(),
-                });
-            }
+            let circles = random_circles(&mut rnd, case % 3);
             let fp = crate::footprint::Footprint::from_circles(circles.clone()).unwrap();
             let tables = fp.tables(&g);
             let d_s = [0.0, 0.1, 0.2][case % 3];
