@@ -893,8 +893,9 @@ pub(crate) fn nearest_in_windows_of(
 /// `w_min / 2 + d_s` at the origin and `d_s = 0`): `out[k]` = the smallest `|P_j|` among the
 /// points `near` (`(|P|, P)`) whose window (union over `circles`, SPEC 3) holds bin k, or
 /// `limit` where none does (points at `limit` or farther are skipped). Each window is located
-/// in O(1) ([`estimate_spans`], in a vectorised loop) and recorded in O(1) ([`ArcMinimum`]); no
-/// sorting.
+/// in O(1) ([`estimate_spans`], in a vectorised loop) and, unless a neighbour's window holds it
+/// ([`windows_to_record`]; points in scan order leave most windows out), recorded in O(1)
+/// ([`ArcMinimum`]); no sorting. Any order of the points gives the same values.
 #[allow(clippy::too_many_arguments)]
 #[inline(never)]
 pub(crate) fn nearest_in_point_windows(
