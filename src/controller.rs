@@ -4,6 +4,7 @@
 //! points), a step allocates nothing.
 
 use crate::angle::{atan2_fast_points, ATAN2_FAST_ERROR};
+use crate::distance::{self, hypot};
 use crate::error::{finite, Error, Result};
 use crate::footprint::{Circle, Footprint, FootprintTables};
 use crate::gaps::{is_movable, Gap, GapFinder, Runs};
@@ -326,7 +327,7 @@ impl Controller {
     fn cycle(&mut self, goal: [f64; 2], cyclic: bool) -> Command {
         let p = self.params;
         let dep = p.active_departures();
-        let goal_dist = goal[0].hypot(goal[1]);
+        let goal_dist = hypot(goal[0], goal[1]);
         let phi_g = if goal_dist > 0.0 {
             goal[1].atan2(goal[0])
         } else {
@@ -358,7 +359,7 @@ impl Controller {
         let subgoal = subgoal.filter(|_| dep.gap_subgoal);
         self.mf.waypoint = subgoal;
         let (phi_t, reach_t) = match subgoal {
-            Some(g) => (g[1].atan2(g[0]), g[0].hypot(g[1])),
+            Some(g) => (g[1].atan2(g[0]), hypot(g[0], g[1])),
             None => (phi_g, goal_dist),
         };
         let (heading, v_out) = self.translational(goal_dist, phi_t, reach_t);
@@ -419,29 +420,21 @@ impl Controller {
         // close_gaps), so +inf stands for it
         let reach = p.t_threshold.max(p.r_threshold);
         let reach2 = reach * reach * (1.0 + 1e-12);
-        let range = |q: [f64; 2]| {
-            // (`>`: with reach^2 overflowing to +inf no point is skipped)
-            if q[0] * q[0] + q[1] * q[1] > reach2 {
-                f64::INFINITY
-            } else {
-                q[0].hypot(q[1])
-            }
-        };
+        grow(&mut self.pts_d, n, 0.0);
+        distance::ranges_into(&self.pts, reach2, &mut self.pts_d[..n]);
         // every point is written to each list and kept where it belongs (branch-free
         // compaction into buffers that only grow, then cut to the kept length)
         let (t_th, r_th) = (p.t_threshold, p.r_threshold);
-        grow(&mut self.pts_d, n, 0.0);
         grow(&mut self.near_tv, n, (0.0, [0.0; 2]));
         grow(&mut self.ring, n, [0.0; 2]);
         self.near_r.clear();
         let (near_tv, ring) = (&mut self.near_tv[..n], &mut self.ring[..n]);
         let (mut n_t, mut n_r) = (0, 0);
+        let pts_d = &self.pts_d[..n];
         if r_th == t_th {
             // (the default) `ring` holds the points of `near_tv`, and eq. 15 reads
             // `near_tv[..n_real]` (see `near_r`)
-            for (&q, d_out) in self.pts.iter().zip(&mut self.pts_d[..n]) {
-                let d = range(q);
-                *d_out = d;
+            for (&q, &d) in self.pts.iter().zip(pts_d) {
                 near_tv[n_t] = (d, q);
                 ring[n_t] = q;
                 n_t += (d < t_th) as usize;
@@ -450,9 +443,7 @@ impl Controller {
         } else {
             grow(&mut self.near_r, n, (0.0, [0.0; 2]));
             let near_r = &mut self.near_r[..n];
-            for (&q, d_out) in self.pts.iter().zip(&mut self.pts_d[..n]) {
-                let d = range(q);
-                *d_out = d;
+            for (&q, &d) in self.pts.iter().zip(pts_d) {
                 near_tv[n_t] = (d, q);
                 ring[n_r] = q;
                 near_r[n_r] = (d, q);
@@ -512,10 +503,10 @@ impl Controller {
                         g.a[0] + f * (g.b[0] - g.a[0]),
                         g.a[1] + f * (g.b[1] - g.a[1]),
                     ];
-                    let d = q[0].hypot(q[1]);
+                    let d = hypot(q[0], q[1]);
                     let inside = circles
                         .iter()
-                        .any(|c| (q[0] - c.center[0]).hypot(q[1] - c.center[1]) <= c.radius + d_s);
+                        .any(|c| hypot(q[0] - c.center[0], q[1] - c.center[1]) <= c.radius + d_s);
                     if d < p.t_threshold && !inside {
                         self.near_tv.push((d, q));
                         if use_runs {
@@ -760,9 +751,9 @@ impl Controller {
                 if !ahead || g.width <= need || g.width > need + TIGHT_SLACK {
                     continue;
                 }
-                let m = g.center[0].hypot(g.center[1]);
-                let gm = (goal[0] - g.center[0]).hypot(goal[1] - g.center[1]);
-                let score = goal[0].hypot(goal[1]) / (m + gm).max(1e-9);
+                let m = hypot(g.center[0], g.center[1]);
+                let gm = hypot(goal[0] - g.center[0], goal[1] - g.center[1]);
+                let score = hypot(goal[0], goal[1]) / (m + gm).max(1e-9);
                 if score > best {
                     best = score;
                     chosen = Some((*g, need - 2.0 * d_s, pass));
@@ -816,7 +807,7 @@ fn angular_order(
             pa[1].atan2(pa[0]).total_cmp(&pb[1].atan2(pb[0]))
         };
         by_angle
-            .then_with(|| pa[0].hypot(pa[1]).total_cmp(&pb[0].hypot(pb[1])))
+            .then_with(|| hypot(pa[0], pa[1]).total_cmp(&hypot(pb[0], pb[1])))
             .then(ia.cmp(&ib))
     };
     let m = keys.len();
@@ -998,7 +989,7 @@ mod tests {
             let mut want: Vec<(f64, f64, usize)> = pts
                 .iter()
                 .enumerate()
-                .map(|(i, p)| (p[1].atan2(p[0]), p[0].hypot(p[1]), i))
+                .map(|(i, p)| (p[1].atan2(p[0]), hypot(p[0], p[1]), i))
                 .collect();
             want.sort_by(|a, b| {
                 a.0.total_cmp(&b.0)
@@ -1109,7 +1100,7 @@ mod tests {
                 ctrl.step_scan(&scan, [3.0, 0.5]).unwrap();
                 assert_eq!(bits(&ctrl.pts), bits(&want), "step {step}");
                 // the ranges; +inf may stand for one beyond both thresholds
-                let d: Vec<f64> = want.iter().map(|q| q[0].hypot(q[1])).collect();
+                let d: Vec<f64> = want.iter().map(|q| hypot(q[0], q[1])).collect();
                 assert_eq!(ctrl.pts_d.len(), d.len());
                 for (&got, &d) in ctrl.pts_d.iter().zip(&d) {
                     let beyond = got == f64::INFINITY && d > t_threshold.max(r_threshold);

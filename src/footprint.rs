@@ -5,6 +5,7 @@
 //! changes only a few numbers (see [`Footprint::set_arm_angle`]).
 
 use crate::angle::wrap_half;
+use crate::distance::hypot;
 use crate::error::{finite, positive, Error, Result};
 use crate::grid::DirectionGrid;
 use std::f64::consts::PI;
@@ -151,7 +152,7 @@ impl Footprint {
             a.validate()
                 .map_err(|e| Error::invalid(format!("arms[{i}].{}", e.argument()), reason(&e)))?;
             // the arm circle reaches at most |axis| + length + radius, whatever its angle
-            let reach = a.axis[0].hypot(a.axis[1]) + a.length + a.radius;
+            let reach = hypot(a.axis[0], a.axis[1]) + a.length + a.radius;
             if reach > MAX_REACH {
                 return Err(Error::invalid(
                     format!("arms[{i}]"),
@@ -239,7 +240,7 @@ impl Footprint {
     pub fn reach(&self) -> f64 {
         self.circles
             .iter()
-            .map(|c| c.center[0].hypot(c.center[1]) + c.radius)
+            .map(|c| hypot(c.center[0], c.center[1]) + c.radius)
             .fold(0.0, f64::max)
     }
 
@@ -305,7 +306,7 @@ impl Footprint {
 
 /// A circle must stay within [`MAX_REACH`] of the robot origin.
 fn check_reach(name: &str, c: &Circle) -> Result<()> {
-    let reach = c.center[0].hypot(c.center[1]) + c.radius;
+    let reach = hypot(c.center[0], c.center[1]) + c.radius;
     if reach <= MAX_REACH {
         Ok(())
     } else {

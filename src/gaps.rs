@@ -1,6 +1,8 @@
 //! Segmentation and gaps (paper section 3.2.1, SPEC section 4): edges (eq. 10), obstacle gaps
 //! and movable gaps (eq. 11).
 
+use crate::distance::hypot;
+
 /// One obstacle gap: the pair of points (eq. 11), its width, centre `P_Mk` and direction.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Gap {
@@ -36,7 +38,7 @@ impl Gap {
 
 #[inline]
 fn dist(a: [f64; 2], b: [f64; 2]) -> f64 {
-    (a[0] - b[0]).hypot(a[1] - b[1])
+    hypot(a[0] - b[0], a[1] - b[1])
 }
 
 /// `dist(a, b) > lim`, deciding on the squared distance unless it is within 1e-9 (relative) of
@@ -51,7 +53,7 @@ fn farther_than(a: [f64; 2], b: [f64; 2], lim: f64) -> bool {
     } else if sq < l2 * (1.0 - 1e-9) {
         false
     } else {
-        dx.hypot(dy) > lim
+        hypot(dx, dy) > lim
     }
 }
 
@@ -408,7 +410,7 @@ impl Runs {
             let a = self.pts[s_];
             let b = self.pts[t_ - 1];
             let (vx, vy) = (b[0] - a[0], b[1] - a[1]);
-            let len = vx.hypot(vy);
+            let len = hypot(vx, vy);
             let d = if len > 1e-9 {
                 [vx / len, vy / len]
             } else {
@@ -519,7 +521,7 @@ fn insertion_sort(members: &mut [(f64, u32)]) {
 pub(crate) fn segment_distance(a: [f64; 2], d: [f64; 2], x_lo: f64, x_hi: f64, c: [f64; 2]) -> f64 {
     let (wx, wy) = (c[0] - a[0], c[1] - a[1]);
     let x = (wx * d[0] + wy * d[1]).clamp(x_lo, x_hi);
-    (wx - x * d[0]).hypot(wy - x * d[1])
+    hypot(wx - x * d[0], wy - x * d[1])
 }
 
 #[cfg(test)]
@@ -771,7 +773,7 @@ mod tests {
                         p[0] + f * dir[0],
                         p[1] + f * dir[1] + next(3) as f64 * 0.002,
                     ];
-                    (p[0].hypot(p[1]), p)
+                    (hypot(p[0], p[1]), p)
                 })
                 .collect();
             bulk.clear();
@@ -782,8 +784,8 @@ mod tests {
             }
             for r in [&mut bulk, &mut plain] {
                 r.start_virtual();
-                r.push([0.5, 0.5], 0.5f64.hypot(0.5), true);
-                r.push([0.55, 0.5], 0.55f64.hypot(0.5), false);
+                r.push([0.5, 0.5], hypot(0.5f64, 0.5), true);
+                r.push([0.55, 0.5], hypot(0.55f64, 0.5), false);
             }
             assert_eq!(bulk.chains, plain.chains);
             assert_eq!(bulk.pts, plain.pts);

@@ -3,6 +3,7 @@
 //! (eq. 17, 18), mixing and defuzzification (eq. 19-21).
 
 use crate::angle::wrap_half;
+use crate::distance::hypot;
 use crate::footprint::{Circle, FootprintTables};
 use crate::gaps::{Gap, Runs};
 use crate::grid::{wrap_half_diff, wrap_half_near, wrap_near, DirectionGrid, MinPainter};
@@ -131,9 +132,9 @@ fn environment_mf_in(w_e: &[f64], off: usize, num: f64, out: &mut [f64]) {
 /// Unnormalised gap grade `mu'_k` (eq. 12):
 /// `(w_max + 2 d_s) / w_k * |P_G| / (|P_Mk| + |P_G - P_Mk|)`.
 pub fn gap_grade(gap: &Gap, goal: [f64; 2], w_max: f64, d_s: f64) -> f64 {
-    let g = goal[0].hypot(goal[1]);
-    let m = gap.center[0].hypot(gap.center[1]);
-    let gm = (goal[0] - gap.center[0]).hypot(goal[1] - gap.center[1]);
+    let g = hypot(goal[0], goal[1]);
+    let m = hypot(gap.center[0], gap.center[1]);
+    let gm = hypot(goal[0] - gap.center[0], goal[1] - gap.center[1]);
     let detour = if m + gm > 0.0 { g / (m + gm) } else { 1.0 };
     (w_max + 2.0 * d_s) / gap.width * detour
 }
@@ -323,7 +324,7 @@ fn clearance_at(
         for ci in circles {
             let cx = tx + c * ci.center[0] - s * ci.center[1];
             let cy = ty + s * ci.center[0] + c * ci.center[1];
-            let g = (p[0] - cx).hypot(p[1] - cy) - ci.radius;
+            let g = hypot(p[0] - cx, p[1] - cy) - ci.radius;
             if g < best {
                 best = g;
             }
@@ -350,7 +351,7 @@ pub fn safe_turn_scale(
     if omega == 0.0 {
         return 1.0;
     }
-    let speed = v[0].hypot(v[1]);
+    let speed = hypot(v[0], v[1]);
     let bound = reach + speed * horizon + d_s + 0.05;
     // samples: at most 2 degrees of turn or 2 cm of travel apart
     let steps = ((omega.abs() * horizon / 2f64.to_radians()).max(speed * horizon / 0.02))
@@ -391,7 +392,7 @@ pub(crate) fn safe_turn_scale_runs(
     if omega == 0.0 {
         return 1.0;
     }
-    let speed = v[0].hypot(v[1]);
+    let speed = hypot(v[0], v[1]);
     let bound = reach + speed * horizon + d_s + 0.05;
     let steps = ((omega.abs() * horizon / 2f64.to_radians()).max(speed * horizon / 0.02))
         .ceil()
@@ -467,7 +468,7 @@ fn capped_clearance(
                 let i = idx as usize;
                 if runs.dist[i] <= bound {
                     let p = runs.pts[i];
-                    let g = (p[0] - cx).hypot(p[1] - cy) - ci.radius;
+                    let g = hypot(p[0] - cx, p[1] - cy) - ci.radius;
                     if g < *best {
                         *best = g;
                     }

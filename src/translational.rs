@@ -1,9 +1,10 @@
 //! Translational motion (paper section 3.1, SPEC section 3): collision windows and the
 //! obstacle MF (eq. 3, 4), the goal MF (eq. 5, 6), mixing and defuzzification (eq. 7-9).
 
-#[cfg(any(target_arch = "x86_64", test))]
 use crate::angle::{atan2_f32, atan2_f32_first_quadrant, ATAN2_F32_ERROR};
 use crate::angle::{atan2_fast_first_quadrant, atan2_fast_with, wrap, ATAN2_FAST_ERROR};
+#[cfg(any(target_arch = "x86_64", test))]
+use crate::distance::hypot;
 use crate::footprint::{Circle, FootprintTables};
 use crate::gaps::{segment_distance, Run, Runs};
 use crate::grid::{wrap_diff, wrap_near, ArcMinimum, DirectionGrid, MinPainter};
@@ -16,7 +17,7 @@ use std::f64::consts::{FRAC_PI_2, PI, TAU};
 pub fn circle_window(circle: &Circle, p: [f64; 2], d_s: f64) -> (f64, f64) {
     let qx = p[0] - circle.center[0];
     let qy = p[1] - circle.center[1];
-    let rho = qx.hypot(qy);
+    let rho = hypot(qx, qy);
     let big_r = circle.radius + d_s;
     let beta = qy.atan2(qx);
     if rho > big_r {
@@ -1905,7 +1906,7 @@ mod tests {
             [0.4, 0.62],
             [1.0, 1.0],
         ];
-        let mut near: Vec<(f64, [f64; 2])> = pts.iter().map(|p| (p[0].hypot(p[1]), *p)).collect();
+        let mut near: Vec<(f64, [f64; 2])> = pts.iter().map(|p| (hypot(p[0], p[1]), *p)).collect();
         near.sort_by(|a, b| a.0.total_cmp(&b.0));
         let mut out = vec![0.0; 360];
         let mut painter = MinPainter::default();
@@ -1926,7 +1927,7 @@ mod tests {
                 .iter()
                 .map(|p| {
                     if blocks(&circles, *p, 0.2, phi) {
-                        ((p[0].hypot(p[1]) - l - 0.2) / (2.0 - l - 0.2)).clamp(0.0, 1.0)
+                        ((hypot(p[0], p[1]) - l - 0.2) / (2.0 - l - 0.2)).clamp(0.0, 1.0)
                     } else {
                         1.0
                     }
@@ -1969,7 +1970,7 @@ mod tests {
                     continue;
                 }
                 let q = [r * ca, r * sa];
-                let d = q[0].hypot(q[1]);
+                let d = hypot(q[0], q[1]);
                 near.push((d, q));
                 // a repeated point, and a point at the same range
                 if case % 5 == 0 && k % 9 == 0 {
@@ -2124,7 +2125,7 @@ mod tests {
             runs.clear();
             let mut near = Vec::new();
             for &q in &pts {
-                let d = q[0].hypot(q[1]);
+                let d = hypot(q[0], q[1]);
                 if d < t_th {
                     runs.push(q, d, false);
                     near.push((d, q));
@@ -2135,7 +2136,7 @@ mod tests {
             for i in 1..12 {
                 let f = i as f64 / 12.0;
                 let q = [a[0] + f * (b[0] - a[0]), a[1] + f * (b[1] - a[1])];
-                let d = q[0].hypot(q[1]);
+                let d = hypot(q[0], q[1]);
                 if d < t_th {
                     runs.push(q, d, i == 1);
                     near.push((d, q));
@@ -2231,7 +2232,7 @@ mod tests {
             let real: Vec<(f64, [f64; 2])> = {
                 let mut v: Vec<_> = pts
                     .iter()
-                    .map(|q| (q[0].hypot(q[1]), *q))
+                    .map(|q| (hypot(q[0], q[1]), *q))
                     .filter(|e| e.0 < t_th)
                     .collect();
                 v.sort_by(|p, q| p.0.total_cmp(&q.0));
@@ -2358,7 +2359,7 @@ mod tests {
                             TAU * rnd()
                         };
                         let p = [ci.center[0] + rho * a.cos(), ci.center[1] + rho * a.sin()];
-                        (p[0].hypot(p[1]), p)
+                        (hypot(p[0], p[1]), p)
                     })
                     .collect();
                 let m = near.len();

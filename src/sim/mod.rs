@@ -30,6 +30,7 @@ pub use world::{Obstacle, ObstacleShape, World};
 
 use crate::angle::wrap;
 use crate::controller::{Command, Controller};
+use crate::distance::hypot;
 use crate::error::{finite, non_negative, positive, Error, Result};
 use crate::footprint::Footprint;
 use crate::scan::LaserScan;
@@ -315,7 +316,7 @@ impl Simulation {
         let center_reach = footprint
             .circles()
             .iter()
-            .map(|c| c.center[0].hypot(c.center[1]))
+            .map(|c| hypot(c.center[0], c.center[1]))
             .fold(0.0, f64::max);
         let n = world.body_count();
         let mut current = Vec::with_capacity(n);
@@ -398,7 +399,7 @@ impl Simulation {
         // follow the command under the acceleration limits
         let want = [c * cmd.vx - s * cmd.vy, s * cmd.vx + c * cmd.vy];
         let mut dv = [want[0] - self.velocity[0], want[1] - self.velocity[1]];
-        let norm = dv[0].hypot(dv[1]);
+        let norm = hypot(dv[0], dv[1]);
         let lim = self.motion.a_max * dt;
         if norm > lim {
             dv = [dv[0] * lim / norm, dv[1] * lim / norm];
@@ -421,7 +422,7 @@ impl Simulation {
         let mut new_pose = [x + step[0], y + step[1], wrap(yaw + turn)];
 
         // collision between the two poses
-        let moved = step[0].hypot(step[1]);
+        let moved = hypot(step[0], step[1]);
         let subs = (moved / SUBSTEP_DISTANCE)
             .max(turn.abs() / SUBSTEP_ANGLE)
             .ceil()
@@ -462,7 +463,7 @@ impl Simulation {
         }
 
         // bookkeeping
-        self.path_length += (new_pose[0] - x).hypot(new_pose[1] - y);
+        self.path_length += hypot(new_pose[0] - x, new_pose[1] - y);
         self.rotation += self.omega.abs() * (t1 - t0);
         self.pose = new_pose;
         self.time = t1;
@@ -479,8 +480,10 @@ impl Simulation {
         });
 
         // endings
-        let to_goal =
-            (self.episode.goal[0] - new_pose[0]).hypot(self.episode.goal[1] - new_pose[1]);
+        let to_goal = hypot(
+            self.episode.goal[0] - new_pose[0],
+            self.episode.goal[1] - new_pose[1],
+        );
         self.outcome = if hit {
             Outcome::Collided
         } else if to_goal <= self.episode.goal_tolerance {
@@ -508,7 +511,7 @@ impl Simulation {
         let Some(then) = self.trajectory.get(back) else {
             return false;
         };
-        (self.pose[0] - then.x).hypot(self.pose[1] - then.y) < self.episode.stuck_distance
+        hypot(self.pose[0] - then.x, self.pose[1] - then.y) < self.episode.stuck_distance
     }
 
     /// Step until the episode ends (`max_time` bounds the loop) and return the result.

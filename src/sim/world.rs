@@ -7,6 +7,7 @@
 //! the angular extent of each edge as seen from the sensor).
 
 use super::lidar::Beams;
+use crate::distance::hypot;
 use crate::error::{finite, positive, Error, Result};
 use crate::footprint::Footprint;
 use crate::geometry;
@@ -247,7 +248,7 @@ impl Body {
         match &self.kind {
             Kind::Circle { center, radius } => {
                 let c = self.moved(*center, t);
-                ((p[0] - c[0]).hypot(p[1] - c[1]) - radius).max(0.0)
+                (hypot(p[0] - c[0], p[1] - c[1]) - radius).max(0.0)
             }
             Kind::Concave { outline } => {
                 if geometry::point_in_polygon(p, outline) {
@@ -265,7 +266,7 @@ impl Body {
         match &self.kind {
             Kind::Circle { center, radius } => {
                 let c = self.moved(*center, t);
-                (p[0] - c[0]).hypot(p[1] - c[1]) <= *radius
+                hypot(p[0] - c[0], p[1] - c[1]) <= *radius
             }
             Kind::Convex => geometry::contains_point(&self.shape, &self.iso_at(t), p),
             Kind::Concave { outline } => geometry::point_in_polygon(p, outline),
@@ -425,7 +426,7 @@ impl World {
         for e in &self.edges[edges] {
             for &v in e {
                 let p = self.verts[v as usize];
-                r = r.max((p[0] - c[0]).hypot(p[1] - c[1]));
+                r = r.max(hypot(p[0] - c[0], p[1] - c[1]));
             }
         }
         // a hair larger, so that rounding never puts a boundary point outside
@@ -459,7 +460,7 @@ impl World {
                 Kind::Circle { center, radius } => {
                     let ctr = body.moved(center, t);
                     let w = [ctr[0] - origin[0], ctr[1] - origin[1]];
-                    if w[0].hypot(w[1]) <= radius {
+                    if hypot(w[0], w[1]) <= radius {
                         return 0.0;
                     }
                     best = best.min(ray_circle(w, radius, d));
@@ -516,7 +517,7 @@ impl World {
             if let Kind::Circle { center, radius } = body.kind {
                 let ctr = body.moved(center, t);
                 let w = [ctr[0] - o[0], ctr[1] - o[1]];
-                let d = w[0].hypot(w[1]);
+                let d = hypot(w[0], w[1]);
                 if d <= radius {
                     out.fill(0.0);
                     return;
@@ -536,7 +537,7 @@ impl World {
             }
             if !matches!(body.kind, Kind::Open) {
                 let bc = body.bound_center_at(t);
-                if (o[0] - bc[0]).hypot(o[1] - bc[1]) <= body.bound_radius && body.contains(o, t) {
+                if hypot(o[0] - bc[0], o[1] - bc[1]) <= body.bound_radius && body.contains(o, t) {
                     out.fill(0.0);
                     return;
                 }
@@ -631,7 +632,7 @@ impl World {
     /// Speed \[m/s\] of obstacle `i` (0 for static ones).
     pub(crate) fn speed(&self, i: usize) -> f64 {
         let v = self.bodies[i].velocity;
-        v[0].hypot(v[1])
+        hypot(v[0], v[1])
     }
 
     /// `min_i (distance(center_i, obstacle) - r_i)` over the footprint circles: negative when a
@@ -662,7 +663,7 @@ impl World {
         fp.circles().iter().any(|ci| {
             let p = to_world(pose, s, c, ci.center);
             // bounding-circle prefilter
-            if (p[0] - bc[0]).hypot(p[1] - bc[1]) >= b.bound_radius + ci.radius {
+            if hypot(p[0] - bc[0], p[1] - bc[1]) >= b.bound_radius + ci.radius {
                 return false;
             }
             b.distance(p, t) < ci.radius
@@ -703,7 +704,7 @@ fn ray_segment(o: [f64; 2], d: [f64; 2], a: [f64; 2], b: [f64; 2]) -> f64 {
     let e = [b[0] - a[0], b[1] - a[1]];
     let w = [a[0] - o[0], a[1] - o[1]];
     let denom = cross(d, e);
-    let elen = e[0].hypot(e[1]);
+    let elen = hypot(e[0], e[1]);
     if denom.abs() <= 1e-12 * elen {
         // parallel: a hit only when the segment lies on the ray's line
         if cross(w, d).abs() > ON_LINE {
@@ -739,7 +740,7 @@ fn point_segment_distance(a: [f64; 2], b: [f64; 2]) -> f64 {
     } else {
         0.0
     };
-    (a[0] + s * e[0]).hypot(a[1] + s * e[1])
+    hypot(a[0] + s * e[0], a[1] + s * e[1])
 }
 
 fn finite_point(name: &str, p: [f64; 2]) -> Result<()> {
@@ -832,8 +833,8 @@ fn polygon_loop(points: &[[f64; 2]]) -> Result<Vec<[f64; 2]>> {
                 } else {
                     ([d[0] - c[0], d[1] - c[1]], [b[0] - a[0], b[1] - a[1]])
                 };
-                let lu = u[0].hypot(u[1]);
-                let lv = v[0].hypot(v[1]);
+                let lu = hypot(u[0], u[1]);
+                let lv = hypot(v[0], v[1]);
                 if cross(u, v).abs() <= 1e-12 * lu * lv && u[0] * v[0] + u[1] * v[1] < 0.0 {
                     return Err(Error::invalid(
                         "points",
@@ -897,7 +898,7 @@ fn is_convex_ccw(pts: &[[f64; 2]]) -> bool {
         let (a, b, c) = (pts[i], pts[(i + 1) % n], pts[(i + 2) % n]);
         let u = [b[0] - a[0], b[1] - a[1]];
         let v = [c[0] - b[0], c[1] - b[1]];
-        cross(u, v) >= -1e-12 * u[0].hypot(u[1]) * v[0].hypot(v[1])
+        cross(u, v) >= -1e-12 * hypot(u[0], u[1]) * hypot(v[0], v[1])
     })
 }
 
