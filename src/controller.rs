@@ -434,7 +434,28 @@ impl Controller {
         if r_th == t_th {
             // (the default) `ring` holds the points of `near_tv`, and eq. 15 reads
             // `near_tv[..n_real]` (see `near_r`)
-            for (&q, &d) in self.pts.iter().zip(pts_d) {
+            // four at a time: along a scan the kept points come in long stretches
+            let pts = &self.pts[..n];
+            let mut i = 0;
+            while i + 4 <= n {
+                let d4 = &pts_d[i..i + 4];
+                let keep = d4.iter().filter(|&&d| d < t_th).count();
+                if keep == 4 {
+                    for k in 0..4 {
+                        near_tv[n_t + k] = (d4[k], pts[i + k]);
+                    }
+                    ring[n_t..n_t + 4].copy_from_slice(&pts[i..i + 4]);
+                    n_t += 4;
+                } else if keep > 0 {
+                    for k in 0..4 {
+                        near_tv[n_t] = (d4[k], pts[i + k]);
+                        ring[n_t] = pts[i + k];
+                        n_t += (d4[k] < t_th) as usize;
+                    }
+                }
+                i += 4;
+            }
+            for (&q, &d) in pts[i..].iter().zip(&pts_d[i..]) {
                 near_tv[n_t] = (d, q);
                 ring[n_t] = q;
                 n_t += (d < t_th) as usize;

@@ -22,8 +22,9 @@ pub fn gate_open(rotated: &[Circle], near: &[(f64, [f64; 2])], phi_g: f64, d_s: 
         band = band.max((ci.center[0] * s - ci.center[1] * c).abs() + ci.radius + d_s);
     }
     let band = band * (1.0 + 1e-9) + 1e-12;
-    !near.iter().any(|&(_, p)| {
-        (p[0] * s - p[1] * c).abs() <= band
+    let in_band = |p: [f64; 2]| (p[0] * s - p[1] * c).abs() <= band;
+    let blocks = |p: [f64; 2]| {
+        in_band(p)
             && rotated.iter().any(|ci| {
                 match crate::translational::window_decides(ci, p, ci.radius + d_s, c, s) {
                     Some(inside) => inside,
@@ -33,7 +34,21 @@ pub fn gate_open(rotated: &[Circle], near: &[(f64, [f64; 2])], phi_g: f64, d_s: 
                     }
                 }
             })
-    })
+    };
+    // the band first, eight points at a time without a branch (most points lie outside it)
+    let chunks = near.chunks_exact(8);
+    let rest = chunks.remainder();
+    for chunk in chunks {
+        let chunk: &[(f64, [f64; 2]); 8] = chunk.try_into().expect("eight points");
+        let mut any = false;
+        for &(_, p) in chunk {
+            any |= in_band(p);
+        }
+        if any && chunk.iter().any(|&(_, p)| blocks(p)) {
+            return false;
+        }
+    }
+    !rest.iter().any(|&(_, p)| blocks(p))
 }
 
 /// Free distance `D(alpha)` of eq. 15 (SPEC 4) on the grid: the smallest `|P_j|` among points
