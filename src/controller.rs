@@ -441,10 +441,11 @@ impl Controller {
                 let d4 = &pts_d[i..i + 4];
                 let keep = d4.iter().filter(|&&d| d < t_th).count();
                 if keep == 4 {
-                    for k in 0..4 {
-                        near_tv[n_t + k] = (d4[k], pts[i + k]);
+                    let p4 = &pts[i..i + 4];
+                    for ((o, &d), &q) in near_tv[n_t..n_t + 4].iter_mut().zip(d4).zip(p4) {
+                        *o = (d, q);
                     }
-                    ring[n_t..n_t + 4].copy_from_slice(&pts[i..i + 4]);
+                    ring[n_t..n_t + 4].copy_from_slice(p4);
                     n_t += 4;
                 } else if keep > 0 {
                     for k in 0..4 {
