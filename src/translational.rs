@@ -1,9 +1,9 @@
 //! Translational motion (paper section 3.1, SPEC section 3): collision windows and the
 //! obstacle MF (eq. 3, 4), the goal MF (eq. 5, 6), mixing and defuzzification (eq. 7-9).
 
+#[cfg(any(target_arch = "x86_64", test))]
 use crate::angle::{atan2_f32, atan2_f32_first_quadrant, ATAN2_F32_ERROR};
 use crate::angle::{atan2_fast_first_quadrant, atan2_fast_with, wrap, ATAN2_FAST_ERROR};
-#[cfg(any(target_arch = "x86_64", test))]
 use crate::distance::hypot;
 use crate::footprint::{Circle, FootprintTables};
 use crate::gaps::{segment_distance, Run, Runs};
