@@ -562,8 +562,9 @@ impl World {
                 // a segment that misses the sensor subtends less than a half turn; anything
                 // else is rounding of a (nearly) radial segment: test every beam
                 let width = if width > PI { TAU } else { width };
+                let rays = SegmentRays::new(o, a, b);
                 beams.visit(yaw, start, width, |k| {
-                    let r = ray_segment(o, dirs[k], a, b);
+                    let r = rays.range(dirs[k]);
                     if r < out[k] {
                         out[k] = r;
                     }
@@ -701,32 +702,61 @@ fn ray_circle(w: [f64; 2], radius: f64, d: [f64; 2]) -> f64 {
 /// `o` lies on the segment.
 #[inline]
 fn ray_segment(o: [f64; 2], d: [f64; 2], a: [f64; 2], b: [f64; 2]) -> f64 {
-    let e = [b[0] - a[0], b[1] - a[1]];
-    let w = [a[0] - o[0], a[1] - o[1]];
-    let denom = cross(d, e);
-    let elen = hypot(e[0], e[1]);
-    if denom.abs() <= 1e-12 * elen {
-        // parallel: a hit only when the segment lies on the ray's line
-        if cross(w, d).abs() > ON_LINE {
-            return f64::INFINITY;
+    SegmentRays::new(o, a, b).range(d)
+}
+
+/// The rays from one origin to one segment: what [`ray_segment`] computes once per segment
+/// (the segment's vector and length, its offset from the origin), so that a scan's beams only
+/// add their own products. The same operations, so the same bits as one call per beam.
+#[derive(Clone, Copy)]
+struct SegmentRays {
+    e: [f64; 2],
+    w: [f64; 2],
+    elen: f64,
+    cross_we: f64,
+}
+
+impl SegmentRays {
+    #[inline]
+    fn new(o: [f64; 2], a: [f64; 2], b: [f64; 2]) -> SegmentRays {
+        let e = [b[0] - a[0], b[1] - a[1]];
+        let w = [a[0] - o[0], a[1] - o[1]];
+        SegmentRays {
+            e,
+            w,
+            elen: hypot(e[0], e[1]),
+            cross_we: cross(w, e),
         }
-        let ta = w[0] * d[0] + w[1] * d[1];
-        let tb = ta + e[0] * d[0] + e[1] * d[1];
-        return if ta >= 0.0 && tb >= 0.0 {
-            ta.min(tb)
-        } else if ta < 0.0 && tb < 0.0 {
-            f64::INFINITY
-        } else {
-            0.0
-        };
     }
-    let t = cross(w, e) / denom;
-    let s = cross(w, d) / denom;
-    // a hair of tolerance on s so that a ray through a shared vertex hits one of its edges
-    if t >= 0.0 && (-1e-12..=1.0 + 1e-12).contains(&s) {
-        t
-    } else {
-        f64::INFINITY
+
+    /// The range along the unit direction `d` ([`ray_segment`]).
+    #[inline]
+    fn range(&self, d: [f64; 2]) -> f64 {
+        let (e, w) = (self.e, self.w);
+        let denom = cross(d, e);
+        if denom.abs() <= 1e-12 * self.elen {
+            // parallel: a hit only when the segment lies on the ray's line
+            if cross(w, d).abs() > ON_LINE {
+                return f64::INFINITY;
+            }
+            let ta = w[0] * d[0] + w[1] * d[1];
+            let tb = ta + e[0] * d[0] + e[1] * d[1];
+            return if ta >= 0.0 && tb >= 0.0 {
+                ta.min(tb)
+            } else if ta < 0.0 && tb < 0.0 {
+                f64::INFINITY
+            } else {
+                0.0
+            };
+        }
+        let t = self.cross_we / denom;
+        let s = cross(w, d) / denom;
+        // a hair of tolerance on s so that a ray through a shared vertex hits one of its edges
+        if t >= 0.0 && (-1e-12..=1.0 + 1e-12).contains(&s) {
+            t
+        } else {
+            f64::INFINITY
+        }
     }
 }
 
