@@ -436,31 +436,21 @@ impl Controller {
             // `near_tv[..n_real]` (see `near_r`)
             // four at a time: along a scan the kept points come in long stretches
             let pts = &self.pts[..n];
-            let mut i = 0;
-            while i + 4 <= n {
-                let d4 = &pts_d[i..i + 4];
+            let (d4s, p4s) = (pts_d.chunks_exact(4), pts.chunks_exact(4));
+            let (d_rest, p_rest) = (d4s.remainder(), p4s.remainder());
+            for (d4, p4) in d4s.zip(p4s) {
                 let keep = d4.iter().filter(|&&d| d < t_th).count();
                 if keep == 4 {
-                    let p4 = &pts[i..i + 4];
                     for ((o, &d), &q) in near_tv[n_t..n_t + 4].iter_mut().zip(d4).zip(p4) {
                         *o = (d, q);
                     }
                     ring[n_t..n_t + 4].copy_from_slice(p4);
                     n_t += 4;
                 } else if keep > 0 {
-                    for k in 0..4 {
-                        near_tv[n_t] = (d4[k], pts[i + k]);
-                        ring[n_t] = pts[i + k];
-                        n_t += (d4[k] < t_th) as usize;
-                    }
+                    n_t = keep_within(d4, p4, t_th, near_tv, ring, n_t);
                 }
-                i += 4;
             }
-            for (&q, &d) in pts[i..].iter().zip(&pts_d[i..]) {
-                near_tv[n_t] = (d, q);
-                ring[n_t] = q;
-                n_t += (d < t_th) as usize;
-            }
+            n_t = keep_within(d_rest, p_rest, t_th, near_tv, ring, n_t);
             n_r = n_t;
         } else {
             grow(&mut self.near_r, n, (0.0, [0.0; 2]));
@@ -792,6 +782,25 @@ impl Controller {
 }
 
 /// Make `v` at least `n` long (appending `fill`); a longer `v` is left as it is.
+/// The points of `pts` (ranges `ds`) below `t_th` written to `near` (with their ranges) and
+/// `ring` from index `n_kept` on, branch-free (every point is written, the kept ones stay);
+/// returns the new count.
+fn keep_within(
+    ds: &[f64],
+    pts: &[[f64; 2]],
+    t_th: f64,
+    near: &mut [(f64, [f64; 2])],
+    ring: &mut [[f64; 2]],
+    mut n_kept: usize,
+) -> usize {
+    for (&d, &q) in ds.iter().zip(pts) {
+        near[n_kept] = (d, q);
+        ring[n_kept] = q;
+        n_kept += (d < t_th) as usize;
+    }
+    n_kept
+}
+
 fn grow<T: Copy>(v: &mut Vec<T>, n: usize, fill: T) {
     if v.len() < n {
         v.resize(n, fill);

@@ -1,4 +1,4 @@
-//! The length of a vector, `hypot(x, y)`, with the same bits on every platform and eight of
+//! The length of a vector, `hypot(x, y)`, with the same bits on every platform and four of
 //! them at a time where the processor has AVX2.
 //!
 //! Every range of a point (`|P_j|` of eq. 3, the thresholds `t_l_th` and `r_th`, the gaps of
