@@ -28,7 +28,7 @@
 
 pub mod angle;
 pub mod controller;
-pub mod distance;
+pub(crate) mod distance;
 pub mod error;
 pub mod footprint;
 pub mod gaps;
