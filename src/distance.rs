@@ -295,10 +295,23 @@ mod tests {
         }
     }
 
-    /// On x86-64 glibc (no FMA variant of `hypot`) the bits are the library's.
+    /// On x86-64 glibc 2.35 or later (this algorithm; no FMA variant of `hypot`) the bits are
+    /// the library's.
     #[test]
     #[cfg(all(target_arch = "x86_64", target_os = "linux", target_env = "gnu"))]
     fn hypot_has_the_bits_of_glibc_on_x86_64() {
+        unsafe extern "C" {
+            fn gnu_get_libc_version() -> *const std::ffi::c_char;
+        }
+        // SAFETY: glibc returns a static NUL-terminated string
+        let version = unsafe { std::ffi::CStr::from_ptr(gnu_get_libc_version()) };
+        let version = version.to_str().unwrap_or("0.0");
+        let mut parts = version.split('.').map(|v| v.parse::<u32>().unwrap_or(0));
+        let (major, minor) = (parts.next().unwrap_or(0), parts.next().unwrap_or(0));
+        if (major, minor) < (2, 35) {
+            eprintln!("glibc {version}: its hypot is an older algorithm; nothing to compare");
+            return;
+        }
         for q in inputs(40_000) {
             let (got, lib) = (hypot(q[0], q[1]), q[0].hypot(q[1]));
             assert!(
