@@ -422,8 +422,8 @@ impl Controller {
         let reach2 = reach * reach * (1.0 + 1e-12);
         grow(&mut self.pts_d, n, 0.0);
         distance::ranges_into(&self.pts, reach2, &mut self.pts_d[..n]);
-        // every point is written to each list and kept where it belongs (branch-free
-        // compaction into buffers that only grow, then cut to the kept length)
+        // the points are compacted into buffers that only grow, then cut to the kept length
+        // (point by point without a branch, or four at a time where all four are kept)
         let (t_th, r_th) = (p.t_threshold, p.r_threshold);
         grow(&mut self.near_tv, n, (0.0, [0.0; 2]));
         grow(&mut self.ring, n, [0.0; 2]);
