@@ -2461,7 +2461,8 @@ mod tests {
             let t_th = tables.contour_max + d_s + 0.5 + 2.0 * rnd();
             // points in angular order: a scan of segments and discs, some noise, some clutter
             let beams = 100 + (rnd() * 900.0) as usize;
-            let noise = if case % 4 == 1 { 0.01 } else { 0.0 };
+            // (range noise of up to 4 cm: runs out of order, loose bounds, long walks)
+            let noise = [0.0, 0.01, 0.0, 0.04][case % 4];
             let mut pts = Vec::new();
             let wall_y = 0.5 + rnd();
             for k in 0..beams {
