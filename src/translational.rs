@@ -1539,6 +1539,16 @@ fn bin_start(geom: &ReachPair, rp2: f64, lb: f64, bk: f64, cs: f64, sn: f64) -> 
     })
 }
 
+impl BinStart {
+    /// The fields in the order of [`Starts`] (and of [`lane_start`]).
+    #[inline(always)]
+    fn fields(&self) -> [f64; 8] {
+        [
+            self.lo, self.hi, self.alpha, self.beta, self.a0, self.b0, self.xc, self.bound,
+        ]
+    }
+}
+
 /// The starts of four bins ([`bin_starts`]): the fields of [`BinStart`] in their order, each
 /// for the four bins.
 type Starts = [[f64; 4]; 8];
@@ -1575,20 +1585,7 @@ fn bin_starts(
     let mut mask = 0;
     for (l, ((&b, &c), &s)) in bk.iter().zip(cos).zip(sin).take(4).enumerate() {
         if let Some(st) = bin_start(geom, rp2, lb, b, c, s) {
-            let BinStart {
-                lo,
-                hi,
-                alpha,
-                beta,
-                a0,
-                b0,
-                xc,
-                bound,
-            } = st;
-            for (v, x) in starts
-                .iter_mut()
-                .zip([lo, hi, alpha, beta, a0, b0, xc, bound])
-            {
+            for (v, x) in starts.iter_mut().zip(st.fields()) {
                 v[l] = x;
             }
             mask |= 1 << l;
