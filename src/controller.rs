@@ -9,7 +9,8 @@ use crate::error::{finite, Error, Result};
 use crate::footprint::{Circle, Footprint, FootprintTables};
 use crate::gaps::{is_movable, Gap, GapFinder, Runs};
 use crate::grid::DirectionGrid;
-use crate::params::Params;
+use crate::params::{Mode, Params};
+use crate::safety::{self, Governor, SafetyConfig, SafetyReport};
 use crate::scan::{validate_points, LaserScan};
 use crate::{rotational, translational};
 use std::f64::consts::{FRAC_PI_2, PI};
@@ -50,6 +51,9 @@ pub struct Command {
     pub gate_open: bool,
     /// Number of movable gaps (eq. 11) found this cycle (0 when the gate is open).
     pub gaps: usize,
+    /// What the safety layer did (`vx`, `vy`, `omega` are its output; `heading`, `speed` and
+    /// `turn` stay the fuzzy inference's).
+    pub safety: SafetyReport,
 }
 
 /// Every membership function of the last cycle, on the direction grid (SPEC section 9).
@@ -150,6 +154,11 @@ pub struct Controller {
     // the committed side; unused in paper mode
     last_heading: Option<f64>,
     side: i8,
+    // the safety layer
+    safety: SafetyConfig,
+    governor: Governor,
+    /// The last command sent (the present velocity when none is given).
+    last_cmd: [f64; 3],
 }
 
 impl Controller {
@@ -162,6 +171,8 @@ impl Controller {
         let mut mf = Memberships::default();
         mf.resize(grid.len());
         let rotated = footprint.circles().to_vec();
+        let safety = SafetyConfig::default();
+        let governor = Governor::new(&footprint, governor_config(&safety, &params))?;
         Ok(Controller {
             params,
             footprint,
@@ -194,13 +205,43 @@ impl Controller {
             force_sparse: false,
             last_heading: None,
             side: 0,
+            safety,
+            governor,
+            last_cmd: [0.0; 3],
         })
+    }
+
+    /// A controller with the given safety stages (see [`SafetyConfig`]).
+    pub fn with_safety(footprint: Footprint, params: Params, safety: SafetyConfig) -> Result<Self> {
+        let mut c = Controller::new(footprint, params)?;
+        c.set_safety(safety)?;
+        Ok(c)
+    }
+
+    /// Replace the safety stages and their settings (limits, governor). Errors name the field.
+    pub fn set_safety(&mut self, safety: SafetyConfig) -> Result<()> {
+        self.governor
+            .set_config(governor_config(&safety, &self.params))?;
+        self.safety = safety;
+        Ok(())
+    }
+
+    /// The safety stages in force.
+    pub fn safety(&self) -> &SafetyConfig {
+        &self.safety
+    }
+
+    /// How often and how much the governor intervened since the controller was made or reset.
+    pub fn interventions(&self) -> safety::Interventions {
+        self.governor.stats()
     }
 
     /// Forget the memory of past cycles (departure D7's last heading). Paper mode has none.
     pub fn reset(&mut self) {
         self.last_heading = None;
         self.side = 0;
+        self.last_cmd = [0.0; 3];
+        self.governor.reset();
     }
 
     /// The parameters.
@@ -242,6 +283,7 @@ impl Controller {
             self.tables.update(&self.footprint, &self.grid);
             return Err(e);
         }
+        self.governor.set_footprint(footprint)?;
         self.tables = tables;
         self.footprint.assign(footprint);
         self.rotated.clear();
@@ -261,6 +303,7 @@ impl Controller {
             }
             return Err(e);
         }
+        self.governor.set_footprint(&self.footprint)?;
         Ok(())
     }
 
@@ -279,19 +322,109 @@ impl Controller {
         goal: [f64; 2],
         full_circle: bool,
     ) -> Result<Command> {
-        validate_points(points)?;
-        check_goal(goal)?;
-        angular_order(points, &mut self.keys, &mut self.order, &mut self.pts);
-        Ok(self.cycle(goal, full_circle))
+        self.step_points_moving(points, goal, full_circle, None)
     }
 
-    /// One cycle for a LaserScan-style polar scan; invalid beams are dropped (ROS meaning) and
-    /// the gap search is cyclic when the beams cover the full circle.
+    /// [`Controller::step_points`] with the base's present velocity `(vx, vy, omega)` (robot
+    /// frame, m/s and rad/s); `None`: unknown, the last command is taken for it. Errors also
+    /// name a non-finite `velocity`.
+    pub fn step_points_moving(
+        &mut self,
+        points: &[[f64; 2]],
+        goal: [f64; 2],
+        full_circle: bool,
+        velocity: Option<[f64; 3]>,
+    ) -> Result<Command> {
+        validate_points(points)?;
+        check_goal(goal)?;
+        check_velocity(velocity)?;
+        angular_order(points, &mut self.keys, &mut self.order, &mut self.pts);
+        let cmd = self.cycle(goal, full_circle);
+        self.secure(cmd, None, velocity)
+    }
+
+    /// One cycle for a LaserScan-style polar scan, read as REP 117 does (see
+    /// [`LaserScan::ranges`]); the gap search is cyclic when the beams cover the full circle.
     pub fn step_scan(&mut self, scan: &LaserScan, goal: [f64; 2]) -> Result<Command> {
+        self.step_scan_moving(scan, goal, None)
+    }
+
+    /// [`Controller::step_scan`] with the base's present velocity `(vx, vy, omega)` (robot
+    /// frame, m/s and rad/s); `None`: unknown, the last command is taken for it. Errors also
+    /// name a non-finite `velocity`.
+    pub fn step_scan_moving(
+        &mut self,
+        scan: &LaserScan,
+        goal: [f64; 2],
+        velocity: Option<[f64; 3]>,
+    ) -> Result<Command> {
         scan.validate()?;
         check_goal(goal)?;
+        check_velocity(velocity)?;
         self.scan_points(scan);
-        Ok(self.cycle(goal, scan.is_full_circle()))
+        let cmd = self.cycle(goal, scan.is_full_circle());
+        self.secure(cmd, Some(scan), velocity)
+    }
+
+    /// The safety layer after the fuzzy command (see [`crate::safety`]): braking bound, dynamic
+    /// window (default mode), governor, each as [`SafetyConfig`] says.
+    fn secure(
+        &mut self,
+        mut cmd: Command,
+        scan: Option<&LaserScan>,
+        velocity: Option<[f64; 3]>,
+    ) -> Result<Command> {
+        let sf = self.safety;
+        if !sf.any() {
+            return Ok(cmd);
+        }
+        let lim = sf.settings.limits;
+        let v0 = velocity.unwrap_or(self.last_cmd);
+        let mut report = SafetyReport::default();
+        let mut u = [cmd.vx, cmd.vy, cmd.omega];
+        if sf.braking {
+            let speed = hypot(u[0], u[1]);
+            if speed > 0.0 {
+                let dir = [u[0] / speed, u[1] / speed];
+                let circles = self.footprint.circles();
+                let mut free = safety::free_distance(circles, &self.pts, dir);
+                if let Some(s) = scan {
+                    // nothing is known beyond the sensor's range
+                    let front = circles
+                        .iter()
+                        .map(|c| c.center[0] * dir[0] + c.center[1] * dir[1] + c.radius)
+                        .fold(0.0, f64::max);
+                    free = free.min(s.range_max - front);
+                }
+                let limit = lim.braking_speed(
+                    free - self.params.safe_distance,
+                    lim.dt + sf.settings.latency,
+                );
+                report.speed_limit = limit;
+                if speed > limit {
+                    u[0] *= limit / speed;
+                    u[1] *= limit / speed;
+                }
+            }
+        }
+        if sf.window && self.params.mode == Mode::Default {
+            u = lim.window(v0, u);
+        }
+        if sf.governor {
+            let g = self
+                .governor
+                .govern_prepared(scan, &self.pts, u, Some(v0))?;
+            u = [g.vx, g.vy, g.omega];
+            report.scale = g.scale;
+            report.intervention = g.intervention;
+            report.clearance = g.clearance;
+        }
+        cmd.vx = u[0];
+        cmd.vy = u[1];
+        cmd.omega = u[2];
+        cmd.safety = report;
+        self.last_cmd = u;
+        Ok(cmd)
     }
 
     /// `scan.points_into(&mut self.pts)` with the beams' sines and cosines kept from one call to
@@ -406,6 +539,7 @@ impl Controller {
             turn,
             gate_open: open,
             gaps: self.movable.len(),
+            safety: SafetyReport::default(),
         }
     }
 
@@ -900,6 +1034,21 @@ fn first_contact(circles: &[Circle], near: &[(f64, [f64; 2])], d_s: f64, c: f64,
     best
 }
 
+/// The governor's settings for a controller: its `d_s`.
+fn governor_config(safety: &SafetyConfig, params: &Params) -> safety::GovernorConfig {
+    safety::GovernorConfig {
+        safe_distance: params.safe_distance,
+        ..safety.settings
+    }
+}
+
+fn check_velocity(velocity: Option<[f64; 3]>) -> Result<()> {
+    match velocity {
+        Some(v) => safety::check_velocity("velocity", v),
+        None => Ok(()),
+    }
+}
+
 fn check_goal(goal: [f64; 2]) -> Result<()> {
     finite("goal", goal[0])
         .and_then(|_| finite("goal", goal[1]))
@@ -946,6 +1095,7 @@ mod tests {
                 range_max: 4.0,
                 noise_std: noise,
                 seed: 3,
+                ..LidarConfig::default()
             })
             .unwrap();
             let ranges = lidar.scan(&world, [2.8, -0.2, 0.0], 0.0).to_vec();

@@ -9,11 +9,30 @@ use std::f64::consts::TAU;
 /// a scan would silently collapse onto a few directions. ROS scans use [-2 pi, 2 pi].
 pub const MAX_ANGLE: f64 = 1e6;
 
+/// Range \[m\] given to a beam that reads `-inf` (an object too close to measure) when
+/// `range_min` is below it.
+pub const TOO_CLOSE: f64 = 1e-3;
+
+/// What one beam says, read as REP 117 does.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum Beam {
+    /// An obstacle at this range \[m\]: a finite range in `[range_min, range_max]` above zero,
+    /// or `-inf` (an object too close to measure), read as `max(range_min, TOO_CLOSE)`.
+    Return(f64),
+    /// Nothing within `range_max`: `+inf` or a finite range beyond `range_max`.
+    Clear,
+    /// No information: NaN, a range below `range_min`, zero or a negative range.
+    Invalid,
+}
+
 /// A polar scan in ROS `sensor_msgs/LaserScan` form. Beam k is at angle
 /// `angle_min + k * angle_increment` in the sensor frame.
 #[derive(Debug, Clone, Copy)]
 pub struct LaserScan<'a> {
-    /// Ranges \[m\]; NaN, +-inf, `< range_min` or `> range_max` mean "no return" (dropped).
+    /// Ranges \[m\], read as REP 117 does (see [`Beam`]): a return in `[range_min, range_max]`
+    /// is a point; `-inf` is an obstacle at `range_min` (at least [`TOO_CLOSE`]); `+inf` or a
+    /// range beyond `range_max` is free space; NaN, zero, negative or `< range_min` tells nothing
+    /// (dropped; the safety governor counts such directions as blind).
     pub ranges: &'a [f64],
     /// Angle of beam 0 \[rad\].
     pub angle_min: f64,
@@ -109,12 +128,44 @@ impl<'a> LaserScan<'a> {
         self.ranges.len() as f64 * inc >= TAU - inc / 2.0
     }
 
-    /// Whether beam range `r` is a return (ROS meaning).
+    /// What beam range `r` says (REP 117).
+    pub fn beam(&self, r: f64) -> Beam {
+        if r == f64::NEG_INFINITY {
+            Beam::Return(self.too_close())
+        } else if r.is_nan() {
+            Beam::Invalid
+        } else if r > self.range_max || r == f64::INFINITY {
+            Beam::Clear
+        } else if r >= self.range_min && r > 0.0 {
+            Beam::Return(r)
+        } else {
+            Beam::Invalid
+        }
+    }
+
+    /// The range a `-inf` beam is read at: `max(range_min, TOO_CLOSE)`.
+    #[inline]
+    pub fn too_close(&self) -> f64 {
+        self.range_min.max(TOO_CLOSE)
+    }
+
+    /// The range beam `r` stands for when it is a return: `-inf` becomes
+    /// [`LaserScan::too_close`], anything else stays.
+    #[inline]
+    fn return_range(&self, r: f64) -> f64 {
+        if r == f64::NEG_INFINITY {
+            self.too_close()
+        } else {
+            r
+        }
+    }
+
+    /// Whether beam range `r` (after [`LaserScan::return_range`]) is a return.
     #[inline]
     pub fn is_valid_range(&self, r: f64) -> bool {
-        // finite, `range_min <= r <= range_max`: comparisons without branches for the per-beam
-        // loops (NaN fails every one; `r > -inf` and `r <= f64::MAX` stand for `is_finite`)
-        (r > f64::NEG_INFINITY) & (r >= self.range_min) & (r <= self.range_max.min(f64::MAX))
+        // finite, above zero, `range_min <= r <= range_max`: comparisons without branches for
+        // the per-beam loops (NaN fails every one; `r <= f64::MAX` stands for `is_finite`)
+        (r > 0.0) & (r >= self.range_min) & (r <= self.range_max.min(f64::MAX))
     }
 
     /// Append the valid returns as robot-frame points, in scan order. No validation.
@@ -125,6 +176,7 @@ impl<'a> LaserScan<'a> {
         };
         // rotate beam directions incrementally would accumulate error; use sin_cos per beam
         for (k, &r) in self.ranges.iter().enumerate() {
+            let r = self.return_range(r);
             if !self.is_valid_range(r) {
                 continue;
             }
@@ -161,6 +213,7 @@ impl<'a> LaserScan<'a> {
     ) -> usize {
         let (mx, my) = self.mount.map_or((0.0, 0.0), |m| (m[0], m[1]));
         for (&r, &[c, s]) in self.ranges[k..].iter().zip(&trig[k..]) {
+            let r = self.return_range(r);
             out[len] = [mx + r * c, my + r * s];
             len += self.is_valid_range(r) as usize;
         }
@@ -186,10 +239,14 @@ impl<'a> LaserScan<'a> {
         unsafe {
             let mxy = _mm256_setr_pd(mx, my, mx, my);
             let lo = _mm256_set1_pd(f64::NEG_INFINITY);
+            let close = _mm256_set1_pd(self.too_close());
+            let zero = _mm256_setzero_pd();
             let rmin = _mm256_set1_pd(self.range_min);
             let rmax = _mm256_set1_pd(self.range_max.min(f64::MAX));
             while k + 4 <= n {
                 let r = _mm256_loadu_pd(r_ptr.add(k));
+                // return_range: -inf reads as too_close
+                let r = _mm256_blendv_pd(r, close, _mm256_cmp_pd(r, lo, _CMP_EQ_OQ));
                 let r01 = _mm256_permute4x64_pd(r, 0b01_01_00_00);
                 let r23 = _mm256_permute4x64_pd(r, 0b11_11_10_10);
                 let p01 = _mm256_add_pd(mxy, _mm256_mul_pd(r01, _mm256_loadu_pd(t_ptr.add(2 * k))));
@@ -200,7 +257,7 @@ impl<'a> LaserScan<'a> {
                 // is_valid_range, lane by lane (NaN fails every comparison)
                 let ok = _mm256_and_pd(
                     _mm256_and_pd(
-                        _mm256_cmp_pd(r, lo, _CMP_GT_OQ),
+                        _mm256_cmp_pd(r, zero, _CMP_GT_OQ),
                         _mm256_cmp_pd(r, rmin, _CMP_GE_OQ),
                     ),
                     _mm256_cmp_pd(r, rmax, _CMP_LE_OQ),
@@ -234,7 +291,7 @@ impl<'a> LaserScan<'a> {
     pub fn valid_count(&self) -> usize {
         self.ranges
             .iter()
-            .filter(|&&r| self.is_valid_range(r))
+            .filter(|&&r| self.is_valid_range(self.return_range(r)))
             .count()
     }
 }
@@ -335,18 +392,49 @@ mod tests {
 
     #[test]
     fn ros_invalid_beams_are_dropped() {
-        let r = [1.0, f64::NAN, f64::INFINITY, -f64::INFINITY, 0.05, 5.0, 2.0];
+        // REP 117: -inf is an object too close (a point at range_min), NaN, below range_min and
+        // zero tell nothing, +inf and beyond range_max are free space
+        let r = [
+            1.0,
+            f64::NAN,
+            f64::INFINITY,
+            -f64::INFINITY,
+            0.05,
+            5.0,
+            2.0,
+            0.0,
+        ];
         let mut s = LaserScan::new(&r, 0.0, 0.1);
         s.range_min = 0.1;
         s.range_max = 4.0;
         s.validate().unwrap();
         let mut out = Vec::new();
         s.points_into(&mut out);
-        assert_eq!(out.len(), 2);
+        assert_eq!(out.len(), 3);
         assert!((out[0][0] - 1.0).abs() < 1e-12);
+        let a = 0.3f64;
+        assert!((out[1][0] - 0.1 * a.cos()).abs() < 1e-12);
         let a = 0.6f64;
-        assert!((out[1][0] - 2.0 * a.cos()).abs() < 1e-12);
-        assert_eq!(s.valid_count(), 2);
+        assert!((out[2][0] - 2.0 * a.cos()).abs() < 1e-12);
+        assert_eq!(s.valid_count(), 3);
+        let kinds: Vec<Beam> = r.iter().map(|&x| s.beam(x)).collect();
+        assert_eq!(
+            kinds,
+            [
+                Beam::Return(1.0),
+                Beam::Invalid,
+                Beam::Clear,
+                Beam::Return(0.1),
+                Beam::Invalid,
+                Beam::Clear,
+                Beam::Return(2.0),
+                Beam::Invalid
+            ]
+        );
+        // with range_min 0, -inf reads as TOO_CLOSE and zero still tells nothing
+        let z = LaserScan::new(&r, 0.0, 0.1);
+        assert_eq!(z.beam(f64::NEG_INFINITY), Beam::Return(TOO_CLOSE));
+        assert_eq!(z.beam(0.0), Beam::Invalid);
     }
 
     #[test]

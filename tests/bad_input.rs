@@ -145,38 +145,72 @@ fn bad_mount_is_rejected() {
 }
 
 #[test]
-fn all_beams_invalid_is_free_space() {
-    let free = ctrl(Mode::Default).step(&[], [3.0, 1.0]).unwrap();
-    for fill in [f64::NAN, f64::INFINITY, -f64::INFINITY, -1.0, 0.01, 9.0] {
-        let r = vec![fill; N];
-        let s = LaserScan {
-            range_min: 0.1,
-            range_max: 4.0,
-            ..LaserScan::new(&r, -PI, INC)
-        };
-        assert_eq!(s.valid_count(), 0);
-        let cmd = ctrl(Mode::Default).step_scan(&s, [3.0, 1.0]).unwrap();
-        assert_eq!(cmd, free, "all beams {fill}");
-        assert!(cmd.gate_open && cmd.speed > 0.49);
+fn blind_scans_stop_the_robot() {
+    // REP 117: NaN, below range_min, zero and negative tell nothing, -inf is an object too
+    // close; a controller that has never seen a direction does not move into it
+    for mode in [Mode::Default, Mode::Paper] {
+        for fill in [f64::NAN, -f64::INFINITY, -1.0, 0.0, 0.01] {
+            let r = vec![fill; N];
+            let s = LaserScan {
+                range_min: 0.1,
+                range_max: 4.0,
+                ..LaserScan::new(&r, -PI, INC)
+            };
+            let cmd = ctrl(mode).step_scan(&s, [3.0, 1.0]).unwrap();
+            assert_eq!((cmd.vx, cmd.vy), (0.0, 0.0), "{mode:?}: all beams {fill}");
+            // and from full speed it brakes (never speeds up or swerves)
+            let cmd = ctrl(mode)
+                .step_scan_moving(&s, [3.0, 1.0], Some([0.5, 0.0, 0.0]))
+                .unwrap();
+            assert_eq!(
+                (cmd.vx, cmd.vy),
+                (0.0, 0.0),
+                "{mode:?}: moving, all beams {fill}"
+            );
+        }
+        // a blind front half: a stop, or a motion away from it
+        let r: Vec<f64> = (0..N)
+            .map(|k| {
+                let a = -PI + k as f64 * INC;
+                if a.cos() > 0.0 {
+                    f64::NAN
+                } else {
+                    f64::INFINITY
+                }
+            })
+            .collect();
+        let s = LaserScan::new(&r, -PI, INC);
+        let cmd = ctrl(mode).step_scan(&s, [3.0, 1.0]).unwrap();
+        assert!(cmd.vx <= 0.0, "{mode:?}: half blind: {cmd:?}");
+        // beams beyond range_max and +inf are free space: the robot goes
+        for fill in [f64::INFINITY, 9.0] {
+            let r = vec![fill; N];
+            let s = LaserScan {
+                range_min: 0.1,
+                range_max: 4.0,
+                ..LaserScan::new(&r, -PI, INC)
+            };
+            let cmd = ctrl(mode).step_scan(&s, [3.0, 1.0]).unwrap();
+            assert!(
+                cmd.gate_open && cmd.speed > 0.49,
+                "{mode:?}: all beams {fill}"
+            );
+            assert!(cmd.vx > 0.0, "{mode:?}: all beams {fill}: {cmd:?}");
+        }
     }
-    // an empty scan too
-    let cmd = ctrl(Mode::Default)
-        .step_scan(&LaserScan::new(&[], -PI, INC), [3.0, 1.0])
-        .unwrap();
-    assert_eq!(cmd, free);
 }
 
 #[test]
 fn nan_and_inf_ranges_are_dropped() {
     let r = posts();
     let mut noisy = r.clone();
-    // every third beam of the clean scan that is already "no return" becomes NaN or -inf, and
-    // out-of-limit values: the same returns remain
+    // every third beam of the clean scan that is already "no return" becomes NaN or zero (no
+    // information), the others out-of-range values (free space): the same returns remain
     for (k, v) in noisy.iter_mut().enumerate() {
         if !v.is_finite() {
             *v = match k % 3 {
                 0 => f64::NAN,
-                1 => -f64::INFINITY,
+                1 => 0.0,
                 _ => 1e9,
             };
         }

@@ -5,7 +5,7 @@ mod common;
 use common::*;
 use fuzzyavoid::gaps::Gap;
 use fuzzyavoid::grid::DirectionGrid;
-use fuzzyavoid::{rotational, translational, Controller, Departures, Mode, Params};
+use fuzzyavoid::{rotational, translational, Controller, Departures, Mode, Params, SafetyConfig};
 use std::f64::consts::PI;
 
 fn default_with(f: impl FnOnce(&mut Departures)) -> Params {
@@ -192,14 +192,16 @@ fn paper_mode_ignores_every_switch() {
     };
     assert_eq!(all_off.active_departures(), Departures::NONE);
     let pts = posts_a1();
-    let mut a = Controller::new(disc(0.6), all_off).unwrap();
-    let mut b = Controller::new(
+    // (the fuzzy command: the safety layer's dynamic window runs in the default mode only)
+    let mut a = Controller::with_safety(disc(0.6), all_off, SafetyConfig::OFF).unwrap();
+    let mut b = Controller::with_safety(
         disc(0.6),
         Params {
             mode: Mode::Default,
             departures: Departures::NONE,
             ..Params::default()
         },
+        SafetyConfig::OFF,
     )
     .unwrap();
     assert_eq!(

@@ -2,7 +2,9 @@
 //! (several poses in several simulated worlds, both modes, N = 360 and 720, polar scans and
 //! point arrays, a partial field of view, range noise, a robot without rotation) and on whole
 //! closed-loop episodes, compared with values captured from the straightforward implementation
-//! that preceded the speed work, stored in `tests/golden/expected.txt`.
+//! that preceded the speed work, stored in `tests/golden/expected.txt`. They hold the fuzzy
+//! method itself, so they run with the safety layer off (`SafetyConfig::OFF`; the layer is
+//! tested in `tests/safety.rs`).
 //!
 //! The file is generated, never edited by hand:
 //!
@@ -28,7 +30,7 @@
 mod scenes;
 
 use fuzzyavoid::sim::{EpisodeConfig, LidarConfig, MotionConfig, Simulation, World};
-use fuzzyavoid::{Command, Controller, Footprint, Memberships, Mode, Params};
+use fuzzyavoid::{Command, Controller, Footprint, Memberships, Mode, Params, SafetyConfig};
 use scenes::*;
 use std::f64::consts::{PI, TAU};
 use std::fmt::Write as _;
@@ -261,6 +263,7 @@ fn scan_of(s: &Scene) -> Scan {
         range_max: 4.0,
         noise_std: s.noise,
         seed: 7,
+        ..LidarConfig::default()
     })
     .unwrap();
     let ranges = lidar.scan(&s.world, s.pose, 0.0).to_vec();
@@ -304,8 +307,12 @@ fn snapshots(out: &mut String) {
                         mode.as_str(),
                         if rotation { "" } else { " rotation=off" }
                     );
-                    let mut c =
-                        Controller::new(s.footprint.clone(), params(mode, n, rotation)).unwrap();
+                    let mut c = Controller::with_safety(
+                        s.footprint.clone(),
+                        params(mode, n, rotation),
+                        SafetyConfig::OFF,
+                    )
+                    .unwrap();
                     writeln!(out, "case {tag} scan").unwrap();
                     let cmd = c.step_scan(&scan.laser(), goal).unwrap();
                     cmd_line(out, "cmd", &cmd);
@@ -315,8 +322,12 @@ fn snapshots(out: &mut String) {
                     let cmd = c.step_scan(&scan.laser(), goal).unwrap();
                     cmd_line(out, "cmd2", &cmd);
                     // the point-array entry, rows shuffled, on a fresh controller
-                    let mut c =
-                        Controller::new(s.footprint.clone(), params(mode, n, rotation)).unwrap();
+                    let mut c = Controller::with_safety(
+                        s.footprint.clone(),
+                        params(mode, n, rotation),
+                        SafetyConfig::OFF,
+                    )
+                    .unwrap();
                     writeln!(out, "case {tag} points").unwrap();
                     let cmd = c.step_points(&pts, goal, scan.full_circle()).unwrap();
                     cmd_line(out, "cmd", &cmd);
@@ -381,7 +392,8 @@ fn episodes(out: &mut String) {
     ];
     for (name, world, fp, goal, mode, n, cycles) in runs {
         writeln!(out, "episode {name} {} N={n}", mode.as_str()).unwrap();
-        let ctrl = Controller::new(fp.clone(), params(mode, n, true)).unwrap();
+        let ctrl =
+            Controller::with_safety(fp.clone(), params(mode, n, true), SafetyConfig::OFF).unwrap();
         let mut sim = Simulation::new(
             fp,
             ctrl,

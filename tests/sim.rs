@@ -8,7 +8,7 @@ use fuzzyavoid::sim::{
     EpisodeConfig, Lidar, LidarConfig, MotionConfig, Obstacle, ObstacleShape, Outcome, Simulation,
     World,
 };
-use fuzzyavoid::{Controller, Footprint, Params};
+use fuzzyavoid::{Controller, Footprint, Params, SafetyConfig};
 use std::f64::consts::{FRAC_PI_2, PI};
 
 const INF: f64 = f64::INFINITY;
@@ -920,9 +920,10 @@ fn kinematics_respect_the_acceleration_limits() {
 #[test]
 fn fast_motion_cannot_skip_a_thin_wall() {
     // a blind robot (range 1 mm) driven at 0.5 m per cycle towards a goal behind a segment:
-    // the intermediate checks must catch the crossing
+    // the intermediate checks must catch the crossing (the safety layer, which would not move
+    // a robot that sees 1 mm, is off: this tests the simulator)
     let fp = disc(0.05);
-    let ctrl = Controller::new(fp.clone(), Params::default()).unwrap();
+    let ctrl = Controller::with_safety(fp.clone(), Params::default(), SafetyConfig::OFF).unwrap();
     let mut s = Simulation::new(
         fp,
         ctrl,

@@ -16,7 +16,17 @@ True
 
 from __future__ import annotations
 
-from ._core import Arm, Command, Controller, Footprint, Params, Simulator, __version__
+from ._core import (
+    Arm,
+    Command,
+    Controller,
+    Footprint,
+    Governor,
+    Params,
+    Safety,
+    Simulator,
+    __version__,
+)
 from .scenario import Scenario, ScenarioError, builtin_names, load_builtin
 from .sim import Result, run
 
@@ -25,8 +35,10 @@ __all__ = [
     "Command",
     "Controller",
     "Footprint",
+    "Governor",
     "Params",
     "Result",
+    "Safety",
     "Scenario",
     "ScenarioError",
     "Simulator",

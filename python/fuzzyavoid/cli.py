@@ -6,6 +6,7 @@
                    [--gif FILE.gif] [--mf-plot FILE.png [--mf-time T]]
     fuzzyavoid scenarios
     fuzzyavoid demo [--plot FILE.png] [--mode paper|default]
+    fuzzyavoid bench barn [...]      # benchmarks, see fuzzyavoid.bench (fuzzyavoid bench --help)
 
 ``SCENARIO`` is a built-in name (``fuzzyavoid scenarios`` lists them) or a path to a TOML file.
 
@@ -118,6 +119,12 @@ def _parser() -> argparse.ArgumentParser:
         "--plot", metavar="FILE.png", default=DEMO_PLOT, help=f"plot file (default {DEMO_PLOT})"
     )
     _mode_option(d)
+
+    sub.add_parser(
+        "bench",
+        help="benchmarks over published world sets: 'fuzzyavoid bench barn --help'",
+        add_help=False,
+    )  # its arguments are parsed by fuzzyavoid.bench (see main)
     return p
 
 
@@ -287,9 +294,14 @@ def _cmd_demo(args: argparse.Namespace, out: TextIO) -> int:
 
 def main(argv: Sequence[str] | None = None) -> int:
     """Run the command line with ``argv`` (default ``sys.argv[1:]``); returns the exit status."""
+    argv = sys.argv[1:] if argv is None else list(argv)
+    if argv[:1] == ["bench"]:  # the benchmarks have their own parser
+        from . import bench
+
+        return bench.main(argv[1:], prog="fuzzyavoid bench")
     parser = _parser()
     try:
-        args = parser.parse_args(None if argv is None else list(argv))
+        args = parser.parse_args(argv)
     except SystemExit as e:  # --help, or a usage error already printed
         return int(e.code) if isinstance(e.code, int) else EXIT_BAD_INPUT
     out = sys.stdout

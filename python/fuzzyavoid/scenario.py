@@ -17,7 +17,10 @@ simulated lidar, the obstacles, the start pose, the goal and the time limit::
     mode = "default"          # omega_max_deg, rotation, directions, mode
 
     [motion]                  # a_max, alpha_max_deg, dt
-    [sensor]                  # beams, fov_deg, range_max, noise_std, seed
+    [sensor]                  # beams, fov_deg, range_max, noise_std, seed, dropout,
+                              # blackout = [t_start, t_end]
+    [safety]                  # governor, window, braking, margin, latency, sectors,
+                              # blind_time, blind_half_angle_deg
 
     [[obstacles]]
     name = "left wall"
@@ -66,7 +69,7 @@ from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any, Callable
 
-from ._core import Arm, Controller, Footprint, Params
+from ._core import Arm, Controller, Footprint, Params, Safety
 
 if sys.version_info >= (3, 11):
     import tomllib as _toml
@@ -81,6 +84,7 @@ __all__ = [
     "OBSTACLE_KINDS",
     "Obstacle",
     "RobotSpec",
+    "SafetySpec",
     "Scenario",
     "ScenarioError",
     "SensorSpec",
@@ -229,6 +233,46 @@ class SensorSpec:
     range_max: float = 4.0
     noise_std: float = 0.0
     seed: int = 0
+    #: Fraction of beams dropped at random per scan, in [0, 1); a dropped beam reads NaN.
+    dropout: float = 0.0
+    #: ``(t_start, t_end)`` [s]: every beam reads NaN in that window; None: no blackout.
+    blackout: tuple[float, float] | None = None
+
+
+@dataclass(frozen=True)
+class SafetySpec:
+    """The safety layer after the fuzzy command (``[safety]``): the ``governor`` (both modes),
+    the dynamic ``window`` (default mode) and the ``braking`` bound (both modes), each a
+    switch; ``margin`` [m] kept beyond ``d_s / 2``; ``latency`` [s] of the base beyond one
+    cycle; the blind-direction memory in ``sectors``, stopping motion into a direction blind
+    for ``blind_time`` [s] within ``blind_half_angle`` [rad] of the motion. The motion limits
+    are those of ``[motion]``."""
+
+    governor: bool = True
+    window: bool = True
+    braking: bool = True
+    margin: float = 0.005
+    latency: float = 0.0
+    sectors: int = 36
+    blind_time: float = 0.5
+    blind_half_angle: float = math.radians(60.0)
+
+    def safety(self, motion: MotionSpec | None = None) -> Safety:
+        """The native :class:`fuzzyavoid.Safety` (with the limits of ``motion``)."""
+        m = motion or MotionSpec()
+        return Safety(
+            governor=self.governor,
+            window=self.window,
+            braking=self.braking,
+            margin=self.margin,
+            latency=self.latency,
+            sectors=self.sectors,
+            blind_time=self.blind_time,
+            blind_half_angle=self.blind_half_angle,
+            a_max=m.a_max,
+            alpha_max=m.alpha_max,
+            dt=m.dt,
+        )
 
 
 @dataclass(frozen=True)
@@ -332,6 +376,7 @@ class Scenario:
     controller: ControllerSpec = field(default_factory=ControllerSpec)
     motion: MotionSpec = field(default_factory=MotionSpec)
     sensor: SensorSpec = field(default_factory=SensorSpec)
+    safety: SafetySpec = field(default_factory=SafetySpec)
     tolerance: float = 0.1
     max_time: float = 120.0
     stuck_window: float = 10.0
@@ -416,8 +461,11 @@ class Scenario:
             "range_max": self.sensor.range_max,
             "noise_std": self.sensor.noise_std,
             "seed": self.sensor.seed,
+            "dropout": self.sensor.dropout,
+            "blackout": self.sensor.blackout,
             "stuck_window": self.stuck_window,
             "stuck_distance": self.stuck_distance,
+            "safety": self.safety.safety(self.motion),
         }
 
     # ---- writing
@@ -491,6 +539,22 @@ class Scenario:
                 "range_max": self.sensor.range_max,
                 "noise_std": self.sensor.noise_std,
                 "seed": self.sensor.seed,
+                "dropout": self.sensor.dropout,
+                **(
+                    {"blackout": list(self.sensor.blackout)}
+                    if self.sensor.blackout is not None
+                    else {}
+                ),
+            },
+            "safety": {
+                "governor": self.safety.governor,
+                "window": self.safety.window,
+                "braking": self.safety.braking,
+                "margin": self.safety.margin,
+                "latency": self.safety.latency,
+                "sectors": self.safety.sectors,
+                "blind_time": self.safety.blind_time,
+                "blind_half_angle_deg": _deg(self.safety.blind_half_angle),
             },
             "obstacles": obstacles,
             "start": {
@@ -729,6 +793,7 @@ _TOP_KEYS = (
     "controller",
     "motion",
     "sensor",
+    "safety",
     "obstacles",
     "start",
     "goal",
@@ -747,6 +812,7 @@ def _parse_scenario(d: Mapping[str, Any], source: str) -> Scenario:
     controller = _parse_controller(top.table("controller"))
     motion = _parse_motion(top.table("motion"))
     sensor = _parse_sensor(top.table("sensor"))
+    safety = _parse_safety(top.table("safety"))
     obstacles = _parse_obstacles(top.array("obstacles", required=True))
     if not top.has("start"):
         raise ScenarioError("start", "missing")
@@ -772,6 +838,7 @@ def _parse_scenario(d: Mapping[str, Any], source: str) -> Scenario:
         controller=controller,
         motion=motion,
         sensor=sensor,
+        safety=safety,
         obstacles=obstacles,
         start=start,
         goal=goal,
@@ -896,6 +963,47 @@ def _parse_sensor(t: _Table) -> SensorSpec:
         noise_std=_non_negative(t.key("noise_std"), t.number("noise_std", 0.0)),
         seed=int(
             _check(t.key("seed"), t.integer("seed", 0), lambda n: 0 <= n < 2**64, "in 0..2**64-1")
+        ),
+        dropout=_check(
+            t.key("dropout"), t.number("dropout", 0.0), lambda x: 0 <= x < 1, "in [0, 1)"
+        ),
+        blackout=_parse_blackout(t),
+    )
+    t.finish()
+    return s
+
+
+def _parse_blackout(t: _Table) -> tuple[float, float] | None:
+    """``[sensor] blackout = [t_start, t_end]``: seconds, 0 <= t_start <= t_end."""
+    if not t.has("blackout"):
+        return None
+    a, b = t.point("blackout")
+    if not (0 <= a <= b) or not (math.isfinite(a) and math.isfinite(b)):
+        raise ScenarioError(
+            t.key("blackout"), f"must be [t_start, t_end] with 0 <= t_start <= t_end, got {[a, b]}"
+        )
+    return (a, b)
+
+
+def _parse_safety(t: _Table) -> SafetySpec:
+    """The ``[safety]`` table."""
+    s = SafetySpec(
+        governor=t.boolean("governor", True),
+        window=t.boolean("window", True),
+        braking=t.boolean("braking", True),
+        margin=_non_negative(t.key("margin"), t.number("margin", 0.005)),
+        latency=_non_negative(t.key("latency"), t.number("latency", 0.0)),
+        sectors=int(
+            _check(
+                t.key("sectors"), t.integer("sectors", 36), lambda n: 4 <= n <= 3600, "in 4..3600"
+            )
+        ),
+        blind_time=_positive(t.key("blind_time"), t.number("blind_time", 0.5)),
+        blind_half_angle=_check(
+            t.angle_key("blind_half_angle"),
+            t.angle("blind_half_angle", math.radians(60.0)),
+            lambda x: 0 < x <= math.pi,
+            "in (0, 180] degrees",
         ),
     )
     t.finish()
@@ -1024,6 +1132,11 @@ _NATIVE_ARG_SECTION = {
     "rotation": "controller",
     "directions": "controller",
     "mode": "controller",
+    "margin": "safety",
+    "latency": "safety",
+    "sectors": "safety",
+    "blind_time": "safety",
+    "blind_half_angle": "safety",
 }
 
 

@@ -74,6 +74,8 @@ JSON_KEYS: tuple[str, ...] = (
     "total_rotation_deg",
     "max_abs_yaw_deg",
     "cycles",
+    "interventions",
+    "min_speed_limit",
     "outcome",
     "name",
     "mode",
@@ -96,6 +98,9 @@ _SIM_ARG_KEYS: dict[str, str] = {
     "range_max": "sensor.range_max",
     "noise_std": "sensor.noise_std",
     "seed": "sensor.seed",
+    "dropout": "sensor.dropout",
+    "blackout": "sensor.blackout",
+    "safety": "safety",
     "stuck_window": "run.stuck_window",
     "stuck_distance": "run.stuck_distance",
 }
@@ -129,6 +134,11 @@ class Result:
     cycles: int
     outcome: str
     trajectory: np.ndarray = field(repr=False)
+    #: How often and how much the safety governor changed the command: ``cycles``,
+    #: ``intervened``, ``blind``, ``stopped``, ``reduction`` (sum of 1 - scale), ``min_scale``.
+    interventions: dict[str, float] = field(default_factory=dict)
+    #: Smallest braking-bound speed limit of the episode [m/s] (inf: never limited).
+    min_speed_limit: float = math.inf
 
     @classmethod
     def from_sim(cls, d: dict[str, Any], *, name: str, mode: str) -> Result:
@@ -151,6 +161,8 @@ class Result:
             cycles=int(d["cycles"]),
             outcome=str(d["outcome"]),
             trajectory=traj,
+            interventions=dict(d.get("interventions", {})),
+            min_speed_limit=float(d.get("min_speed_limit", math.inf)),
         )
 
     def column(self, name: str) -> np.ndarray:
@@ -172,6 +184,8 @@ class Result:
             "total_rotation_deg": _finite(self.total_rotation_deg),
             "max_abs_yaw_deg": _finite(self.max_abs_yaw_deg),
             "cycles": self.cycles,
+            "interventions": dict(self.interventions),
+            "min_speed_limit": _finite(self.min_speed_limit),
             "outcome": self.outcome,
             "name": self.name,
             "mode": self.mode,

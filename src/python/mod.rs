@@ -12,6 +12,7 @@
 //! out of range is a `TypeError` / `ValueError` whose message starts with the argument's name
 //! (never a bare `OverflowError`). `docs/BAD_INPUT.md` lists every case.
 
+mod safety;
 mod sim;
 
 use crate::controller::Memberships;
@@ -209,6 +210,27 @@ pub(crate) fn a_footprint_req<'py>(obj: &Bound<'py, PyAny>) -> PyResult<PyRef<'p
     a_footprint(obj)
 }
 
+pub(crate) fn a_safety<'py>(
+    obj: &Bound<'py, PyAny>,
+) -> PyResult<Option<PyRef<'py, safety::PySafety>>> {
+    if obj.is_none() {
+        return Ok(None);
+    }
+    obj.extract::<PyRef<'py, safety::PySafety>>()
+        .map(Some)
+        .map_err(|_| {
+            PyTypeError::new_err(format!("safety: expected a Safety, got {}", type_name(obj)))
+        })
+}
+
+/// An optional `(vx, vy, omega)` velocity argument named `velocity`.
+fn opt_velocity(obj: Option<&Bound<'_, PyAny>>) -> PyResult<Option<[f64; 3]>> {
+    match obj {
+        Some(v) if !v.is_none() => triple(v, "velocity").map(Some),
+        _ => Ok(None),
+    }
+}
+
 fn a_params<'py>(obj: &Bound<'py, PyAny>) -> PyResult<Option<PyRef<'py, PyParams>>> {
     if obj.is_none() {
         Ok(None)
@@ -292,7 +314,7 @@ fn shape_error(name: &str, want: &str, shape: &[usize]) -> PyErr {
 
 /// Borrow an (M, 2) point array (zero-copy for C-contiguous float64) and run `f` on it.
 /// `(0, 2)` and the `(0,)` of an empty list are no points; any other shape is an error.
-fn with_points<'py, R>(
+pub(crate) fn with_points<'py, R>(
     py: Python<'py>,
     points: &Bound<'py, PyAny>,
     f: impl FnOnce(&[[f64; 2]]) -> PyResult<R>,
@@ -335,7 +357,7 @@ fn np_empty_points(py: Python<'_>) -> PyResult<Bound<'_, PyAny>> {
 }
 
 /// Borrow a 1-D range array (zero-copy for C-contiguous float64).
-fn with_ranges<'py, R>(
+pub(crate) fn with_ranges<'py, R>(
     py: Python<'py>,
     ranges: &Bound<'py, PyAny>,
     f: impl FnOnce(&[f64]) -> PyResult<R>,
@@ -857,6 +879,14 @@ pub struct PyCommand {
     pub gate_open: bool,
     /// Number of movable gaps.
     pub gaps: usize,
+    /// The braking bound on the speed along the chosen direction \[m/s\] (inf: none).
+    pub speed_limit: f64,
+    /// The fraction of the command the governor kept, in \[0, 1\].
+    pub scale: f64,
+    /// What the governor did: "none", "blind", "scaled" or "stopped".
+    pub intervention: &'static str,
+    /// The footprint's clearance to the nearest scan point \[m\] (inf when not computed).
+    pub clearance: f64,
 }
 
 impl From<Command> for PyCommand {
@@ -870,6 +900,10 @@ impl From<Command> for PyCommand {
             turn: c.turn,
             gate_open: c.gate_open,
             gaps: c.gaps,
+            speed_limit: c.safety.speed_limit,
+            scale: c.safety.scale,
+            intervention: c.safety.intervention.as_str(),
+            clearance: c.safety.clearance,
         }
     }
 }
@@ -887,6 +921,10 @@ impl PyCommand {
         d.set_item("turn", self.turn)?;
         d.set_item("gate_open", self.gate_open)?;
         d.set_item("gaps", self.gaps)?;
+        d.set_item("speed_limit", self.speed_limit)?;
+        d.set_item("scale", self.scale)?;
+        d.set_item("intervention", self.intervention)?;
+        d.set_item("clearance", self.clearance)?;
         Ok(d)
     }
     fn __repr__(&self) -> String {
@@ -930,33 +968,50 @@ pub struct PyController {
 
 #[pymethods]
 impl PyController {
-    /// `Controller(footprint, params=Params())`.
+    /// `Controller(footprint, params=Params(), safety=Safety())`.
     #[new]
-    #[pyo3(signature = (footprint, params=None))]
+    #[pyo3(signature = (footprint, params=None, safety=None))]
     fn new(
         #[pyo3(from_py_with = a_footprint)] footprint: PyRef<'_, PyFootprint>,
         #[pyo3(from_py_with = a_params)] params: Option<PyRef<'_, PyParams>>,
+        #[pyo3(from_py_with = a_safety)] safety: Option<PyRef<'_, safety::PySafety>>,
     ) -> PyResult<Self> {
         let p = params.map(|p| p.inner).unwrap_or_default();
+        let s = safety.map(|s| s.inner).unwrap_or_default();
         Ok(PyController {
-            inner: Controller::new(footprint.inner.clone(), p).map_err(value_error)?,
+            inner: Controller::with_safety(footprint.inner.clone(), p, s).map_err(value_error)?,
         })
+    }
+
+    /// The safety stages in force.
+    fn safety(&self) -> safety::PySafety {
+        safety::PySafety {
+            inner: *self.inner.safety(),
+        }
+    }
+
+    /// How often and how much the governor intervened since the controller was made or reset
+    /// (dict: cycles, intervened, blind, stopped, reduction, min_scale).
+    fn interventions<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyDict>> {
+        safety::interventions_dict(py, &self.inner.interventions())
     }
 
     /// One cycle: `points` an (M, 2) array of obstacle points (robot frame), `goal` (x, y) in
     /// the robot frame; `full_circle` says whether the points cover 360 degrees.
-    #[pyo3(signature = (points, goal, full_circle=true))]
+    #[pyo3(signature = (points, goal, full_circle=true, velocity=None))]
     fn step<'py>(
         &mut self,
         py: Python<'py>,
         points: &Bound<'py, PyAny>,
         goal: &Bound<'py, PyAny>,
         #[pyo3(from_py_with = a_full_circle)] full_circle: bool,
+        velocity: Option<&Bound<'py, PyAny>>,
     ) -> PyResult<PyCommand> {
         let goal = pair(goal, "goal")?;
+        let velocity = opt_velocity(velocity)?;
         let ctrl = &mut self.inner;
         with_points(py, points, |pts| {
-            ctrl.step_points(pts, goal, full_circle)
+            ctrl.step_points_moving(pts, goal, full_circle, velocity)
                 .map(PyCommand::from)
                 .map_err(value_error)
         })
@@ -964,7 +1019,7 @@ impl PyController {
 
     /// One cycle on a LaserScan-style polar scan (ROS `sensor_msgs/LaserScan` fields);
     /// `mount` is the sensor pose (x, y, yaw) in the robot frame.
-    #[pyo3(signature = (ranges, angle_min, angle_increment, goal, range_min=0.0, range_max=f64::INFINITY, mount=None))]
+    #[pyo3(signature = (ranges, angle_min, angle_increment, goal, range_min=0.0, range_max=f64::INFINITY, mount=None, velocity=None))]
     #[allow(clippy::too_many_arguments)]
     fn step_scan<'py>(
         &mut self,
@@ -976,9 +1031,11 @@ impl PyController {
         #[pyo3(from_py_with = a_range_min)] range_min: f64,
         #[pyo3(from_py_with = a_range_max)] range_max: f64,
         mount: Option<&Bound<'py, PyAny>>,
+        velocity: Option<&Bound<'py, PyAny>>,
     ) -> PyResult<PyCommand> {
         let goal = pair(goal, "goal")?;
         let mount = mount.map(|m| triple(m, "mount")).transpose()?;
+        let velocity = opt_velocity(velocity)?;
         let ctrl = &mut self.inner;
         with_ranges(py, ranges, |r| {
             let scan = LaserScan {
@@ -989,7 +1046,7 @@ impl PyController {
                 range_max,
                 mount,
             };
-            ctrl.step_scan(&scan, goal)
+            ctrl.step_scan_moving(&scan, goal, velocity)
                 .map(PyCommand::from)
                 .map_err(value_error)
         })
@@ -997,18 +1054,30 @@ impl PyController {
 
     /// Run one cycle like `step` and return every membership function of it (dict of 1-D
     /// arrays on the grid: phi, t_mu_O, t_mu_G, t_mu_mix, r_mu_M, r_mu_E, r_mu_O, r_mu_G,
-    /// r_mu_mix, w_E) plus `"command"`.
-    #[pyo3(signature = (points, goal, full_circle=true))]
+    /// r_mu_mix, w_E) plus `"command"` and `"safety"` (what the safety layer did this cycle:
+    /// speed_limit, scale, intervention, clearance; and `"interventions"`, the counts so far).
+    #[pyo3(signature = (points, goal, full_circle=true, velocity=None))]
     fn explain<'py>(
         &mut self,
         py: Python<'py>,
         points: &Bound<'py, PyAny>,
         goal: &Bound<'py, PyAny>,
         #[pyo3(from_py_with = a_full_circle)] full_circle: bool,
+        velocity: Option<&Bound<'py, PyAny>>,
     ) -> PyResult<Bound<'py, PyDict>> {
-        let cmd = self.step(py, points, goal, full_circle)?;
+        let cmd = self.step(py, points, goal, full_circle, velocity)?;
         let d = memberships_dict(py, self.inner.grid().phis(), self.inner.memberships())?;
+        let sd = PyDict::new(py);
+        sd.set_item("speed_limit", cmd.speed_limit)?;
+        sd.set_item("scale", cmd.scale)?;
+        sd.set_item("intervention", cmd.intervention)?;
+        sd.set_item("clearance", cmd.clearance)?;
+        sd.set_item(
+            "interventions",
+            safety::interventions_dict(py, &self.inner.interventions())?,
+        )?;
         d.set_item("command", cmd)?;
+        d.set_item("safety", sd)?;
         Ok(d)
     }
 
@@ -1178,6 +1247,7 @@ fn core_module(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_class::<PyParams>()?;
     m.add_class::<PyCommand>()?;
     m.add_class::<PyController>()?;
+    safety::register(m)?;
     sim::register(m)?;
     m.add("__version__", env!("CARGO_PKG_VERSION"))?;
     Ok(())

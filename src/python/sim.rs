@@ -1,8 +1,9 @@
 //! Python binding of the simulator (`fuzzyavoid._core.Simulator`): argument conversion only.
 
+use super::safety::{interventions_dict, PySafety};
 use super::{
-    a_footprint_req, a_params_req, int_arg, memberships_dict, named_args, pair, real_arg, triple,
-    u64_arg, value_error, PyCommand, PyFootprint, PyParams,
+    a_footprint_req, a_params_req, a_safety, int_arg, memberships_dict, named_args, pair, real_arg,
+    triple, u64_arg, value_error, PyCommand, PyFootprint, PyParams,
 };
 use crate::sim::{
     EpisodeConfig, EpisodeResult, LidarConfig, MotionConfig, Obstacle, ObstacleShape, Simulation,
@@ -27,6 +28,7 @@ named_args! {
     s_seed: u64_arg -> u64 = "seed";
     s_stuck_window: real_arg -> f64 = "stuck_window";
     s_stuck_distance: real_arg -> f64 = "stuck_distance";
+    s_dropout: real_arg -> f64 = "dropout";
 }
 
 fn key<'py>(d: &Bound<'py, PyDict>, k: &str, at: &str) -> PyResult<Bound<'py, PyAny>> {
@@ -136,6 +138,8 @@ fn result_dict<'py>(py: Python<'py>, r: &EpisodeResult) -> PyResult<Bound<'py, P
     d.set_item("total_rotation_deg", r.total_rotation_deg)?;
     d.set_item("max_abs_yaw_deg", r.max_abs_yaw_deg)?;
     d.set_item("cycles", r.cycles)?;
+    d.set_item("interventions", interventions_dict(py, &r.interventions)?)?;
+    d.set_item("min_speed_limit", r.min_speed_limit)?;
     let rows: Vec<Vec<f64>> = r
         .trajectory
         .iter()
@@ -165,7 +169,8 @@ impl PySimulator {
     #[pyo3(signature = (footprint, params, obstacles, start, goal, *, goal_tolerance=0.1,
                         max_time=120.0, dt=0.1, a_max=0.5, alpha_max=std::f64::consts::PI / 3.0,
                         beams=1440, fov=std::f64::consts::TAU, range_max=4.0, noise_std=0.0,
-                        seed=0, stuck_window=10.0, stuck_distance=0.05))]
+                        seed=0, stuck_window=10.0, stuck_distance=0.05, dropout=0.0,
+                        blackout=None, safety=None))]
     #[allow(clippy::too_many_arguments)]
     fn new(
         #[pyo3(from_py_with = a_footprint_req)] footprint: PyRef<'_, PyFootprint>,
@@ -185,7 +190,14 @@ impl PySimulator {
         #[pyo3(from_py_with = s_seed)] seed: u64,
         #[pyo3(from_py_with = s_stuck_window)] stuck_window: f64,
         #[pyo3(from_py_with = s_stuck_distance)] stuck_distance: f64,
+        #[pyo3(from_py_with = s_dropout)] dropout: f64,
+        blackout: Option<&Bound<'_, PyAny>>,
+        #[pyo3(from_py_with = a_safety)] safety: Option<PyRef<'_, PySafety>>,
     ) -> PyResult<Self> {
+        let blackout = match blackout {
+            Some(b) if !b.is_none() => Some(pair(b, "blackout")?),
+            _ => None,
+        };
         let list = obstacles
             .cast::<PyList>()
             .map_err(|_| PyTypeError::new_err("obstacles: expected a list of dicts"))?;
@@ -202,13 +214,17 @@ impl PySimulator {
         let start = triple(start, "start")?;
         let goal = pair(goal, "goal")?;
         let fp = footprint.inner.clone();
-        let ctrl = Controller::new(fp.clone(), params.inner).map_err(value_error)?;
+        let safety = safety.map(|s| s.inner).unwrap_or_default();
+        let ctrl =
+            Controller::with_safety(fp.clone(), params.inner, safety).map_err(value_error)?;
         let lidar = LidarConfig {
             beams: beams as usize,
             fov,
             range_max,
             noise_std,
             seed,
+            dropout,
+            blackout,
         };
         let motion = MotionConfig {
             a_max,

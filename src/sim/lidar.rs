@@ -16,8 +16,13 @@ pub struct LidarConfig {
     pub range_max: f64,
     /// Standard deviation of the Gaussian range noise \[m\], >= 0 (0: exact ranges).
     pub noise_std: f64,
-    /// Seed of the noise generator (0).
+    /// Seed of the noise generator and of the dropouts (0).
     pub seed: u64,
+    /// Fraction of beams dropped at random in each scan, in \[0, 1) (0); a dropped beam reads
+    /// NaN, as a driver reports a beam without a valid echo.
+    pub dropout: f64,
+    /// A time window `[start, end]` \[s\] in which every beam reads NaN (a sensor blackout).
+    pub blackout: Option<[f64; 2]>,
 }
 
 impl Default for LidarConfig {
@@ -28,6 +33,8 @@ impl Default for LidarConfig {
             range_max: 4.0,
             noise_std: 0.0,
             seed: 0,
+            dropout: 0.0,
+            blackout: None,
         }
     }
 }
@@ -57,6 +64,20 @@ impl LidarConfig {
             ));
         }
         non_negative("noise_std", self.noise_std)?;
+        if !(self.dropout.is_finite() && (0.0..1.0).contains(&self.dropout)) {
+            return Err(Error::invalid(
+                "dropout",
+                format!("must be in [0, 1), got {}", self.dropout),
+            ));
+        }
+        if let Some([a, b]) = self.blackout {
+            if !(a.is_finite() && b.is_finite() && a >= 0.0 && b >= a) {
+                return Err(Error::invalid(
+                    "blackout",
+                    format!("must be [start, end] with 0 <= start <= end, got [{a}, {b}]"),
+                ));
+            }
+        }
         Ok(())
     }
 
@@ -217,9 +238,14 @@ pub struct Lidar {
     config: LidarConfig,
     beams: Beams,
     noise: Gaussian,
+    /// The dropouts' generator (its own stream: the noise does not change with `dropout`).
+    drops: SplitMix64,
     ranges: Vec<f64>,
     scratch: ScanScratch,
 }
+
+/// Mixed into the seed of the dropouts' generator.
+const DROP_STREAM: u64 = 0xD1B5_4A32_D192_ED03;
 
 impl Lidar {
     /// A lidar for `config` (validated; errors name the field).
@@ -229,6 +255,7 @@ impl Lidar {
             config,
             beams: Beams::new(&config),
             noise: Gaussian::new(config.seed),
+            drops: SplitMix64::new(config.seed ^ DROP_STREAM),
             ranges: vec![f64::INFINITY; config.beams],
             scratch: ScanScratch::default(),
         })
@@ -252,12 +279,15 @@ impl Lidar {
     /// Restart the noise generator from the configured seed.
     pub fn reset_noise(&mut self) {
         self.noise = Gaussian::new(self.config.seed);
+        self.drops = SplitMix64::new(self.config.seed ^ DROP_STREAM);
     }
 
     /// Scan `world` at time `t` from the robot at `pose` (x, y, yaw): beam `k` at robot-frame
     /// angle `angle_min + k * angle_increment`, range to the first hit or `+inf`. With noise,
     /// every beam draws one normal number (hit or not, so the stream does not depend on the
-    /// scene) and a hit reads `max(0, range + noise_std * z)`. No allocation once warm.
+    /// scene) and a hit reads `max(0, range + noise_std * z)`. With `dropout`, every beam draws
+    /// one uniform number from a stream of its own and reads NaN when it falls below
+    /// `dropout`; within the `blackout` window every beam reads NaN. No allocation once warm.
     pub fn scan(&mut self, world: &World, pose: [f64; 3], t: f64) -> &[f64] {
         world.scan_into(
             pose,
@@ -274,6 +304,19 @@ impl Lidar {
                 if r.is_finite() {
                     *r = (*r + sd * z).max(0.0);
                 }
+            }
+        }
+        if self.config.dropout > 0.0 {
+            let p = self.config.dropout;
+            for r in self.ranges.iter_mut() {
+                if self.drops.next_unit() <= p {
+                    *r = f64::NAN;
+                }
+            }
+        }
+        if let Some([a, b]) = self.config.blackout {
+            if t >= a && t < b {
+                self.ranges.fill(f64::NAN);
             }
         }
         &self.ranges

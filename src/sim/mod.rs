@@ -33,6 +33,7 @@ use crate::controller::{Command, Controller};
 use crate::distance::hypot;
 use crate::error::{finite, non_negative, positive, Error, Result};
 use crate::footprint::Footprint;
+use crate::safety::{Interventions, MotionLimits};
 use crate::scan::LaserScan;
 
 /// Largest number of control cycles an episode may have (`max_time / dt`).
@@ -43,37 +44,10 @@ const SUBSTEP_DISTANCE: f64 = 0.02;
 /// ... and at most this much rotation apart \[rad\] (3 degrees).
 const SUBSTEP_ANGLE: f64 = 3.0 * std::f64::consts::PI / 180.0;
 
-/// Motion limits of the omnidirectional base. Defaults: the paper's (0.5 m/s^2, 60 deg/s^2,
+/// Motion limits of the omnidirectional base (the safety layer's [`MotionLimits`]; the
+/// controller of a simulation gets the same). Defaults: the paper's (0.5 m/s^2, 60 deg/s^2,
 /// 0.1 s).
-#[derive(Debug, Clone, Copy, PartialEq)]
-pub struct MotionConfig {
-    /// Largest translational acceleration \[m/s^2\] (norm of the velocity change per second), > 0.
-    pub a_max: f64,
-    /// Largest rotational acceleration \[rad/s^2\], > 0.
-    pub alpha_max: f64,
-    /// Control cycle \[s\], > 0.
-    pub dt: f64,
-}
-
-impl Default for MotionConfig {
-    fn default() -> Self {
-        MotionConfig {
-            a_max: 0.5,
-            alpha_max: 60f64.to_radians(),
-            dt: 0.1,
-        }
-    }
-}
-
-impl MotionConfig {
-    /// Check every field; the error names the field.
-    pub fn validate(&self) -> Result<()> {
-        positive("a_max", self.a_max)?;
-        positive("alpha_max", self.alpha_max)?;
-        positive("dt", self.dt)?;
-        Ok(())
-    }
-}
+pub type MotionConfig = MotionLimits;
 
 /// The goal and the endings of an episode. Defaults: tolerance 0.1 m, 120 s, stuck when the
 /// robot moved less than 0.05 m in 10 s.
@@ -214,6 +188,11 @@ pub struct EpisodeResult {
     pub max_abs_yaw_deg: f64,
     /// Number of control cycles.
     pub cycles: usize,
+    /// How often and how much the safety governor changed the controller's command.
+    pub interventions: Interventions,
+    /// Smallest speed limit of the braking bound over the episode \[m/s\] (`+inf`: never
+    /// limited).
+    pub min_speed_limit: f64,
     /// The trajectory, from the start pose (t = 0) to the last cycle.
     pub trajectory: Vec<Sample>,
 }
@@ -237,6 +216,7 @@ pub struct Simulation {
     cycles: usize,
     outcome: Outcome,
     last_command: Command,
+    min_speed_limit: f64,
     trajectory: Vec<Sample>,
     path_length: f64,
     rotation: f64,
@@ -259,7 +239,7 @@ impl Simulation {
     /// have more than [`MAX_CYCLES`] cycles.
     pub fn new(
         footprint: Footprint,
-        controller: Controller,
+        mut controller: Controller,
         world: World,
         start: [f64; 3],
         lidar: LidarConfig,
@@ -279,6 +259,11 @@ impl Simulation {
         }
         let lidar = Lidar::new(lidar)?;
         motion.validate()?;
+        // the controller's safety layer knows the base it drives, and starts afresh
+        let mut safety = *controller.safety();
+        safety.settings.limits = motion;
+        controller.set_safety(safety)?;
+        controller.reset();
         episode.validate()?;
         let cycles = (episode.max_time / motion.dt).ceil();
         if cycles > MAX_CYCLES as f64 {
@@ -349,6 +334,7 @@ impl Simulation {
             cycles: 0,
             outcome: Outcome::Running,
             last_command: Command::default(),
+            min_speed_limit: f64::INFINITY,
             trajectory,
             path_length: 0.0,
             rotation: 0.0,
@@ -389,12 +375,17 @@ impl Simulation {
         let (s, c) = yaw.sin_cos();
         let g = [self.episode.goal[0] - x, self.episode.goal[1] - y];
         let goal_robot = [c * g[0] + s * g[1], -s * g[0] + c * g[1]];
-        // the scan is valid by construction and the goal finite, so the step cannot fail
+        // the base's velocity in the robot frame (odometry)
+        let v = self.velocity;
+        let here = [c * v[0] + s * v[1], -s * v[0] + c * v[1], self.omega];
+        // the scan is valid by construction, the goal and the velocity finite, so the step
+        // cannot fail
         let cmd = self
             .controller
-            .step_scan(&scan, goal_robot)
+            .step_scan_moving(&scan, goal_robot, Some(here))
             .unwrap_or_default();
         self.last_command = cmd;
+        self.min_speed_limit = self.min_speed_limit.min(cmd.safety.speed_limit);
 
         // follow the command under the acceleration limits
         let want = [c * cmd.vx - s * cmd.vy, s * cmd.vx + c * cmd.vy];
@@ -541,6 +532,8 @@ impl Simulation {
             total_rotation_deg: self.rotation.to_degrees(),
             max_abs_yaw_deg: self.max_abs_yaw.to_degrees(),
             cycles: self.cycles,
+            interventions: self.controller.interventions(),
+            min_speed_limit: self.min_speed_limit,
             trajectory: self.trajectory.clone(),
         }
     }

@@ -309,19 +309,46 @@ def test_c9_bad_range_max_is_a_value_error(range_max: float) -> None:
 @pytest.mark.parametrize(
     "ranges,kw",
     [
-        pytest.param(np.full(1440, np.nan), {}, id="C10-all-nan"),
         pytest.param(np.full(1440, np.inf), {}, id="C10-all-inf"),
-        pytest.param(np.full(1440, -np.inf), {}, id="C10-all-minus-inf"),
-        pytest.param(np.full(1440, 0.05), {"range_min": 0.1}, id="C10-all-below-min"),
         pytest.param(np.full(1440, 9.0), {"range_max": 4.0}, id="C10-all-above-max"),
-        pytest.param(np.full(1440, -1.0), {}, id="C10-all-negative"),
-        pytest.param(np.empty(0), {}, id="C10-empty"),
     ],
 )
-def test_all_beams_invalid_is_free_space(ranges: np.ndarray, kw: dict) -> None:
+def test_c10_beams_without_return_are_free_space(ranges: np.ndarray, kw: dict) -> None:
     c = step_scan(ranges, **kw)
     assert cmd_tuple(c) == free_space()
-    assert c.gate_open
+    assert c.gate_open and c.vx > 0.0
+
+
+@pytest.mark.parametrize("mode", ["default", "paper"])
+@pytest.mark.parametrize(
+    "ranges,kw",
+    [
+        pytest.param(np.full(1440, np.nan), {}, id="C19-all-nan"),
+        pytest.param(np.full(1440, -np.inf), {}, id="C19-all-minus-inf"),
+        pytest.param(np.full(1440, 0.05), {"range_min": 0.1}, id="C19-all-below-min"),
+        pytest.param(np.full(1440, 0.0), {}, id="C19-all-zero"),
+        pytest.param(np.full(1440, -1.0), {}, id="C19-all-negative"),
+        pytest.param(np.empty(0), {}, id="C19-empty"),
+    ],
+)
+@pytest.mark.parametrize("velocity", [None, (0.5, 0.0, 0.0)])
+def test_c19_blind_scans_stop_the_robot(
+    ranges: np.ndarray, kw: dict, mode: str, velocity: Any
+) -> None:
+    # REP 117: NaN, zero, negative and below range_min tell nothing; -inf is an object too
+    # close to measure. Nothing seen is not free space: the robot stops (or brakes).
+    c = ctrl(mode).step_scan(ranges, -math.pi, INC, GOAL, velocity=velocity, **kw)
+    assert (c.vx, c.vy) == (0.0, 0.0), c
+    if c.speed > 0.0:  # the fuzzy command wanted to move: the governor stopped it
+        assert c.intervention in ("blind", "stopped"), c
+
+
+@pytest.mark.parametrize("mode", ["default", "paper"])
+def test_c19_a_blind_front_half_gives_a_stop_or_a_motion_away(mode: str) -> None:
+    a = -math.pi + INC * np.arange(1440)
+    ranges = np.where(np.cos(a) > 0.0, np.nan, np.inf)
+    c = ctrl(mode).step_scan(ranges, -math.pi, INC, (3.0, 1.0))
+    assert c.vx <= 0.0, c
 
 
 def test_c11_nan_and_inf_ranges_are_dropped() -> None:
@@ -330,8 +357,8 @@ def test_c11_nan_and_inf_ranges_are_dropped() -> None:
     miss = ~np.isfinite(r)
     idx = np.flatnonzero(miss)
     noisy[idx[0::3]] = np.nan
-    noisy[idx[1::3]] = -np.inf
-    noisy[idx[2::3]] = 1e9  # beyond range_max
+    noisy[idx[1::3]] = 0.0  # no information, as NaN
+    noisy[idx[2::3]] = 1e9  # beyond range_max: free space
     assert cmd_tuple(step_scan(noisy, range_max=4.0)) == cmd_tuple(step_scan(r, range_max=4.0))
 
 
@@ -403,8 +430,13 @@ def test_c16_scan_numbers_of_a_wrong_type_are_type_errors(kw: dict, arg: str) ->
 def test_c18_zero_ranges_are_dropped_with_the_sensors_range_min() -> None:
     r = np.where(np.isfinite(posts_scan()), posts_scan(), 0.0)  # 0 = "no return" here
     clean = np.where(r == 0.0, np.inf, r)
-    ref = cmd_tuple(step_scan(clean, range_max=4.0))
-    assert cmd_tuple(step_scan(r, range_min=0.05, range_max=4.0)) == ref
+    ref = step_scan(clean, range_max=4.0)
+    got = step_scan(r, range_min=0.05, range_max=4.0)
+    # the fuzzy inference sees the same points ...
+    fuzzy = ("heading", "speed", "turn", "gate_open", "gaps")
+    assert [getattr(got, k) for k in fuzzy] == [getattr(ref, k) for k in fuzzy]
+    # ... but directions without any return are unknown, not free: never faster
+    assert math.hypot(got.vx, got.vy) <= math.hypot(ref.vx, ref.vy) + 1e-12
 
 
 def test_c17_full_circle_must_be_a_bool() -> None:

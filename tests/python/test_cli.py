@@ -28,7 +28,7 @@ SPEC_JSON_KEYS = {
     "cycles",
 }
 #: What this implementation adds to them.
-EXTRA_JSON_KEYS = {"outcome", "name", "mode"}
+EXTRA_JSON_KEYS = {"outcome", "name", "mode", "interventions", "min_speed_limit"}
 
 PNG_MAGIC = b"\x89PNG\r\n\x1a\n"
 HAVE_MATPLOTLIB = importlib.util.find_spec("matplotlib") is not None

@@ -207,12 +207,23 @@ def test_conversions_are_documented_and_correct() -> None:
     pts = np.array([[0.9, 0.1], [1.0, -0.3], [-0.5, 0.8]])
     ref = ctrl.step(pts, (3.0, 0.0)).as_dict()
     for variant in [
-        pts.astype(np.float32).astype(np.float64),
         np.asfortranarray(pts),
         pts.tolist(),
         np.hstack([pts, pts])[:, :2],
     ]:
-        assert ctrl.step(variant, (3.0, 0.0)).as_dict() == ref
+        assert (
+            fa.Controller(arm_robot(45, 45), fa.Params(mode="paper"))
+            .step(variant, (3.0, 0.0))
+            .as_dict()
+            == ref
+        )
+    # float32-rounded points: the same fuzzy command, a clearance within the rounding
+    rounded = fa.Controller(arm_robot(45, 45), fa.Params(mode="paper")).step(
+        pts.astype(np.float32).astype(np.float64), (3.0, 0.0)
+    )
+    got = rounded.as_dict()
+    assert got.pop("clearance") == pytest.approx(ref.pop("clearance"), abs=1e-6)
+    assert got == ref
     f32 = ctrl.step(pts.astype(np.float32), (3.0, 0.0))
     assert f32.speed == pytest.approx(ref["speed"], abs=1e-6)
 
@@ -240,7 +251,10 @@ def test_invariants(points: np.ndarray, gx: float, gy: float, mode: str, seed: i
     assert all(math.isfinite(v) for v in vals)
     assert 0.0 <= cmd.speed <= params.v_max + 1e-12
     assert abs(cmd.omega) <= params.omega_max + 1e-12
-    assert math.hypot(cmd.vx, cmd.vy) == pytest.approx(cmd.speed, abs=1e-12)
+    # the safety layer only slows the fuzzy speed down; from rest, the default mode's dynamic
+    # window gives at most what the base reaches in one cycle (a_max dt = 0.05 m/s)
+    v = math.hypot(cmd.vx, cmd.vy)
+    assert v <= (cmd.speed if mode == "paper" else min(cmd.speed, 0.05)) + 1e-12
     # order independence (up to exact ties, which random floats do not produce)
     perm = np.random.default_rng(seed).permutation(len(points))
     again = fa.Controller(arm_robot(90, 0), params).step(points[perm], (gx, gy))

@@ -35,7 +35,10 @@ def check(
     assert all(math.isfinite(v) for v in vals), c
     assert 0.0 <= c.speed <= v_max * (1 + 1e-12)
     assert abs(c.omega) <= omega_max * (1 + 1e-12)
-    assert math.hypot(c.vx, c.vy) == pytest.approx(c.speed, rel=1e-9, abs=1e-300)
+    # the safety layer only slows down (and the default mode's dynamic window starts from the
+    # last command, here at most v_max)
+    assert math.hypot(c.vx, c.vy) <= v_max * (1 + 1e-12)
+    assert 0.0 <= c.scale <= 1.0
     assert abs(c.heading) <= math.pi and abs(c.turn) <= math.pi
     if not rotation:
         assert c.omega == 0.0 and c.turn == 0.0
@@ -212,11 +215,18 @@ def test_step_scan_rejects_exactly_the_invalid_scans(
     if want is None:
         c = ctrl.step_scan(ranges, angle_min, inc, goal, range_min=rmin, range_max=rmax)
         check(c)
-        # the returns are the finite ranges within the limits: the same as those points
-        ok = np.isfinite(ranges) & (ranges >= rmin) & (ranges <= rmax)
+        # the returns (REP 117): the finite ranges above zero within the limits, and -inf (an
+        # object too close); without any, the fuzzy command is that of no points, and the
+        # safety layer never makes it faster (directions without information are not free)
+        with np.errstate(invalid="ignore"):
+            ok = np.isfinite(ranges) & (ranges >= rmin) & (ranges <= rmax) & (ranges > 0)
+        ok |= ranges == -np.inf
         if not ok.any():
-            free = fa.Controller(FP, fa.Params(mode=mode, directions=360))
-            assert as_tuple(c) == as_tuple(free.step(np.empty((0, 2)), goal))
+            free = fa.Controller(FP, fa.Params(mode=mode, directions=360)).step(
+                np.empty((0, 2)), goal
+            )
+            assert as_tuple(c)[3:] == as_tuple(free)[3:]
+            assert math.hypot(c.vx, c.vy) <= math.hypot(free.vx, free.vy) + 1e-12
     else:
         with pytest.raises(ValueError, match=f"^{want}:"):
             ctrl.step_scan(ranges, angle_min, inc, goal, range_min=rmin, range_max=rmax)

@@ -170,7 +170,12 @@ def test_replay_commands_bounded(replays, log, mode):
     assert (res.speed >= 0.0).all()
     assert res.speed.max() <= v_max + 1e-12
     assert np.abs(res.omega).max() <= omega_max + 1e-12
-    np.testing.assert_allclose(np.hypot(res.vx, res.vy), res.speed, atol=1e-9)
+    # the safety layer only slows the fuzzy speed down in paper mode; the default mode's dynamic
+    # window moves from the last command towards it (a replay gives no odometry velocity)
+    v = np.hypot(res.vx, res.vy)
+    assert v.max() <= v_max + 1e-12
+    if mode == "paper":
+        assert (v <= res.speed + 1e-9).all()
     assert np.isfinite(res.latency).all() and (res.latency > 0).all()
     # real data is no empty corridor: the robot both drives and stops somewhere in each log
     assert (res.speed > 0.25).any() and (res.speed == 0.0).any()

@@ -37,9 +37,15 @@ def quaternion(yaw):
     return NS(x=0.0, y=0.0, z=math.sin(yaw / 2), w=math.cos(yaw / 2))
 
 
-def odometry(x, y, yaw, frame="odom"):
+def odometry(x, y, yaw, frame="odom", v=(0.5, 0.0, 0.0)):
+    """An Odometry at (x, y, yaw) moving at v = (vx, vy, omega) in the base frame (the default:
+    already at 0.5 m/s forward, so the safety layer's dynamic window lets the full speed
+    through)."""
     pose = NS(position=NS(x=x, y=y, z=0.0), orientation=quaternion(yaw))
-    return NS(header=NS(frame_id=frame), child_frame_id="base_link", pose=NS(pose=pose))
+    twist = NS(twist=NS(linear=NS(x=v[0], y=v[1], z=0.0), angular=NS(x=0.0, y=0.0, z=v[2])))
+    return NS(
+        header=NS(frame_id=frame), child_frame_id="base_link", pose=NS(pose=pose), twist=twist
+    )
 
 
 def pose_stamped(x, y, frame="odom"):
@@ -105,9 +111,22 @@ def test_scan_kwargs_feed_step_scan():
     cmd = ctrl.step_scan(goal=(3.0, 0.0), **convert.scan_kwargs(msg))
     assert math.isfinite(cmd.vx) and cmd.speed < 0.5
     free = fa.Controller(arm_robot(45, 45)).step_scan(
-        goal=(3.0, 0.0), **convert.scan_kwargs(laser_scan(np.full(n, np.inf)))
+        goal=(3.0, 0.0),
+        velocity=(0.5, 0.0, 0.0),
+        **convert.scan_kwargs(laser_scan(np.full(n, np.inf))),
     )
     assert free.vx == pytest.approx(0.5) and free.vy == pytest.approx(0.0)
+    # from rest the dynamic window gives what the base reaches in one cycle (a_max dt)
+    start = fa.Controller(arm_robot(45, 45)).step_scan(
+        goal=(3.0, 0.0), **convert.scan_kwargs(laser_scan(np.full(n, np.inf)))
+    )
+    assert start.vx == pytest.approx(0.05) and start.speed == pytest.approx(0.5)
+
+
+def test_odom_velocity():
+    assert convert.odom_velocity(odometry(0.0, 0.0, 0.0, v=(0.3, -0.1, 0.2))) == (0.3, -0.1, 0.2)
+    assert convert.odom_velocity(pose_stamped(1.0, 2.0)) is None
+    assert convert.odom_velocity(odometry(0.0, 0.0, 0.0, v=(math.nan, 0.0, 0.0))) is None
 
 
 @pytest.mark.parametrize("yaw", [0.0, 0.5, math.pi / 2, -2.0, math.pi])

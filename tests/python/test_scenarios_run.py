@@ -8,6 +8,7 @@ robot reaches each goal is asserted elsewhere; the section 4.1 outcomes are prin
 
 from __future__ import annotations
 
+import dataclasses
 import math
 
 import pytest
@@ -16,11 +17,11 @@ from fuzzyavoid.sim import Result, run
 
 MODES = ("default", "paper")
 
-#: Built-in scenarios where the faithful method (mode "paper") is measured to collide; see
-#: docs/ALGORITHM.md. The paper never checks that a turning asymmetric footprint stays clear,
-#: and its translational MF does not anticipate a moving obstacle. The default mode must not
-#: collide anywhere; these paper-mode runs are expected (strictly) to collide, so a change in
-#: that behaviour is noticed.
+#: Built-in scenarios where the faithful method (mode "paper", safety governor off) is measured
+#: to collide; see docs/ALGORITHM.md. The paper never checks that a turning asymmetric
+#: footprint stays clear, and its translational MF does not anticipate a moving obstacle. With
+#: the safety layer on (the default, both modes) no scenario may collide; these paper-mode runs
+#: without it are expected (strictly) to collide, so a change in that behaviour is noticed.
 PAPER_COLLIDES = {
     "arm-asymmetric-gap": "the turning arm sweeps into the gap's edge (no rotation check)",
     "person-crossing": "the crossing person walks into a robot that only reacts to the present",
@@ -31,10 +32,12 @@ def _cases() -> list:
     cases = []
     for name in builtin_names():
         for mode in MODES:
-            marks = []
-            if mode == "paper" and name in PAPER_COLLIDES:
-                marks = [pytest.mark.xfail(reason=PAPER_COLLIDES[name], strict=True)]
-            cases.append(pytest.param(name, mode, marks=marks, id=f"{name}-{mode}"))
+            cases.append(pytest.param(name, mode, True, id=f"{name}-{mode}"))
+    for name, why in PAPER_COLLIDES.items():
+        mark = pytest.mark.xfail(reason=why, strict=True)
+        cases.append(
+            pytest.param(name, "paper", False, marks=[mark], id=f"{name}-paper-ungoverned")
+        )
     return cases
 
 
@@ -64,9 +67,14 @@ def test_conventional_robot_stops_without_collision(name: str, mode: str) -> Non
     assert r.clearance["obstacle 1"] > 0.0
 
 
-@pytest.mark.parametrize("name,mode", _cases())
-def test_no_builtin_scenario_collides(name: str, mode: str) -> None:
-    r = run(load_builtin(name), mode=mode)
+@pytest.mark.parametrize("name,mode,governed", _cases())
+def test_no_builtin_scenario_collides(name: str, mode: str, governed: bool) -> None:
+    scenario = load_builtin(name)
+    if not governed:
+        scenario = dataclasses.replace(
+            scenario, safety=dataclasses.replace(scenario.safety, governor=False, braking=False)
+        )
+    r = run(scenario, mode=mode)
     print(_describe(r))
     assert r.mode == mode
     assert not r.collided, _describe(r)

@@ -308,16 +308,33 @@ pub fn check_command(ctrl: &Controller, cmd: &Command, p: &Params, goal: [f64; 2
         p.omega_max
     );
     let v = cmd.vx.hypot(cmd.vy);
-    assert!(
-        (v - cmd.speed).abs() <= 1e-9 * cmd.speed + 1e-300,
-        "|(vx, vy)| = {v} but speed = {}",
-        cmd.speed
-    );
+    let sf = ctrl.safety();
+    // the dynamic window (default mode) moves from the last command towards the fuzzy one; the
+    // braking bound and the governor only slow the command down
+    let windowed = sf.window && p.mode == fuzzyavoid::Mode::Default;
+    assert!(v <= p.v_max * (1.0 + 1e-12), "|(vx, vy)| = {v} > v_max");
+    if !sf.any() {
+        assert!(
+            (v - cmd.speed).abs() <= 1e-9 * cmd.speed + 1e-300,
+            "|(vx, vy)| = {v} but speed = {}",
+            cmd.speed
+        );
+    } else if !windowed {
+        assert!(
+            v <= cmd.speed * (1.0 + 1e-9) + 1e-300,
+            "|(vx, vy)| = {v} above speed = {}",
+            cmd.speed
+        );
+        assert!(
+            cmd.safety.scale >= 0.0 && cmd.safety.scale <= 1.0,
+            "{cmd:?}"
+        );
+    }
     assert!(cmd.heading.abs() <= PI && cmd.turn.abs() <= PI, "{cmd:?}");
     if !p.rotation {
         assert!(cmd.omega == 0.0 && cmd.turn == 0.0, "rotation off: {cmd:?}");
     }
-    if goal == [0.0, 0.0] {
+    if goal == [0.0, 0.0] && !windowed {
         assert!(
             cmd.vx == 0.0 && cmd.vy == 0.0 && cmd.omega == 0.0 && cmd.speed == 0.0,
             "at the goal: {cmd:?}"

@@ -32,6 +32,7 @@ __all__ = [
     "goal_xy",
     "odom_pose",
     "scan_kwargs",
+    "odom_velocity",
     "twist_fields",
     "fill_twist",
     "yaw_from_quaternion",
@@ -123,6 +124,22 @@ def odom_pose(msg: Any) -> tuple[float, float, float]:
     pose = _unwrap(msg, lambda o: hasattr(o, "position"), ("pose",), "odometry")
     p = pose.position
     return float(p.x), float(p.y), yaw_from_quaternion(pose.orientation)
+
+
+def odom_velocity(msg: Any) -> tuple[float, float, float] | None:
+    """The base's velocity ``(vx, vy, omega)`` (robot frame, m/s and rad/s) from the twist of a
+    ``nav_msgs/Odometry``-like msg (``twist.twist``, in its ``child_frame_id``, the base frame);
+    ``None`` when the message has no twist or a non-finite one (a ``PoseStamped``): the
+    controller then takes its last command for the present velocity."""
+    tw = getattr(getattr(msg, "twist", None), "twist", None)
+    lin, ang = getattr(tw, "linear", None), getattr(tw, "angular", None)
+    if lin is None or ang is None:
+        return None
+    try:
+        v = (float(lin.x), float(lin.y), float(ang.z))
+    except (AttributeError, TypeError, ValueError):
+        return None
+    return v if all(math.isfinite(x) for x in v) else None
 
 
 def goal_xy(msg: Any) -> tuple[float, float]:

@@ -16,7 +16,7 @@ from dataclasses import dataclass
 from typing import Any
 
 from .._core import Command, Controller, Footprint, Params
-from .convert import goal_in_robot_frame, goal_xy, odom_pose, scan_kwargs
+from .convert import goal_in_robot_frame, goal_xy, odom_pose, odom_velocity, scan_kwargs
 
 __all__ = [
     "ARM_ROBOT_45",
@@ -110,6 +110,7 @@ class AvoidCore:
         self._scan: dict[str, Any] | None = None
         self._scan_time = -math.inf
         self._pose: tuple[float, float, float] | None = None
+        self._velocity: tuple[float, float, float] | None = None
         self._odom_time = -math.inf
         self._odom_frame = ""
         self._goal: tuple[float, float] | None = None
@@ -122,11 +123,14 @@ class AvoidCore:
             self._scan_time = float(now)
 
     def on_odom(self, msg: Any, now: float) -> None:
-        """Store an ``Odometry`` received at time ``now``."""
+        """Store an ``Odometry`` received at time ``now`` (its pose, and its twist as the base's
+        present velocity for the safety layer)."""
         pose = odom_pose(msg)
+        velocity = odom_velocity(msg)
         frame = _frame_id(msg)
         with self._lock:
             self._pose = pose
+            self._velocity = velocity
             self._odom_time = float(now)
             self._odom_frame = frame
 
@@ -181,7 +185,7 @@ class AvoidCore:
             goal = goal_in_robot_frame(self._pose, self._goal)
             if math.hypot(goal[0], goal[1]) <= cfg.goal_tolerance:
                 return None, "goal reached"
-            cmd = self.controller.step_scan(goal=goal, **self._scan)
+            cmd = self.controller.step_scan(goal=goal, velocity=self._velocity, **self._scan)
         return cmd, "ok"
 
 

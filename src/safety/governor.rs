@@ -1,0 +1,592 @@
+//! The last-line safety governor: a candidate command is followed for one cycle (and any
+//! configured latency), then the base brakes at its limits; the governor checks that every
+//! circle of the footprint keeps `safe_distance / 2 + margin` from every scan point along that
+//! whole stopping trajectory, rotation included, and scales the command down (to a stop) when
+//! it would not. Motion towards a point already inside that distance is never commanded, and
+//! motion into directions the scan has been blind to is slowed, then stopped. See
+//! `docs/ALGORITHM.md`, "Safety layer".
+
+use super::blind::BlindSectors;
+use super::limits::{check_velocity, MotionLimits};
+use crate::distance::hypot;
+use crate::error::{non_negative, positive, Error, Result};
+use crate::footprint::{Circle, Footprint};
+use crate::scan::{validate_points, LaserScan};
+
+/// Largest rotation \[rad\] of one checked piece of a stopping trajectory is chosen so that no
+/// circle centre moves more than this \[m\] by rotation within it.
+const ROTATION_STEP: f64 = 0.02;
+/// At most this many pieces per trajectory (a faster turn inflates the circles more instead).
+const MAX_PIECES: usize = 32;
+/// Scale steps of the search for the largest safe fraction of a command.
+const BISECTIONS: usize = 6;
+
+/// Settings of the [`Governor`].
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct GovernorConfig {
+    /// The controller's safe distance `d_s` \[m\]: the governor keeps `d_s / 2 + margin`.
+    pub safe_distance: f64,
+    /// Extra clearance \[m\] kept beyond `d_s / 2` (range noise, the base's tracking error);
+    /// 0.005.
+    pub margin: f64,
+    /// The base's limits; the simulator's by default.
+    pub limits: MotionLimits,
+    /// Time \[s\] a command is still followed after the cycle it was meant for, before the
+    /// base can act on the next one (0: the command acts at once for one cycle, as in the
+    /// simulator).
+    pub latency: f64,
+    /// Number of direction sectors of the blind-time memory (36, 10 degrees each), >= 4.
+    pub sectors: usize,
+    /// Blind time \[s\] after which motion into a blind sector stops (0.5); the speed into
+    /// it falls linearly from full to zero over this time.
+    pub blind_time: f64,
+    /// Half-width \[rad\] of the cone of sectors that a translation sweeps (60 degrees).
+    pub blind_half_angle: f64,
+}
+
+impl Default for GovernorConfig {
+    fn default() -> Self {
+        GovernorConfig {
+            safe_distance: 0.2,
+            margin: 0.005,
+            limits: MotionLimits::default(),
+            latency: 0.0,
+            sectors: 36,
+            blind_time: 0.5,
+            blind_half_angle: 60f64.to_radians(),
+        }
+    }
+}
+
+impl GovernorConfig {
+    /// Check every field; the error names the field.
+    pub fn validate(&self) -> Result<()> {
+        non_negative("safe_distance", self.safe_distance)?;
+        non_negative("margin", self.margin)?;
+        self.limits.validate()?;
+        non_negative("latency", self.latency)?;
+        if self.sectors < 4 || self.sectors > 3600 {
+            return Err(Error::invalid(
+                "sectors",
+                format!("must be in 4..=3600, got {}", self.sectors),
+            ));
+        }
+        positive("blind_time", self.blind_time)?;
+        if !(self.blind_half_angle.is_finite()
+            && self.blind_half_angle > 0.0
+            && self.blind_half_angle <= std::f64::consts::PI)
+        {
+            return Err(Error::invalid(
+                "blind_half_angle",
+                format!("must be in (0, pi], got {}", self.blind_half_angle),
+            ));
+        }
+        Ok(())
+    }
+
+    /// The clearance \[m\] the governor keeps: `safe_distance / 2 + margin`.
+    pub fn keep(&self) -> f64 {
+        self.safe_distance / 2.0 + self.margin
+    }
+}
+
+/// What the governor did to one command.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Hash)]
+pub enum Intervention {
+    /// The command was safe as it was.
+    #[default]
+    None,
+    /// Slowed because it moved into directions the scan has been blind to.
+    Blind,
+    /// Scaled down to keep the clearance along the stopping trajectory.
+    Scaled,
+    /// Stopped: no fraction of the command was safe (or every direction was blind).
+    Stopped,
+}
+
+impl Intervention {
+    /// `none`, `blind`, `scaled` or `stopped`.
+    pub fn as_str(&self) -> &'static str {
+        match self {
+            Intervention::None => "none",
+            Intervention::Blind => "blind",
+            Intervention::Scaled => "scaled",
+            Intervention::Stopped => "stopped",
+        }
+    }
+}
+
+/// The governed command of one cycle.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Governed {
+    /// Forward velocity \[m/s\].
+    pub vx: f64,
+    /// Leftward velocity \[m/s\].
+    pub vy: f64,
+    /// Turn rate \[rad/s\].
+    pub omega: f64,
+    /// The fraction of the candidate command kept, in \[0, 1\] (1: untouched).
+    pub scale: f64,
+    /// What the governor did.
+    pub intervention: Intervention,
+    /// The footprint's clearance to the nearest scan point now \[m\] (`+inf` without points;
+    /// negative when a point lies inside a circle).
+    pub clearance: f64,
+}
+
+impl Default for Governed {
+    fn default() -> Self {
+        Governed {
+            vx: 0.0,
+            vy: 0.0,
+            omega: 0.0,
+            scale: 1.0,
+            intervention: Intervention::None,
+            clearance: f64::INFINITY,
+        }
+    }
+}
+
+/// How often and how much the governor intervened since it was made (or reset).
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub struct Interventions {
+    /// Commands governed.
+    pub cycles: usize,
+    /// Commands changed (blind, scaled or stopped).
+    pub intervened: usize,
+    /// Commands slowed for blind directions.
+    pub blind: usize,
+    /// Commands stopped.
+    pub stopped: usize,
+    /// Sum over the changed commands of `1 - scale`: the mean reduction is this over
+    /// `intervened`.
+    pub reduction: f64,
+    /// The smallest scale kept (1 when it never intervened).
+    pub min_scale: f64,
+}
+
+impl Interventions {
+    fn record(&mut self, g: &Governed) {
+        if self.cycles == 0 {
+            self.min_scale = 1.0;
+        }
+        self.cycles += 1;
+        if g.intervention != Intervention::None {
+            self.intervened += 1;
+            self.reduction += 1.0 - g.scale;
+            self.min_scale = self.min_scale.min(g.scale);
+        }
+        match g.intervention {
+            Intervention::Blind => self.blind += 1,
+            Intervention::Stopped => self.stopped += 1,
+            _ => {}
+        }
+    }
+}
+
+/// The last-line safety governor, usable around any command (this crate's controller runs one
+/// by default; see [`crate::Controller::set_safety`]).
+///
+/// ```
+/// use fuzzyavoid::safety::{Governor, GovernorConfig};
+/// use fuzzyavoid::{Circle, Footprint};
+/// let fp = Footprint::from_circles(vec![Circle::new([0.0, 0.0], 0.3)?])?;
+/// let mut gov = Governor::new(&fp, GovernorConfig::default())?;
+/// // a wall 0.6 m ahead; the base already moves forward at 0.5 m/s
+/// let wall: Vec<[f64; 2]> = (0..21).map(|i| [0.6, -1.0 + 0.1 * i as f64]).collect();
+/// let g = gov.govern_points(&wall, [0.5, 0.0, 0.0], Some([0.5, 0.0, 0.0]))?;
+/// assert!(g.vx < 0.5); // it cannot stop in time at full speed
+/// # Ok::<(), fuzzyavoid::Error>(())
+/// ```
+#[derive(Debug, Clone)]
+pub struct Governor {
+    config: GovernorConfig,
+    circles: Vec<Circle>,
+    /// Largest `|centre|` of the circles \[m\].
+    center_reach: f64,
+    /// Largest `|centre| + radius` \[m\].
+    reach: f64,
+    blind: BlindSectors,
+    /// Scratch: the scan's points (robot frame).
+    points: Vec<[f64; 2]>,
+    /// Scratch: the points that a trajectory of this cycle can come near, farther than the
+    /// kept clearance now.
+    near: Vec<[f64; 2]>,
+    /// Scratch: the points within the kept clearance of the footprint now.
+    close: Vec<[f64; 2]>,
+    last: [f64; 3],
+    stats: Interventions,
+}
+
+impl Governor {
+    /// A governor for `footprint`. Errors: a bad field of `config` (named), an empty footprint
+    /// (`footprint`).
+    pub fn new(footprint: &Footprint, config: GovernorConfig) -> Result<Self> {
+        config.validate()?;
+        let mut g = Governor {
+            config,
+            circles: Vec::new(),
+            center_reach: 0.0,
+            reach: 0.0,
+            blind: BlindSectors::new(config.sectors),
+            points: Vec::new(),
+            near: Vec::new(),
+            close: Vec::new(),
+            last: [0.0; 3],
+            stats: Interventions::default(),
+        };
+        g.set_footprint(footprint)?;
+        Ok(g)
+    }
+
+    /// Replace the footprint (arms that moved). Errors on an empty footprint.
+    pub fn set_footprint(&mut self, footprint: &Footprint) -> Result<()> {
+        if footprint.circles().is_empty() {
+            return Err(Error::invalid("footprint", "has no circle to protect"));
+        }
+        self.circles.clear();
+        self.circles.extend_from_slice(footprint.circles());
+        self.center_reach = 0.0;
+        self.reach = 0.0;
+        for c in &self.circles {
+            let d = hypot(c.center[0], c.center[1]);
+            self.center_reach = self.center_reach.max(d);
+            self.reach = self.reach.max(d + c.radius);
+        }
+        Ok(())
+    }
+
+    /// Replace the settings (the blind-time memory restarts when the sector count changes).
+    pub fn set_config(&mut self, config: GovernorConfig) -> Result<()> {
+        config.validate()?;
+        if config.sectors != self.blind.len() {
+            self.blind = BlindSectors::new(config.sectors);
+        }
+        self.config = config;
+        Ok(())
+    }
+
+    /// The settings.
+    pub fn config(&self) -> &GovernorConfig {
+        &self.config
+    }
+
+    /// How often and how much it intervened.
+    pub fn stats(&self) -> Interventions {
+        self.stats
+    }
+
+    /// Forget the past: blind times (every sector unseen), the last command, the statistics.
+    pub fn reset(&mut self) {
+        self.blind.reset();
+        self.last = [0.0; 3];
+        self.stats = Interventions::default();
+    }
+
+    /// Govern `command` `(vx, vy, omega)` (robot frame) against a polar scan. `velocity` is the
+    /// base's present velocity `(vx, vy, omega)`; `None` takes the last governed command.
+    /// Errors: a bad scan field, a non-finite `command` or `velocity`.
+    pub fn govern_scan(
+        &mut self,
+        scan: &LaserScan,
+        command: [f64; 3],
+        velocity: Option<[f64; 3]>,
+    ) -> Result<Governed> {
+        scan.validate()?;
+        let mut points = std::mem::take(&mut self.points);
+        points.clear();
+        scan.points_into(&mut points);
+        let g = self.govern_checked(scan_or_points::Scan(scan), &points, command, velocity);
+        self.points = points;
+        g
+    }
+
+    /// Govern `command` against obstacle points (robot frame). A point array carries no beam
+    /// information, so no direction counts as blind. Errors: a non-finite point, `command` or
+    /// `velocity`.
+    pub fn govern_points(
+        &mut self,
+        points: &[[f64; 2]],
+        command: [f64; 3],
+        velocity: Option<[f64; 3]>,
+    ) -> Result<Governed> {
+        validate_points(points)?;
+        self.govern_checked(scan_or_points::Points, points, command, velocity)
+    }
+
+    /// The controller's entry: `points` are `scan`'s returns (or the user's points when `scan`
+    /// is `None`), already checked.
+    pub(crate) fn govern_prepared(
+        &mut self,
+        scan: Option<&LaserScan>,
+        points: &[[f64; 2]],
+        command: [f64; 3],
+        velocity: Option<[f64; 3]>,
+    ) -> Result<Governed> {
+        let src = match scan {
+            Some(s) => scan_or_points::Scan(s),
+            None => scan_or_points::Points,
+        };
+        self.govern_checked(src, points, command, velocity)
+    }
+
+    fn govern_checked(
+        &mut self,
+        src: scan_or_points,
+        points: &[[f64; 2]],
+        command: [f64; 3],
+        velocity: Option<[f64; 3]>,
+    ) -> Result<Governed> {
+        check_velocity("command", command)?;
+        if let Some(v) = velocity {
+            check_velocity("velocity", v)?;
+        }
+        match src {
+            scan_or_points::Scan(s) => self.blind.observe(s, self.config.limits.dt),
+            scan_or_points::Points => self.blind.all_seen(),
+        }
+        let v0 = velocity.unwrap_or(self.last);
+        let g = self.decide(points, command, v0);
+        self.last = [g.vx, g.vy, g.omega];
+        self.stats.record(&g);
+        Ok(g)
+    }
+
+    /// The decision proper.
+    fn decide(&mut self, points: &[[f64; 2]], command: [f64; 3], v0: [f64; 3]) -> Governed {
+        let cfg = self.config;
+        let lim = cfg.limits;
+        let keep = cfg.keep();
+        let mut u = command;
+        let mut intervention = Intervention::None;
+        let mut scale = 1.0f64;
+
+        // blind directions: the translation is slowed by how long its cone has been blind;
+        // with nothing seen anywhere the turn stops too
+        let speed = hypot(u[0], u[1]);
+        if speed > 0.0 {
+            let age = self
+                .blind
+                .age_towards(u[1].atan2(u[0]), cfg.blind_half_angle);
+            let f = (1.0 - age / cfg.blind_time).clamp(0.0, 1.0);
+            if f < 1.0 {
+                u[0] *= f;
+                u[1] *= f;
+                scale = f;
+                intervention = Intervention::Blind;
+            }
+        }
+        if u[2] != 0.0 && self.blind.min_age() > 0.0 {
+            let f = (1.0 - self.blind.min_age() / cfg.blind_time).clamp(0.0, 1.0);
+            if f < 1.0 {
+                u[2] *= f;
+                scale = scale.min(f);
+                intervention = Intervention::Blind;
+            }
+        }
+
+        // the points a stopping trajectory of this cycle can come near
+        let v_bound = hypot(v0[0], v0[1]).max(hypot(u[0], u[1])) + lim.a_max * lim.dt;
+        let travel = lim.stopping_distance(v_bound, lim.dt + cfg.latency);
+        let radius = self.circles.iter().map(|c| c.radius).fold(0.0, f64::max);
+        let reach = self.center_reach + radius + keep + travel + 2.0 * ROTATION_STEP;
+        let reach2 = reach * reach;
+        self.near.clear();
+        self.close.clear();
+        let mut clearance = f64::INFINITY;
+        for p in points
+            .iter()
+            .filter(|p| p[0] * p[0] + p[1] * p[1] <= reach2)
+        {
+            let c = self.clearance_of(*p);
+            clearance = clearance.min(c);
+            if c < keep {
+                self.close.push(*p);
+            } else {
+                self.near.push(*p);
+            }
+        }
+
+        let safe = |gov: &Self, s: f64| gov.trajectory_is_safe([s * u[0], s * u[1], s * u[2]], v0);
+        let kept = if safe(self, 1.0) {
+            1.0
+        } else if !safe(self, 0.0) {
+            0.0
+        } else {
+            // the largest safe fraction, by bisection (0 is safe, 1 is not)
+            let (mut lo, mut hi) = (0.0, 1.0);
+            for _ in 0..BISECTIONS {
+                let mid = 0.5 * (lo + hi);
+                if safe(self, mid) {
+                    lo = mid;
+                } else {
+                    hi = mid;
+                }
+            }
+            lo
+        };
+        if kept < 1.0 {
+            u = [kept * u[0], kept * u[1], kept * u[2]];
+            scale *= kept;
+            intervention = if kept == 0.0 {
+                Intervention::Stopped
+            } else {
+                Intervention::Scaled
+            };
+        }
+        if intervention == Intervention::Blind && u == [0.0; 3] && command != [0.0; 3] {
+            intervention = Intervention::Stopped;
+        }
+        Governed {
+            vx: u[0],
+            vy: u[1],
+            omega: u[2],
+            scale,
+            intervention,
+            clearance,
+        }
+    }
+
+    /// The footprint's clearance now to point `p` \[m\].
+    fn clearance_of(&self, p: [f64; 2]) -> f64 {
+        self.circles
+            .iter()
+            .map(|c| hypot(p[0] - c.center[0], p[1] - c.center[1]) - c.radius)
+            .fold(f64::INFINITY, f64::min)
+    }
+
+    /// Whether the base, given `command` now (from velocity `v0`) and then told to stop, keeps
+    /// every circle `keep` away from every point farther than that now (`near`), and moves no
+    /// circle towards a point nearer than that now (`close`: the distance must not fall at
+    /// the start of the motion).
+    ///
+    /// The base model: the velocity moves to the dynamic window's answer at once and is held
+    /// for one cycle plus the latency, then brakes at `a_max` along the same direction (so the
+    /// origin moves on one straight segment) while the turn rate brakes at `alpha_max`. The
+    /// trajectory is cut into pieces of small rotation; in each piece every circle is swept
+    /// along a straight segment at the piece's middle heading, its radius grown by the most
+    /// its centre can stray from that segment by rotating (`|centre| * rotation / 2`).
+    fn trajectory_is_safe(&self, command: [f64; 3], v0: [f64; 3]) -> bool {
+        let lim = self.config.limits;
+        let keep = self.config.keep();
+        let v1 = lim.window(v0, command);
+        let speed = hypot(v1[0], v1[1]);
+        let dir = if speed > 0.0 {
+            [v1[0] / speed, v1[1] / speed]
+        } else {
+            [1.0, 0.0]
+        };
+        if speed == 0.0 && v1[2] == 0.0 {
+            return true; // standing still
+        }
+        // the points already too near: no circle may approach them
+        for c in &self.circles {
+            let vc = [v1[0] - v1[2] * c.center[1], v1[1] + v1[2] * c.center[0]];
+            let lim2 = c.radius + keep;
+            for p in &self.close {
+                let q = [p[0] - c.center[0], p[1] - c.center[1]];
+                if hypot(q[0], q[1]) < lim2 && q[0] * vc[0] + q[1] * vc[1] > 0.0 {
+                    return false;
+                }
+            }
+        }
+        let hold = lim.dt + self.config.latency;
+        let t_stop = speed / lim.a_max;
+        let t_turn = v1[2].abs() / lim.alpha_max;
+        let total_turn = v1[2].abs() * hold + v1[2] * v1[2] / (2.0 * lim.alpha_max);
+        let pieces =
+            ((total_turn * self.center_reach / ROTATION_STEP).ceil() as usize).clamp(1, MAX_PIECES);
+        let t_end = hold + t_stop.max(t_turn);
+        // origin distance and heading at time t
+        let s_at = |t: f64| {
+            if t <= hold {
+                speed * t
+            } else {
+                let tau = (t - hold).min(t_stop);
+                speed * hold + speed * tau - 0.5 * lim.a_max * tau * tau
+            }
+        };
+        let th_at = |t: f64| {
+            let w = v1[2];
+            if t <= hold {
+                w * t
+            } else {
+                let tau = (t - hold).min(t_turn);
+                w * hold + w * tau - 0.5 * w.signum() * lim.alpha_max * tau * tau
+            }
+        };
+        // the pieces are cut at equal rotation (equal time when there is none)
+        let mut t_a = 0.0;
+        for k in 0..pieces {
+            let t_b = if k + 1 == pieces {
+                t_end
+            } else {
+                time_at_turn(total_turn * (k + 1) as f64 / pieces as f64, &th_at, t_end)
+            };
+            let (s_a, s_b) = (s_at(t_a), s_at(t_b));
+            let (th_a, th_b) = (th_at(t_a), th_at(t_b));
+            let th_m = 0.5 * (th_a + th_b);
+            let stray = 0.5 * (th_b - th_a).abs();
+            let (sn, cs) = th_m.sin_cos();
+            let len = s_b - s_a;
+            for c in &self.circles {
+                let cc = [
+                    cs * c.center[0] - sn * c.center[1] + s_a * dir[0],
+                    sn * c.center[0] + cs * c.center[1] + s_a * dir[1],
+                ];
+                let rho = c.radius + keep + stray * hypot(c.center[0], c.center[1]);
+                if sweep_hits(cc, dir, len, rho, &self.near) {
+                    return false;
+                }
+            }
+            t_a = t_b;
+        }
+        true
+    }
+}
+
+/// The time in `[0, t_end]` at which the heading `th_at` has turned by `turn` in absolute value
+/// (by bisection; the heading turns monotonically).
+fn time_at_turn(turn: f64, th_at: &impl Fn(f64) -> f64, t_end: f64) -> f64 {
+    let (mut lo, mut hi) = (0.0, t_end);
+    for _ in 0..30 {
+        let mid = 0.5 * (lo + hi);
+        if th_at(mid).abs() < turn {
+            lo = mid;
+        } else {
+            hi = mid;
+        }
+    }
+    hi
+}
+
+/// Whether a disc of radius `rho` whose centre moves from `a` by `len` along the unit direction
+/// `dir` contains any of `points` at some time (at the start included).
+fn sweep_hits(a: [f64; 2], dir: [f64; 2], len: f64, rho: f64, points: &[[f64; 2]]) -> bool {
+    let rho2 = rho * rho;
+    for p in points {
+        let q = [p[0] - a[0], p[1] - a[1]];
+        let q2 = q[0] * q[0] + q[1] * q[1];
+        if q2 < rho2 {
+            return true;
+        }
+        let along = q[0] * dir[0] + q[1] * dir[1];
+        if along <= 0.0 || along > len + rho {
+            continue;
+        }
+        // the disc first touches the point at `along - sqrt(rho^2 - perp^2)`
+        let perp2 = q2 - along * along;
+        if perp2 < rho2 && along - (rho2 - perp2).sqrt() <= len {
+            return true;
+        }
+    }
+    false
+}
+
+/// Where the points of a call came from.
+#[allow(non_camel_case_types)]
+#[derive(Clone, Copy)]
+enum scan_or_points<'a> {
+    Scan(&'a LaserScan<'a>),
+    Points,
+}
