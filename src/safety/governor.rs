@@ -18,6 +18,10 @@ use crate::scan::{validate_points, LaserScan};
 const ROTATION_STEP: f64 = 0.02;
 /// At most this many pieces per trajectory (a faster turn inflates the circles more instead).
 const MAX_PIECES: usize = 32;
+/// Spacing \[m\] of the checks of circle motion near points already too near ...
+const CLOSE_STEP: f64 = 0.001;
+/// ... and how much \[m\] nearer than at the start such a point may come between checks.
+const CLOSE_SLACK: f64 = 0.0005;
 /// Scale steps of the search for the largest safe fraction of a command.
 const BISECTIONS: usize = 6;
 
@@ -212,8 +216,9 @@ pub struct Governor {
     /// Scratch: the points that a trajectory of this cycle can come near, farther than the
     /// kept clearance now.
     near: Vec<[f64; 2]>,
-    /// Scratch: the points within the kept clearance of the footprint now.
-    close: Vec<[f64; 2]>,
+    /// Scratch: the points within the kept clearance of the footprint now, each with the set
+    /// of circles (bit i: circle i, the first 64) it is that near to.
+    close: Vec<([f64; 2], u64)>,
     last: [f64; 3],
     stats: Interventions,
 }
@@ -398,10 +403,16 @@ impl Governor {
             .iter()
             .filter(|p| p[0] * p[0] + p[1] * p[1] <= reach2)
         {
-            let c = self.clearance_of(*p);
-            clearance = clearance.min(c);
-            if c < keep {
-                self.close.push(*p);
+            let mut mask = 0u64;
+            for (i, c) in self.circles.iter().enumerate() {
+                let d = hypot(p[0] - c.center[0], p[1] - c.center[1]) - c.radius;
+                clearance = clearance.min(d);
+                if d < keep && i < 64 {
+                    mask |= 1 << i;
+                }
+            }
+            if mask != 0 {
+                self.close.push((*p, mask));
             } else {
                 self.near.push(*p);
             }
@@ -447,18 +458,10 @@ impl Governor {
         }
     }
 
-    /// The footprint's clearance now to point `p` \[m\].
-    fn clearance_of(&self, p: [f64; 2]) -> f64 {
-        self.circles
-            .iter()
-            .map(|c| hypot(p[0] - c.center[0], p[1] - c.center[1]) - c.radius)
-            .fold(f64::INFINITY, f64::min)
-    }
-
     /// Whether the base, given `command` now (from velocity `v0`) and then told to stop, keeps
-    /// every circle `keep` away from every point farther than that now (`near`), and moves no
-    /// circle towards a point nearer than that now (`close`: the distance must not fall at
-    /// the start of the motion).
+    /// every circle `keep` away from every point farther than that from it now, and moves no
+    /// circle towards a point nearer than that to it now (`close`: the distance must not fall
+    /// at the start of the motion).
     ///
     /// The base model: the velocity moves to the dynamic window's answer at once and is held
     /// for one cycle plus the latency, then brakes at `a_max` along the same direction (so the
@@ -480,12 +483,11 @@ impl Governor {
             return true; // standing still
         }
         // the points already too near: no circle may approach them
-        for c in &self.circles {
+        for (i, c) in self.circles.iter().enumerate() {
             let vc = [v1[0] - v1[2] * c.center[1], v1[1] + v1[2] * c.center[0]];
-            let lim2 = c.radius + keep;
-            for p in &self.close {
+            for &(p, mask) in &self.close {
                 let q = [p[0] - c.center[0], p[1] - c.center[1]];
-                if hypot(q[0], q[1]) < lim2 && q[0] * vc[0] + q[1] * vc[1] > 0.0 {
+                if near_to(mask, i) && q[0] * vc[0] + q[1] * vc[1] > 0.0 {
                     return false;
                 }
             }
@@ -523,13 +525,19 @@ impl Governor {
             } else {
                 time_at_turn(total_turn * (k + 1) as f64 / pieces as f64, &th_at, t_end)
             };
-            let (s_a, s_b) = (s_at(t_a), s_at(t_b));
+            // with several pieces, each origin range is widened by a cycle on both sides: a
+            // base that moves cycle by cycle pairs translation and rotation up to a cycle apart
+            let (s_a, s_b) = if pieces > 1 {
+                (s_at((t_a - lim.dt).max(0.0)), s_at(t_b + lim.dt))
+            } else {
+                (s_at(t_a), s_at(t_b))
+            };
             let (th_a, th_b) = (th_at(t_a), th_at(t_b));
             let th_m = 0.5 * (th_a + th_b);
             let stray = 0.5 * (th_b - th_a).abs();
             let (sn, cs) = th_m.sin_cos();
             let len = s_b - s_a;
-            for c in &self.circles {
+            for (i, c) in self.circles.iter().enumerate() {
                 let cc = [
                     cs * c.center[0] - sn * c.center[1] + s_a * dir[0],
                     sn * c.center[0] + cs * c.center[1] + s_a * dir[1],
@@ -538,8 +546,43 @@ impl Governor {
                 if sweep_hits(cc, dir, len, rho, &self.near) {
                     return false;
                 }
+                // the points near another circle, not this one
+                for &(p, mask) in &self.close {
+                    if !near_to(mask, i) && disc_hits(cc, dir, len, rho * rho, p) {
+                        return false;
+                    }
+                }
             }
             t_a = t_b;
+        }
+        // the points already too near: whatever the pairing of translation and rotation (a
+        // base that stops translating before it stops turning), no circle comes nearer than at
+        // the start: the nearest the circle gets over every origin offset on the path and
+        // every heading turned through, headings checked every CLOSE_STEP of circle motion
+        if !self.close.is_empty() {
+            let (s_end, turn) = (s_at(t_end), th_at(t_end));
+            let seg = [s_end * dir[0], s_end * dir[1]];
+            for (i, c) in self.circles.iter().enumerate() {
+                let arm = hypot(c.center[0], c.center[1]);
+                let steps = ((turn.abs() * arm / CLOSE_STEP).ceil() as usize).clamp(1, 4096);
+                for j in 0..=steps {
+                    let (sn, cs) = (turn * j as f64 / steps as f64).sin_cos();
+                    let rc = [
+                        cs * c.center[0] - sn * c.center[1],
+                        sn * c.center[0] + cs * c.center[1],
+                    ];
+                    for &(p, mask) in &self.close {
+                        if !near_to(mask, i) {
+                            continue;
+                        }
+                        let d0 = hypot(p[0] - c.center[0], p[1] - c.center[1]);
+                        let d = segment_distance([p[0] - rc[0], p[1] - rc[1]], seg);
+                        if d < d0 - CLOSE_SLACK {
+                            return false;
+                        }
+                    }
+                }
+            }
         }
         true
     }
@@ -560,27 +603,45 @@ fn time_at_turn(turn: f64, th_at: &impl Fn(f64) -> f64, t_end: f64) -> f64 {
     hi
 }
 
+/// The distance from `q` to the segment from the origin to `seg`.
+fn segment_distance(q: [f64; 2], seg: [f64; 2]) -> f64 {
+    let l2 = seg[0] * seg[0] + seg[1] * seg[1];
+    let f = if l2 > 0.0 {
+        ((q[0] * seg[0] + q[1] * seg[1]) / l2).clamp(0.0, 1.0)
+    } else {
+        0.0
+    };
+    hypot(q[0] - f * seg[0], q[1] - f * seg[1])
+}
+
+/// Whether point `p` was near circle `i` at the start (`mask` from the partition of `decide`;
+/// circles from the 65th on are never exempt).
+fn near_to(mask: u64, i: usize) -> bool {
+    i < 64 && mask & (1 << i) != 0
+}
+
 /// Whether a disc of radius `rho` whose centre moves from `a` by `len` along the unit direction
 /// `dir` contains any of `points` at some time (at the start included).
 fn sweep_hits(a: [f64; 2], dir: [f64; 2], len: f64, rho: f64, points: &[[f64; 2]]) -> bool {
     let rho2 = rho * rho;
-    for p in points {
-        let q = [p[0] - a[0], p[1] - a[1]];
-        let q2 = q[0] * q[0] + q[1] * q[1];
-        if q2 < rho2 {
-            return true;
-        }
-        let along = q[0] * dir[0] + q[1] * dir[1];
-        if along <= 0.0 || along > len + rho {
-            continue;
-        }
-        // the disc first touches the point at `along - sqrt(rho^2 - perp^2)`
-        let perp2 = q2 - along * along;
-        if perp2 < rho2 && along - (rho2 - perp2).sqrt() <= len {
-            return true;
-        }
+    points.iter().any(|&p| disc_hits(a, dir, len, rho2, p))
+}
+
+/// [`sweep_hits`] for one point, with `rho2 = rho^2`.
+#[inline]
+fn disc_hits(a: [f64; 2], dir: [f64; 2], len: f64, rho2: f64, p: [f64; 2]) -> bool {
+    let q = [p[0] - a[0], p[1] - a[1]];
+    let q2 = q[0] * q[0] + q[1] * q[1];
+    if q2 < rho2 {
+        return true;
     }
-    false
+    let along = q[0] * dir[0] + q[1] * dir[1];
+    if along <= 0.0 || along * along > (len + rho2.sqrt()).powi(2) {
+        return false;
+    }
+    // the disc first touches the point at `along - sqrt(rho^2 - perp^2)`
+    let perp2 = q2 - along * along;
+    perp2 < rho2 && along - (rho2 - perp2).sqrt() <= len
 }
 
 /// Where the points of a call came from.
