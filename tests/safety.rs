@@ -29,7 +29,7 @@ fn closest_along_stop(
     let (mut x, mut y, mut th) = (0.0f64, 0.0f64, 0.0f64);
     let (mut vx, mut vy, mut w) = (v0[0], v0[1], v0[2]);
     let mut best = f64::INFINITY;
-    let mut measure = |x: f64, y: f64, th: f64, best: &mut f64| {
+    let measure = |x: f64, y: f64, th: f64, best: &mut f64| {
         let (s, c) = th.sin_cos();
         for ci in circles {
             let cx = x + c * ci.center[0] - s * ci.center[1];

@@ -2,78 +2,156 @@
 
 from __future__ import annotations
 
+import sys
 from collections.abc import Sequence
-from typing import Any, overload
+from typing import Any, Literal, TypedDict, final, overload
 
 import numpy as np
 import numpy.typing as npt
 
+if sys.version_info >= (3, 11):
+    from typing import Self
+else:
+    from typing_extensions import Self
+
+__all__ = [
+    "Arm",
+    "Footprint",
+    "Params",
+    "Command",
+    "Controller",
+    "Safety",
+    "Governor",
+    "Simulator",
+    "__version__",
+]
+
 __version__: str
 
-ArrayLike = npt.ArrayLike
-FloatArray = npt.NDArray[np.float64]
+# private aliases (not in the extension, so stubtest skips them)
+_ArrayLike = npt.ArrayLike
+_FloatArray = npt.NDArray[np.float64]
+_Pair = tuple[float, float] | Sequence[float]
+_Triple = tuple[float, float, float] | Sequence[float]
+_Intervention = Literal["none", "blind", "scaled", "stopped"]
 
+class _Governed(TypedDict):
+    """The result of ``Governor.govern`` / ``govern_scan`` (robot frame)."""
+
+    vx: float  # governed forward velocity [m/s]
+    vy: float  # governed leftward velocity [m/s]
+    omega: float  # governed turn rate [rad/s]
+    scale: float  # fraction of the command kept, in [0, 1]
+    intervention: _Intervention  # what the governor did
+    clearance: float  # footprint's clearance to the nearest point now [m] (inf: no point)
+
+class _Interventions(TypedDict):
+    """How often and how much the governor intervened."""
+
+    cycles: int  # commands governed
+    intervened: int  # commands changed (blind, scaled or stopped)
+    blind: int  # commands slowed for blind directions
+    stopped: int  # commands stopped
+    reduction: float  # sum of 1 - scale over the changed commands
+    min_scale: float  # smallest scale kept (1 when it never intervened)
+
+class _SafetyDict(TypedDict):
+    """``Safety.as_dict()``."""
+
+    governor: bool
+    window: bool
+    braking: bool
+    margin: float  # [m]
+    a_max: float  # [m/s^2]
+    alpha_max: float  # [rad/s^2]
+    dt: float  # [s]
+    latency: float  # [s]
+    sectors: int
+    blind_time: float  # [s]
+    blind_half_angle: float  # [rad]
+
+@final
 class Arm:
     """One moving part: a circle of ``radius`` at ``length`` from the joint ``axis``."""
 
-    def __init__(
-        self,
+    def __new__(
+        cls,
         side: str,
-        axis: tuple[float, float] | Sequence[float],
+        axis: _Pair,
         length: float,
         radius: float,
         angle_deg: float | None = None,
         *,
         angle: float | None = None,
-    ) -> None: ...
+    ) -> Self:
+        """Side "left"/"right"; axis, length, radius [m]; angle_deg [deg] or angle [rad]."""
     @property
-    def side(self) -> str: ...
+    def side(self) -> str:
+        """``"left"`` or ``"right"``."""
     @property
-    def axis(self) -> tuple[float, float]: ...
+    def axis(self) -> tuple[float, float]:
+        """Joint axis (x, y) in the robot frame [m]."""
     @property
-    def length(self) -> float: ...
+    def length(self) -> float:
+        """Distance from the axis to the arm circle's centre [m]."""
     @property
-    def radius(self) -> float: ...
+    def radius(self) -> float:
+        """Arm circle radius [m]."""
     @property
-    def angle(self) -> float: ...
+    def angle(self) -> float:
+        """Joint angle [rad]."""
     @property
-    def angle_deg(self) -> float: ...
-    def circle(self) -> tuple[float, float, float]: ...
+    def angle_deg(self) -> float:
+        """Joint angle [deg]."""
+    def circle(self) -> tuple[float, float, float]:
+        """The arm circle (x, y, r) in the robot frame [m]."""
 
+@final
 class Footprint:
     """A multi-circle footprint (robot frame, metres)."""
 
     @staticmethod
-    def circles(circles: Sequence[tuple[float, float, float]]) -> Footprint: ...
+    def circles(circles: Sequence[tuple[float, float, float]]) -> Footprint:
+        """A footprint from circles ``[(x, y, r), ...]`` [m]; the first is the body."""
     @staticmethod
     def with_arms(
         body_radius: float,
         arms: Sequence[Arm] | None = None,
-        body_center: tuple[float, float] | None = None,
-    ) -> Footprint: ...
+        body_center: _Pair | None = None,
+    ) -> Footprint:
+        """A body circle of ``body_radius`` [m] at ``body_center`` (x, y) [m] plus ``arms``."""
     @overload
     def width(self, phi: float) -> float: ...
     @overload
-    def width(self, phi: ArrayLike) -> FloatArray: ...
+    def width(self, phi: _ArrayLike) -> _FloatArray: ...
     @overload
     def contour(self, phi: float) -> float: ...
     @overload
-    def contour(self, phi: ArrayLike) -> FloatArray: ...
-    def min_width(self) -> float: ...
-    def max_width(self) -> float: ...
-    def narrowest_direction(self) -> float: ...
-    def reach(self) -> float: ...
-    def circle_array(self) -> FloatArray: ...
+    def contour(self, phi: _ArrayLike) -> _FloatArray: ...
+    def min_width(self) -> float:
+        """Minimum of ``w_R`` over all directions [m]."""
+    def max_width(self) -> float:
+        """Maximum of ``w_R`` over all directions [m]."""
+    def narrowest_direction(self) -> float:
+        """``phi_star``, the narrowest travel direction [rad] in [-pi/2, pi/2)."""
+    def reach(self) -> float:
+        """Largest distance from the robot origin to the footprint [m]."""
+    def circle_array(self) -> _FloatArray:
+        """The circles as a (K, 3) array of x, y, r [m]."""
     @property
-    def arms(self) -> list[Arm]: ...
-    def with_arm_angle(self, index: int, angle: float) -> Footprint: ...
-    def __len__(self) -> int: ...
+    def arms(self) -> list[Arm]:
+        """The arms (empty for a footprint built from circles)."""
+    def with_arm_angle(self, index: int, angle: float) -> Footprint:
+        """A copy with arm ``index`` at joint angle ``angle`` [rad]."""
+    def __len__(self) -> int:
+        """The number of circles."""
 
+@final
 class Params:
     """Controller parameters; radians and SI units."""
 
-    def __init__(
-        self,
+    def __new__(
+        cls,
         safe_distance: float = 0.2,
         t_threshold: float = 2.0,
         r_threshold: float = 2.0,
@@ -83,7 +161,7 @@ class Params:
         omega_max: float = ...,
         rotation: bool = True,
         directions: int = 720,
-        mode: str = "default",
+        mode: str = ...,  # "default"
         *,
         travel_distance: bool | None = None,
         gap_normal: bool | None = None,
@@ -99,106 +177,237 @@ class Params:
         check_horizon: float = 0.5,
         commit_band: float = 0.02,
         dead_band_angle: float = ...,
-    ) -> None: ...
+    ) -> Self:
+        """Distances [m], speeds [m/s], turn rates [rad/s], angles [rad], horizons [s]."""
     @property
-    def safe_distance(self) -> float: ...
+    def safe_distance(self) -> float:
+        """``d_s`` [m]."""
     @property
-    def t_threshold(self) -> float: ...
+    def t_threshold(self) -> float:
+        """``t_l_th`` [m]."""
     @property
-    def r_threshold(self) -> float: ...
+    def r_threshold(self) -> float:
+        """``r_l_th`` [m]."""
     @property
-    def t_eta(self) -> float: ...
+    def t_eta(self) -> float:
+        """``t_eta`` (dimensionless)."""
     @property
-    def r_eta(self) -> float: ...
+    def r_eta(self) -> float:
+        """``r_eta`` (dimensionless)."""
     @property
-    def v_max(self) -> float: ...
+    def v_max(self) -> float:
+        """Maximum speed [m/s]."""
     @property
-    def omega_max(self) -> float: ...
+    def omega_max(self) -> float:
+        """Maximum turn rate [rad/s]."""
     @property
-    def rotation(self) -> bool: ...
+    def rotation(self) -> bool:
+        """Rotational control on."""
     @property
-    def directions(self) -> int: ...
+    def directions(self) -> int:
+        """Number of direction bins N."""
     @property
-    def mode(self) -> str: ...
+    def mode(self) -> str:
+        """``"default"`` or ``"paper"``."""
     @property
-    def departures(self) -> dict[str, bool]: ...
+    def departures(self) -> dict[str, bool]:
+        """Departure switches in force (all false in paper mode)."""
 
+@final
 class Command:
     """The command of one cycle (robot frame)."""
 
     @property
-    def vx(self) -> float: ...
+    def vx(self) -> float:
+        """Forward velocity [m/s]."""
     @property
-    def vy(self) -> float: ...
+    def vy(self) -> float:
+        """Leftward velocity [m/s]."""
     @property
-    def omega(self) -> float: ...
+    def omega(self) -> float:
+        """Turn rate [rad/s]."""
     @property
-    def heading(self) -> float: ...
+    def heading(self) -> float:
+        """Travel direction phi_out [rad]."""
     @property
-    def speed(self) -> float: ...
+    def speed(self) -> float:
+        """Speed v_out [m/s]."""
     @property
-    def turn(self) -> float: ...
+    def turn(self) -> float:
+        """Rotation phi_ori [rad]."""
     @property
-    def gate_open(self) -> bool: ...
+    def gate_open(self) -> bool:
+        """Whether the gate was open."""
     @property
-    def gaps(self) -> int: ...
-    def as_dict(self) -> dict[str, float | bool | int]: ...
+    def gaps(self) -> int:
+        """Number of movable gaps."""
+    @property
+    def speed_limit(self) -> float:
+        """The braking bound on the speed along the chosen direction [m/s] (inf: none)."""
+    @property
+    def scale(self) -> float:
+        """The fraction of the command the governor kept, in [0, 1]."""
+    @property
+    def intervention(self) -> _Intervention:
+        """What the governor did: "none", "blind", "scaled" or "stopped"."""
+    @property
+    def clearance(self) -> float:
+        """The footprint's clearance to the nearest scan point [m] (inf when not computed)."""
+    def as_dict(self) -> dict[str, float | bool | int | str]:
+        """The fields as a dict (velocities [m/s], [rad/s]; angles [rad]; distances [m])."""
 
+@final
+class Safety:
+    """The safety stages after the fuzzy command and their settings (SI units, radians)."""
+
+    def __new__(
+        cls,
+        *,
+        governor: bool = True,
+        window: bool = True,
+        braking: bool = True,
+        margin: float = 0.005,
+        a_max: float = 0.5,
+        alpha_max: float = ...,
+        dt: float = 0.1,
+        latency: float = 0.0,
+        sectors: int = 36,
+        blind_time: float = 0.5,
+        blind_half_angle: float = ...,
+    ) -> Self:
+        """margin [m]; a_max [m/s^2]; alpha_max [rad/s^2]; dt, latency, blind_time [s]; rad."""
+    @staticmethod
+    def off() -> Safety:
+        """Every stage off: the fuzzy command as computed."""
+    def as_dict(self) -> _SafetyDict:
+        """The settings as a dict (same keys and units as the constructor's arguments)."""
+
+@final
+class Governor:
+    """The last-line safety governor around any command (SI units, radians; robot frame)."""
+
+    def __new__(
+        cls,
+        footprint: Footprint,
+        *,
+        safe_distance: float = 0.2,
+        margin: float = 0.005,
+        a_max: float = 0.5,
+        alpha_max: float = ...,
+        dt: float = 0.1,
+        latency: float = 0.0,
+        sectors: int = 36,
+        blind_time: float = 0.5,
+        blind_half_angle: float = ...,
+    ) -> Self:
+        """Keeps safe_distance / 2 + margin [m]; other arguments as ``Safety``'s (SI units, rad)."""
+    def govern(
+        self,
+        points: _ArrayLike,
+        command: _Triple,
+        velocity: _Triple | None = None,
+    ) -> _Governed:
+        """Govern command (vx, vy, omega) [m/s, rad/s] against (M, 2) points [m] from velocity."""
+    def govern_scan(
+        self,
+        ranges: _ArrayLike,
+        angle_min: float,
+        angle_increment: float,
+        command: _Triple,
+        velocity: _Triple | None = None,
+        range_min: float = 0.0,
+        range_max: float = ...,
+        mount: _Triple | None = None,
+    ) -> _Governed:
+        """Govern command against a LaserScan-style scan (ranges [m], angles [rad], REP 117)."""
+    def interventions(self) -> _Interventions:
+        """How often and how much it intervened since it was made or reset."""
+    def reset(self) -> None:
+        """Forget blind times, the last command and the statistics."""
+
+@final
 class Controller:
     """The reactive controller."""
 
-    def __init__(self, footprint: Footprint, params: Params | None = None) -> None: ...
+    def __new__(
+        cls,
+        footprint: Footprint,
+        params: Params | None = None,
+        safety: Safety | None = None,
+    ) -> Self:
+        """``params`` None: ``Params()``; ``safety`` None: ``Safety()`` (all stages on)."""
+    def safety(self) -> Safety:
+        """The safety stages in force."""
+    def interventions(self) -> _Interventions:
+        """How often and how much the governor intervened since the controller was made."""
     def step(
         self,
-        points: ArrayLike,
-        goal: tuple[float, float] | Sequence[float],
+        points: _ArrayLike,
+        goal: _Pair,
         full_circle: bool = True,
-    ) -> Command: ...
+        velocity: _Triple | None = None,
+    ) -> Command:
+        """One cycle: points (M, 2) and goal (x, y) [m]; velocity (vx, vy, omega) [m/s, rad/s]."""
     def step_scan(
         self,
-        ranges: ArrayLike,
+        ranges: _ArrayLike,
         angle_min: float,
         angle_increment: float,
-        goal: tuple[float, float] | Sequence[float],
+        goal: _Pair,
         range_min: float = 0.0,
         range_max: float = ...,
-        mount: tuple[float, float, float] | None = None,
-    ) -> Command: ...
+        mount: _Triple | None = None,
+        velocity: _Triple | None = None,
+    ) -> Command:
+        """One cycle on a LaserScan-style scan (ranges [m], angles [rad], REP 117 NaN/inf)."""
     def explain(
         self,
-        points: ArrayLike,
-        goal: tuple[float, float] | Sequence[float],
+        points: _ArrayLike,
+        goal: _Pair,
         full_circle: bool = True,
-    ) -> dict[str, Any]: ...
-    def reset(self) -> None: ...
+        velocity: _Triple | None = None,
+    ) -> dict[str, Any]:
+        """One ``step`` plus its membership functions, "command" and "safety" (SI units)."""
+    def reset(self) -> None:
+        """Forget the default mode's memory of past cycles."""
     def step_many(
         self,
-        points: Sequence[ArrayLike],
+        points: Sequence[_ArrayLike],
         goals: Sequence[Sequence[float]],
         full_circle: bool = True,
-    ) -> list[Command]: ...
-    def memberships(self) -> dict[str, FloatArray]: ...
-    def movable_gaps(self) -> list[dict[str, Any]]: ...
-    def set_footprint(self, footprint: Footprint) -> None: ...
-    def set_arm_angle(self, index: int, angle: float) -> None: ...
+    ) -> list[Command]:
+        """Many cycles in one call (points [m], goals (x, y) [m]), GIL released."""
+    def memberships(self) -> dict[str, _FloatArray]:
+        """The membership functions of the last cycle on the grid ``phi`` [rad]."""
+    def movable_gaps(self) -> list[dict[str, Any]]:
+        """The movable gaps of the last cycle (a, b, center [m]; width [m]; direction [rad])."""
+    def set_footprint(self, footprint: Footprint) -> None:
+        """Replace the footprint."""
+    def set_arm_angle(self, index: int, angle: float) -> None:
+        """Move arm ``index`` to joint angle ``angle`` [rad]."""
     @property
-    def footprint(self) -> Footprint: ...
+    def footprint(self) -> Footprint:
+        """The footprint in use."""
     @property
-    def params(self) -> Params: ...
+    def params(self) -> Params:
+        """The parameters."""
     @property
-    def phi(self) -> FloatArray: ...
-    def footprint_tables(self) -> dict[str, Any]: ...
+    def phi(self) -> _FloatArray:
+        """The direction grid phi_k [rad]."""
+    def footprint_tables(self) -> dict[str, Any]:
+        """Grid values: w_min, w_max, contour_max, contour, width [m]; phi_star [rad]."""
 
+@final
 class Simulator:
     """One episode of the 2D kinematic simulator (see ``fuzzyavoid.sim``)."""
 
-    def __init__(
-        self,
+    def __new__(
+        cls,
         footprint: Footprint,
         params: Params,
         obstacles: list[dict[str, Any]],
-        start: tuple[float, float, float],
-        goal: tuple[float, float],
+        start: _Triple,
+        goal: _Pair,
         *,
         goal_tolerance: float = 0.1,
         max_time: float = 120.0,
@@ -212,18 +421,32 @@ class Simulator:
         seed: int = 0,
         stuck_window: float = 10.0,
         stuck_distance: float = 0.05,
-    ) -> None: ...
-    def run(self) -> dict[str, Any]: ...
-    def step(self) -> str: ...
-    def result(self) -> dict[str, Any]: ...
+        dropout: float = 0.0,
+        blackout: _Pair | None = None,
+        safety: Safety | None = None,
+    ) -> Self:
+        """start (x, y [m], yaw [rad]); dropout in [0, 1); blackout (t_start, t_end) [s]."""
+    def run(self) -> dict[str, Any]:
+        """Run the episode to its end (GIL released); the result dict (SI units)."""
+    def step(self) -> str:
+        """One control cycle; the outcome ("running" while the episode goes on)."""
+    def result(self) -> dict[str, Any]:
+        """The result so far (same keys as ``run``)."""
     @property
-    def pose(self) -> tuple[float, float, float]: ...
+    def pose(self) -> tuple[float, float, float]:
+        """Robot pose (x [m], y [m], yaw [rad]) in the world frame."""
     @property
-    def time(self) -> float: ...
+    def time(self) -> float:
+        """Simulated time [s]."""
     @property
-    def outcome(self) -> str: ...
+    def outcome(self) -> str:
+        """The outcome: "running", "reached", "collided", "stuck" or "timeout"."""
     @property
-    def last_command(self) -> Command: ...
-    def scan(self) -> FloatArray: ...
-    def scan_angles(self) -> FloatArray: ...
-    def memberships(self) -> dict[str, Any]: ...
+    def last_command(self) -> Command:
+        """The command of the last cycle."""
+    def scan(self) -> _FloatArray:
+        """Ranges of the last scan [m] (NaN: dropped beam; inf: no return)."""
+    def scan_angles(self) -> _FloatArray:
+        """Beam angles of the scan in the robot frame [rad]."""
+    def memberships(self) -> dict[str, Any]:
+        """The membership functions of the last cycle."""
