@@ -2,7 +2,7 @@
 //!
 //! ```text
 //! cargo bench --bench step                 # everything (about 10 minutes)
-//! cargo bench --bench step -- 'step/'      # one group: step, scaling, footprint, sim
+//! cargo bench --bench step -- 'step/'      # one group: step, safety, scaling, footprint, sim
 //! ```
 //!
 //! Scenes (built with `fuzzyavoid::sim`): `corridor` is the paper-4.2 passage with the robot
@@ -15,7 +15,7 @@ mod scenes;
 
 use criterion::{criterion_group, criterion_main, BatchSize, BenchmarkId, Criterion};
 use fuzzyavoid::sim::{EpisodeConfig, Lidar, LidarConfig, MotionConfig, Simulation};
-use fuzzyavoid::{Controller, Mode, Params};
+use fuzzyavoid::{Controller, Governor, GovernorConfig, Mode, Params, SafetyConfig};
 use scenes::*;
 use std::hint::black_box;
 use std::time::Duration;
@@ -74,6 +74,32 @@ fn step(c: &mut Criterion) {
                 b.iter(|| ctrl.step(black_box(&pts), black_box(goal)))
             });
         }
+    }
+    g.finish();
+}
+
+/// The safety layer: the governor on its own (1440 beams, three circles, the base at 0.5 m/s
+/// along the fuzzy command), and the default step with the layer off, in the same run as
+/// `step/step_scan/default/*` (which runs with it on) for the ratio.
+fn safety(c: &mut Criterion) {
+    let mut g = c.benchmark_group("safety");
+    for (name, pose) in [("corridor", CORRIDOR_POSE), ("corridor-wall", WALL_POSE)] {
+        let scan = full_scan(&paper_42(), pose, 1440);
+        let goal = goal_in_robot(CORRIDOR_GOAL, pose);
+        let fp = arm_robot(45.0, 45.0);
+        let mut off =
+            Controller::with_safety(fp.clone(), params(Mode::Default, 720), SafetyConfig::OFF)
+                .unwrap();
+        let fuzzy = off.step_scan(&scan.laser(), goal).unwrap();
+        g.bench_function(format!("step_scan/default-off/{name}"), |b| {
+            b.iter(|| off.step_scan(black_box(&scan.laser()), black_box(goal)))
+        });
+        let mut gov = Governor::new(&fp, GovernorConfig::default()).unwrap();
+        let cmd = [fuzzy.vx, fuzzy.vy, fuzzy.omega];
+        let v0 = [0.5 * fuzzy.heading.cos(), 0.5 * fuzzy.heading.sin(), 0.0];
+        g.bench_function(format!("governor/{name}"), |b| {
+            b.iter(|| gov.govern_scan(black_box(&scan.laser()), black_box(cmd), Some(v0)))
+        });
     }
     g.finish();
 }
@@ -166,5 +192,5 @@ fn sim(c: &mut Criterion) {
     g.finish();
 }
 
-criterion_group!(benches, step, scaling, footprint, sim);
+criterion_group!(benches, step, safety, scaling, footprint, sim);
 criterion_main!(benches);

@@ -11,7 +11,7 @@ use crate::gaps::{is_movable, Gap, GapFinder, Runs};
 use crate::grid::DirectionGrid;
 use crate::params::{Mode, Params};
 use crate::safety::{self, Governor, SafetyConfig, SafetyReport};
-use crate::scan::{validate_points, LaserScan};
+use crate::scan::{validate_points, BeamTrig, LaserScan};
 use crate::{rotational, translational};
 use std::f64::consts::{FRAC_PI_2, PI};
 
@@ -117,9 +117,7 @@ pub struct Controller {
     /// Per-bin scratch of the sweeps.
     scratch: Vec<f64>,
     /// `[cos, sin]` of each beam of the last scan layout (see [`Controller::step_scan`]).
-    beam_trig: Vec<[f64; 2]>,
-    /// The layout `beam_trig` holds: bits of mount yaw, angle_min, angle_increment; beam count.
-    beam_key: Option<(u64, u64, u64, usize)>,
+    beam_trig: BeamTrig,
     order: Vec<(f64, u32)>,
     /// The sort keys' angle estimates of `step`'s points.
     keys: Vec<f64>,
@@ -183,8 +181,7 @@ impl Controller {
             pts_d: Vec::new(),
             runs: Runs::default(),
             scratch: Vec::new(),
-            beam_trig: Vec::new(),
-            beam_key: None,
+            beam_trig: BeamTrig::default(),
             order: Vec::new(),
             keys: Vec::new(),
             travel_pairs: Vec::new(),
@@ -428,31 +425,10 @@ impl Controller {
     }
 
     /// `scan.points_into(&mut self.pts)` with the beams' sines and cosines kept from one call to
-    /// the next while the layout (mount yaw, `angle_min`, `angle_increment`, beam count) stays:
-    /// the same numbers, computed once.
+    /// the next while the layout stays (see [`BeamTrig`]).
     #[inline(never)]
     fn scan_points(&mut self, scan: &LaserScan) {
-        let myaw = scan.mount.map_or(0.0, |m| m[2]);
-        let n = scan.ranges.len();
-        let key = (
-            myaw.to_bits(),
-            scan.angle_min.to_bits(),
-            scan.angle_increment.to_bits(),
-            n,
-        );
-        if self.beam_key != Some(key) {
-            self.beam_trig.clear();
-            self.beam_trig.extend((0..n).map(|k| {
-                let a = myaw + scan.angle_min + k as f64 * scan.angle_increment;
-                let (s, c) = a.sin_cos();
-                [c, s]
-            }));
-            self.beam_key = Some(key);
-        }
-        // (into a buffer that only grows, then cut to the kept length)
-        grow(&mut self.pts, n, [0.0; 2]);
-        let len = scan.points_with(&self.beam_trig, &mut self.pts);
-        self.pts.truncate(len);
+        self.beam_trig.points(scan, &mut self.pts);
     }
 
     /// The inference proper on `self.pts` (angular order).

@@ -296,6 +296,45 @@ impl<'a> LaserScan<'a> {
     }
 }
 
+/// The `[cos, sin]` of each beam of the last scan layout seen, so that a scan's points cost no
+/// trigonometry while the layout (mount yaw, `angle_min`, `angle_increment`, beam count) stays.
+#[derive(Debug, Clone, Default)]
+pub(crate) struct BeamTrig {
+    trig: Vec<[f64; 2]>,
+    /// Bits of mount yaw, angle_min, angle_increment; beam count.
+    key: Option<(u64, u64, u64, usize)>,
+}
+
+impl BeamTrig {
+    /// `scan.points_into(out)` (after clearing `out`), with the trigonometry kept from the
+    /// last call of the same layout: the same numbers.
+    pub(crate) fn points(&mut self, scan: &LaserScan, out: &mut Vec<[f64; 2]>) {
+        let myaw = scan.mount.map_or(0.0, |m| m[2]);
+        let n = scan.ranges.len();
+        let key = (
+            myaw.to_bits(),
+            scan.angle_min.to_bits(),
+            scan.angle_increment.to_bits(),
+            n,
+        );
+        if self.key != Some(key) {
+            self.trig.clear();
+            self.trig.extend((0..n).map(|k| {
+                let a = myaw + scan.angle_min + k as f64 * scan.angle_increment;
+                let (s, c) = a.sin_cos();
+                [c, s]
+            }));
+            self.key = Some(key);
+        }
+        // (into a buffer that only grows, then cut to the kept length)
+        if out.len() < n {
+            out.resize(n, [0.0; 2]);
+        }
+        let len = scan.points_with(&self.trig, out);
+        out.truncate(len);
+    }
+}
+
 /// Check an obstacle point array: every coordinate finite. The error names `points` and the row.
 pub fn validate_points(points: &[[f64; 2]]) -> Result<()> {
     for (i, p) in points.iter().enumerate() {

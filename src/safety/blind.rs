@@ -15,6 +15,10 @@ pub(crate) struct BlindSectors {
     age: Vec<f64>,
     /// Scratch: whether each sector had one in this scan.
     seen: Vec<bool>,
+    /// The sector of each beam of the last scan layout ...
+    beam_sector: Vec<u32>,
+    /// ... which is this: bits of mount yaw, angle_min, angle_increment; beam count.
+    layout: Option<(u64, u64, u64, usize)>,
 }
 
 impl BlindSectors {
@@ -23,6 +27,8 @@ impl BlindSectors {
         BlindSectors {
             age: vec![f64::INFINITY; n],
             seen: vec![false; n],
+            beam_sector: Vec::new(),
+            layout: None,
         }
     }
 
@@ -50,13 +56,32 @@ impl BlindSectors {
     pub(crate) fn observe(&mut self, scan: &LaserScan, dt: f64) {
         self.seen.fill(false);
         let yaw = scan.mount.map_or(0.0, |m| m[2]);
-        for (k, &r) in scan.ranges.iter().enumerate() {
-            if matches!(scan.beam(r), Beam::Invalid) {
-                continue;
-            }
-            let s = self.sector(yaw + scan.angle_min + k as f64 * scan.angle_increment);
-            self.seen[s] = true;
+        let n = scan.ranges.len();
+        let key = (
+            yaw.to_bits(),
+            scan.angle_min.to_bits(),
+            scan.angle_increment.to_bits(),
+            n,
+        );
+        if self.layout != Some(key) {
+            // the beams' sectors, computed once per layout
+            let sectors: Vec<u32> = (0..n)
+                .map(|k| self.sector(yaw + scan.angle_min + k as f64 * scan.angle_increment) as u32)
+                .collect();
+            self.beam_sector = sectors;
+            self.layout = Some(key);
         }
+        let rmin = scan.range_min;
+        for (&r, &s) in scan.ranges.iter().zip(&self.beam_sector) {
+            // Beam::Invalid: NaN, or finite and below range_min or not above zero
+            let invalid = r.is_nan() | (r.is_finite() & ((r < rmin) | (r <= 0.0)));
+            self.seen[s as usize] |= !invalid;
+        }
+        debug_assert!(scan
+            .ranges
+            .iter()
+            .zip(&self.beam_sector)
+            .all(|(&r, &s)| matches!(scan.beam(r), Beam::Invalid) || self.seen[s as usize]));
         for (a, &s) in self.age.iter_mut().zip(&self.seen) {
             *a = if s { 0.0 } else { *a + dt };
         }

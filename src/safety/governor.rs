@@ -16,14 +16,15 @@ use crate::scan::{validate_points, LaserScan};
 /// Largest rotation \[rad\] of one checked piece of a stopping trajectory is chosen so that no
 /// circle centre moves more than this \[m\] by rotation within it.
 const ROTATION_STEP: f64 = 0.02;
-/// At most this many pieces per trajectory (a faster turn inflates the circles more instead).
-const MAX_PIECES: usize = 32;
+/// At most this many halvings of a trajectory's turn (a faster turn inflates the circles more
+/// instead).
+const MAX_DEPTH: usize = 8;
 /// Spacing \[m\] of the checks of circle motion near points already too near ...
 const CLOSE_STEP: f64 = 0.001;
 /// ... and how much \[m\] nearer than at the start such a point may come between checks.
 const CLOSE_SLACK: f64 = 0.0005;
 /// Scale steps of the search for the largest safe fraction of a command.
-const BISECTIONS: usize = 6;
+const BISECTIONS: usize = 5;
 
 /// Settings of the [`Governor`].
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -211,11 +212,18 @@ pub struct Governor {
     /// Largest `|centre| + radius` \[m\].
     reach: f64,
     blind: BlindSectors,
-    /// Scratch: the scan's points (robot frame).
+    /// Scratch: the scan's points (robot frame) ...
     points: Vec<[f64; 2]>,
+    /// ... and the sines and cosines of its beams.
+    trig: crate::scan::BeamTrig,
     /// Scratch: the points that a trajectory of this cycle can come near, farther than the
     /// kept clearance now.
-    near: Vec<[f64; 2]>,
+    near: Points,
+    /// Scratch: the smallest squared distance of a point to each circle's centre.
+    nearest2: Vec<f64>,
+    /// Scratch of the sweep: the points inside the bounds of the pieces being checked (at most
+    /// `MAX_DEPTH + 1` subsets of the points at once).
+    arena: Vec<[f64; 2]>,
     /// Scratch: the points within the kept clearance of the footprint now, each with the set
     /// of circles (bit i: circle i, the first 64) it is that near to.
     close: Vec<([f64; 2], u64)>,
@@ -235,8 +243,11 @@ impl Governor {
             reach: 0.0,
             blind: BlindSectors::new(config.sectors),
             points: Vec::new(),
-            near: Vec::new(),
+            trig: Default::default(),
+            near: Points::default(),
             close: Vec::new(),
+            arena: Vec::new(),
+            nearest2: Vec::new(),
             last: [0.0; 3],
             stats: Interventions::default(),
         };
@@ -299,8 +310,7 @@ impl Governor {
     ) -> Result<Governed> {
         scan.validate()?;
         let mut points = std::mem::take(&mut self.points);
-        points.clear();
-        scan.points_into(&mut points);
+        self.trig.points(scan, &mut points);
         let g = self.govern_checked(scan_or_points::Scan(scan), &points, command, velocity);
         self.points = points;
         g
@@ -398,16 +408,24 @@ impl Governor {
         let reach2 = reach * reach;
         self.near.clear();
         self.close.clear();
-        let mut clearance = f64::INFINITY;
+        // per circle the smallest squared centre distance (the clearance is its root minus
+        // the radius); a point nearer than `keep` to a circle goes to `close`
+        let mut nearest2 = std::mem::take(&mut self.nearest2);
+        nearest2.clear();
+        nearest2.resize(self.circles.len(), f64::INFINITY);
         for p in points
             .iter()
             .filter(|p| p[0] * p[0] + p[1] * p[1] <= reach2)
         {
             let mut mask = 0u64;
             for (i, c) in self.circles.iter().enumerate() {
-                let d = hypot(p[0] - c.center[0], p[1] - c.center[1]) - c.radius;
-                clearance = clearance.min(d);
-                if d < keep && i < 64 {
+                let (dx, dy) = (p[0] - c.center[0], p[1] - c.center[1]);
+                let d2 = dx * dx + dy * dy;
+                let lim = c.radius + keep;
+                nearest2[i] = nearest2[i].min(d2);
+                // (a point near only circles beyond the 64th stays with the others: every
+                // sweep tests it, which blocks any motion of those circles, on the safe side)
+                if i < 64 && d2 < lim * lim {
                     mask |= 1 << i;
                 }
             }
@@ -417,8 +435,19 @@ impl Governor {
                 self.near.push(*p);
             }
         }
+        let clearance = self
+            .circles
+            .iter()
+            .zip(&nearest2)
+            .map(|(c, &d2)| d2.sqrt() - c.radius)
+            .fold(f64::INFINITY, f64::min);
+        self.nearest2 = nearest2;
+        // room for the sweep's subsets, once per scan size (no allocation once warm)
+        let most = (self.near.x.len() + self.close.len()) * (MAX_DEPTH + 1);
+        self.arena.reserve(most.saturating_sub(self.arena.len()));
 
-        let safe = |gov: &Self, s: f64| gov.trajectory_is_safe([s * u[0], s * u[1], s * u[2]], v0);
+        let safe =
+            |gov: &mut Self, s: f64| gov.trajectory_is_safe([s * u[0], s * u[1], s * u[2]], v0);
         let kept = if safe(self, 1.0) {
             1.0
         } else if !safe(self, 0.0) {
@@ -469,7 +498,15 @@ impl Governor {
     /// trajectory is cut into pieces of small rotation; in each piece every circle is swept
     /// along a straight segment at the piece's middle heading, its radius grown by the most
     /// its centre can stray from that segment by rotating (`|centre| * rotation / 2`).
-    fn trajectory_is_safe(&self, command: [f64; 3], v0: [f64; 3]) -> bool {
+    fn trajectory_is_safe(&mut self, command: [f64; 3], v0: [f64; 3]) -> bool {
+        let mut arena = std::mem::take(&mut self.arena);
+        let ok = self.check_trajectory(command, v0, &mut arena);
+        self.arena = arena;
+        ok
+    }
+
+    /// [`Governor::trajectory_is_safe`] with its scratch.
+    fn check_trajectory(&self, command: [f64; 3], v0: [f64; 3], arena: &mut Vec<[f64; 2]>) -> bool {
         let lim = self.config.limits;
         let keep = self.config.keep();
         let v1 = lim.window(v0, command);
@@ -496,8 +533,6 @@ impl Governor {
         let t_stop = speed / lim.a_max;
         let t_turn = v1[2].abs() / lim.alpha_max;
         let total_turn = v1[2].abs() * hold + v1[2] * v1[2] / (2.0 * lim.alpha_max);
-        let pieces =
-            ((total_turn * self.center_reach / ROTATION_STEP).ceil() as usize).clamp(1, MAX_PIECES);
         let t_end = hold + t_stop.max(t_turn);
         // origin distance and heading at time t
         let s_at = |t: f64| {
@@ -517,43 +552,51 @@ impl Governor {
                 w * hold + w * tau - 0.5 * w.signum() * lim.alpha_max * tau * tau
             }
         };
-        // the pieces are cut at equal rotation (equal time when there is none)
-        let mut t_a = 0.0;
-        for k in 0..pieces {
-            let t_b = if k + 1 == pieces {
-                t_end
-            } else {
-                time_at_turn(total_turn * (k + 1) as f64 / pieces as f64, &th_at, t_end)
-            };
-            // with several pieces, each origin range is widened by a cycle on both sides: a
-            // base that moves cycle by cycle pairs translation and rotation up to a cycle apart
-            let (s_a, s_b) = if pieces > 1 {
-                (s_at((t_a - lim.dt).max(0.0)), s_at(t_b + lim.dt))
-            } else {
-                (s_at(t_a), s_at(t_b))
-            };
-            let (th_a, th_b) = (th_at(t_a), th_at(t_b));
-            let th_m = 0.5 * (th_a + th_b);
-            let stray = 0.5 * (th_b - th_a).abs();
-            let (sn, cs) = th_m.sin_cos();
-            let len = s_b - s_a;
-            for (i, c) in self.circles.iter().enumerate() {
-                let cc = [
+        // each circle on its own: its swept region is first bounded as a whole (one segment
+        // at the middle heading, the radius grown by the most the centre strays from it by
+        // turning); where points fall inside, the turn is halved and each half bounded again
+        // from those points only, down to pieces that turn the centre by ROTATION_STEP at most
+        let turning = total_turn > 0.0;
+        for (i, c) in self.circles.iter().enumerate() {
+            let arm = hypot(c.center[0], c.center[1]);
+            // the capsule of the piece between times t_a and t_b
+            let capsule = |t_a: f64, t_b: f64| {
+                // a base that moves cycle by cycle pairs translation and rotation up to a
+                // cycle apart: when it turns, the origin range is widened by a cycle each side
+                let (s_a, s_b) = if turning {
+                    (s_at((t_a - lim.dt).max(0.0)), s_at(t_b + lim.dt))
+                } else {
+                    (s_at(t_a), s_at(t_b))
+                };
+                let (th_a, th_b) = (th_at(t_a), th_at(t_b));
+                let (sn, cs) = (0.5 * (th_a + th_b)).sin_cos();
+                let stray = 0.5 * (th_b - th_a).abs() * arm;
+                let start = [
                     cs * c.center[0] - sn * c.center[1] + s_a * dir[0],
                     sn * c.center[0] + cs * c.center[1] + s_a * dir[1],
                 ];
-                let rho = c.radius + keep + stray * hypot(c.center[0], c.center[1]);
-                if sweep_hits(cc, dir, len, rho, &self.near) {
-                    return false;
-                }
+                let rho = c.radius + keep + stray;
+                (start, s_b - s_a, rho * rho, 2.0 * stray <= ROTATION_STEP)
+            };
+            arena.clear();
+            let (a0, len0, rho2, leaf) = capsule(0.0, t_end);
+            collect_hits(a0, dir, len0, rho2, &self.near, arena);
+            for &(p, mask) in &self.close {
                 // the points near another circle, not this one
-                for &(p, mask) in &self.close {
-                    if !near_to(mask, i) && disc_hits(cc, dir, len, rho * rho, p) {
-                        return false;
-                    }
+                if !near_to(mask, i) && disc_hits(a0, dir, len0, rho2, p) {
+                    arena.push(p);
                 }
             }
-            t_a = t_b;
+            if arena.is_empty() {
+                continue;
+            }
+            if leaf {
+                return false;
+            }
+            let all = arena.len();
+            if !descend(&capsule, &th_at, t_end, dir, (0.0, t_end), 0, 0..all, arena) {
+                return false;
+            }
         }
         // the points already too near: whatever the pairing of translation and rotation (a
         // base that stops translating before it stops turning), no circle comes nearer than at
@@ -588,6 +631,52 @@ impl Governor {
     }
 }
 
+/// The bounds of the piece of a stopping trajectory between two times, for one circle: the
+/// start of the centre's segment, its length, the squared radius of the swept disc, and
+/// whether the piece turns the centre little enough to be checked as it is.
+type Capsule = ([f64; 2], f64, f64, bool);
+
+/// Check the two halves (by heading) of the piece `span` whose bounds hold the points
+/// `arena[points]`: each half's points are appended to `arena` and checked further, down to
+/// pieces that need no halving, where any point inside is a hit (false). The arena holds at most
+/// `MAX_DEPTH + 1` subsets at a time (each is dropped once checked).
+#[allow(clippy::too_many_arguments)]
+fn descend(
+    capsule: &impl Fn(f64, f64) -> Capsule,
+    th_at: &impl Fn(f64) -> f64,
+    t_end: f64,
+    dir: [f64; 2],
+    span: (f64, f64),
+    depth: usize,
+    points: std::ops::Range<usize>,
+    arena: &mut Vec<[f64; 2]>,
+) -> bool {
+    let (t_a, t_b) = span;
+    let mid = 0.5 * (th_at(t_a).abs() + th_at(t_b).abs());
+    let t_m = time_at_turn(mid, th_at, t_end).clamp(t_a, t_b);
+    for half in [(t_a, t_m), (t_m, t_b)] {
+        let (a, len, rho2, leaf) = capsule(half.0, half.1);
+        let from = arena.len();
+        for k in points.clone() {
+            let p = arena[k];
+            if disc_hits(a, dir, len, rho2, p) {
+                arena.push(p);
+            }
+        }
+        let to = arena.len();
+        if to > from {
+            if leaf || depth + 1 >= MAX_DEPTH {
+                return false;
+            }
+            if !descend(capsule, th_at, t_end, dir, half, depth + 1, from..to, arena) {
+                return false;
+            }
+        }
+        arena.truncate(from);
+    }
+    true
+}
+
 /// The time in `[0, t_end]` at which the heading `th_at` has turned by `turn` in absolute value
 /// (by bisection; the heading turns monotonically).
 fn time_at_turn(turn: f64, th_at: &impl Fn(f64) -> f64, t_end: f64) -> f64 {
@@ -620,28 +709,68 @@ fn near_to(mask: u64, i: usize) -> bool {
     i < 64 && mask & (1 << i) != 0
 }
 
-/// Whether a disc of radius `rho` whose centre moves from `a` by `len` along the unit direction
-/// `dir` contains any of `points` at some time (at the start included).
-fn sweep_hits(a: [f64; 2], dir: [f64; 2], len: f64, rho: f64, points: &[[f64; 2]]) -> bool {
-    let rho2 = rho * rho;
-    points.iter().any(|&p| disc_hits(a, dir, len, rho2, p))
+/// Points as two coordinate arrays (the sweep's loop runs several points at a time).
+#[derive(Debug, Clone, Default)]
+struct Points {
+    x: Vec<f64>,
+    y: Vec<f64>,
+}
+
+impl Points {
+    fn clear(&mut self) {
+        self.x.clear();
+        self.y.clear();
+    }
+
+    fn push(&mut self, p: [f64; 2]) {
+        self.x.push(p[0]);
+        self.y.push(p[1]);
+    }
+}
+
+/// Append to `out` the points that a disc of radius `sqrt(rho2)` whose centre moves from `a`
+/// by `len` along the unit direction `dir` contains at some time (at the start included): the
+/// points nearer than that to the segment the centre runs along. Blocks of points without a
+/// hit are tested branch-free, so that the compiler runs several at a time.
+fn collect_hits(
+    a: [f64; 2],
+    dir: [f64; 2],
+    len: f64,
+    rho2: f64,
+    points: &Points,
+    out: &mut Vec<[f64; 2]>,
+) {
+    const BLOCK: usize = 32;
+    let d2 = |x: f64, y: f64| {
+        let (qx, qy) = (x - a[0], y - a[1]);
+        let t = (qx * dir[0] + qy * dir[1]).clamp(0.0, len);
+        let (dx, dy) = (qx - t * dir[0], qy - t * dir[1]);
+        dx * dx + dy * dy
+    };
+    for (xs, ys) in points.x.chunks(BLOCK).zip(points.y.chunks(BLOCK)) {
+        let hits: u32 = xs
+            .iter()
+            .zip(ys)
+            .map(|(&x, &y)| (d2(x, y) < rho2) as u32)
+            .sum();
+        if hits > 0 {
+            out.extend(
+                xs.iter()
+                    .zip(ys)
+                    .filter(|(&x, &y)| d2(x, y) < rho2)
+                    .map(|(&x, &y)| [x, y]),
+            );
+        }
+    }
 }
 
 /// [`sweep_hits`] for one point, with `rho2 = rho^2`.
 #[inline]
 fn disc_hits(a: [f64; 2], dir: [f64; 2], len: f64, rho2: f64, p: [f64; 2]) -> bool {
-    let q = [p[0] - a[0], p[1] - a[1]];
-    let q2 = q[0] * q[0] + q[1] * q[1];
-    if q2 < rho2 {
-        return true;
-    }
-    let along = q[0] * dir[0] + q[1] * dir[1];
-    if along <= 0.0 || along * along > (len + rho2.sqrt()).powi(2) {
-        return false;
-    }
-    // the disc first touches the point at `along - sqrt(rho^2 - perp^2)`
-    let perp2 = q2 - along * along;
-    perp2 < rho2 && along - (rho2 - perp2).sqrt() <= len
+    let (qx, qy) = (p[0] - a[0], p[1] - a[1]);
+    let t = (qx * dir[0] + qy * dir[1]).clamp(0.0, len);
+    let (dx, dy) = (qx - t * dir[0], qy - t * dir[1]);
+    dx * dx + dy * dy < rho2
 }
 
 /// Where the points of a call came from.
