@@ -401,12 +401,18 @@ pub(crate) fn pair(obj: &Bound<'_, PyAny>, name: &str) -> PyResult<[f64; 2]> {
             return Ok([v[0], v[1]]);
         }
     }
+    let what = if name == "blackout" {
+        "(t_start, t_end)"
+    } else {
+        "(x, y)"
+    };
     Err(PyTypeError::new_err(format!(
-        "{name}: expected a pair (x, y) of numbers"
+        "{name}: expected a pair {what} of numbers"
     )))
 }
 
-/// Extract a triple (x, y, yaw).
+/// Extract a triple: a pose (x, y, yaw), or a velocity (vx, vy, omega) for `velocity` and
+/// `command`.
 pub(crate) fn triple(obj: &Bound<'_, PyAny>, name: &str) -> PyResult<[f64; 3]> {
     if let Ok((a, b, c)) = obj.extract::<(f64, f64, f64)>() {
         return Ok([a, b, c]);
@@ -414,8 +420,13 @@ pub(crate) fn triple(obj: &Bound<'_, PyAny>, name: &str) -> PyResult<[f64; 3]> {
     if let Ok(v) = obj.extract::<[f64; 3]>() {
         return Ok(v);
     }
+    let what = if name == "velocity" || name == "command" {
+        "(vx, vy, omega)"
+    } else {
+        "(x, y, yaw)"
+    };
     Err(PyTypeError::new_err(format!(
-        "{name}: expected a triple (x, y, yaw) of numbers"
+        "{name}: expected a triple {what} of numbers"
     )))
 }
 

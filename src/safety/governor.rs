@@ -19,6 +19,10 @@ const ROTATION_STEP: f64 = 0.02;
 /// At most this many halvings of a trajectory's turn (a faster turn inflates the circles more
 /// instead).
 const MAX_DEPTH: usize = 8;
+/// How far apart \[cycles\] a base that moves cycle by cycle may pair translation and rotation
+/// compared with the continuous model of the check (the property test of `tests/safety.rs`
+/// measures it against the simulator's base).
+const PAIRING: f64 = 0.5;
 /// Spacing \[m\] of the checks of circle motion near points already too near ...
 const CLOSE_STEP: f64 = 0.001;
 /// ... and how much \[m\] nearer than at the start such a point may come between checks.
@@ -564,7 +568,10 @@ impl Governor {
                 // a base that moves cycle by cycle pairs translation and rotation up to a
                 // cycle apart: when it turns, the origin range is widened by a cycle each side
                 let (s_a, s_b) = if turning {
-                    (s_at((t_a - lim.dt).max(0.0)), s_at(t_b + lim.dt))
+                    (
+                        s_at((t_a - PAIRING * lim.dt).max(0.0)),
+                        s_at(t_b + PAIRING * lim.dt),
+                    )
                 } else {
                     (s_at(t_a), s_at(t_b))
                 };
