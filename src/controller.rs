@@ -384,7 +384,12 @@ impl Controller {
             if speed > 0.0 {
                 let dir = [u[0] / speed, u[1] / speed];
                 let circles = self.footprint.circles();
-                let mut free = safety::free_distance(circles, &self.pts, dir);
+                // beyond what stopping from the fastest allowed speed needs, the bound does not
+                // bind: points farther than that are left out
+                let latency = lim.dt + sf.settings.latency;
+                let needed = self.params.safe_distance
+                    + lim.stopping_distance(self.params.v_max.max(speed), latency);
+                let mut free = safety::free_distance(circles, &self.pts, dir, needed);
                 if let Some(s) = scan {
                     // nothing is known beyond the sensor's range
                     let front = circles
@@ -393,10 +398,7 @@ impl Controller {
                         .fold(0.0, f64::max);
                     free = free.min(s.range_max - front);
                 }
-                let limit = lim.braking_speed(
-                    free - self.params.safe_distance,
-                    lim.dt + sf.settings.latency,
-                );
+                let limit = lim.braking_speed(free - self.params.safe_distance, latency);
                 report.speed_limit = limit;
                 if speed > limit {
                     u[0] *= limit / speed;

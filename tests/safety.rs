@@ -174,7 +174,7 @@ fn the_braking_bound_stops_before_the_free_distance() {
     let c = [Circle::new([0.0, 0.0], 0.3).unwrap()];
     // a wall beyond the fuzzy thresholds (2 m): the fuzzy command goes straight at v_max
     let wall: Vec<[f64; 2]> = (0..201).map(|i| [3.0, -10.0 + 0.1 * i as f64]).collect();
-    assert!((free_distance(&c, &wall, [1.0, 0.0]) - 2.7).abs() < 1e-12);
+    assert!((free_distance(&c, &wall, [1.0, 0.0], f64::INFINITY) - 2.7).abs() < 1e-12);
     // whatever direction the fuzzy command takes, its speed satisfies
     // v dt + v^2 / (2 a) <= free - d_s along it
     let mut binding = 0;
@@ -193,7 +193,7 @@ fn the_braking_bound_stops_before_the_free_distance() {
                 .step_points_moving(&wall, [5.0, 0.0], true, Some([v0, 0.0, 0.0]))
                 .unwrap();
             let dir = [cmd.heading.cos(), cmd.heading.sin()];
-            let free = free_distance(&c, &wall, dir);
+            let free = free_distance(&c, &wall, dir, f64::INFINITY);
             let want = lim.braking_speed(free - 0.2, lim.dt);
             assert!(
                 (cmd.safety.speed_limit - want).abs() < 1e-9,

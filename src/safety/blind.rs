@@ -15,8 +15,9 @@ pub(crate) struct BlindSectors {
     age: Vec<f64>,
     /// Scratch: whether each sector had one in this scan.
     seen: Vec<bool>,
-    /// The sector of each beam of the last scan layout ...
-    beam_sector: Vec<u32>,
+    /// The beams of the last scan layout as runs of consecutive beams in one sector
+    /// (sector, first beam, end) ...
+    runs: Vec<(u32, u32, u32)>,
     /// ... which is this: bits of mount yaw, angle_min, angle_increment; beam count.
     layout: Option<(u64, u64, u64, usize)>,
 }
@@ -27,7 +28,7 @@ impl BlindSectors {
         BlindSectors {
             age: vec![f64::INFINITY; n],
             seen: vec![false; n],
-            beam_sector: Vec::new(),
+            runs: Vec::new(),
             layout: None,
         }
     }
@@ -64,24 +65,33 @@ impl BlindSectors {
             n,
         );
         if self.layout != Some(key) {
-            // the beams' sectors, computed once per layout
-            let sectors: Vec<u32> = (0..n)
-                .map(|k| self.sector(yaw + scan.angle_min + k as f64 * scan.angle_increment) as u32)
-                .collect();
-            self.beam_sector = sectors;
+            // the beams' sectors, computed once per layout, as runs
+            self.runs.clear();
+            for k in 0..n {
+                let s = self.sector(yaw + scan.angle_min + k as f64 * scan.angle_increment) as u32;
+                match self.runs.last_mut() {
+                    Some(r) if r.0 == s => r.2 = k as u32 + 1,
+                    _ => self.runs.push((s, k as u32, k as u32 + 1)),
+                }
+            }
             self.layout = Some(key);
         }
         let rmin = scan.range_min;
-        for (&r, &s) in scan.ranges.iter().zip(&self.beam_sector) {
-            // Beam::Invalid: NaN, or finite and below range_min or not above zero
-            let invalid = r.is_nan() | (r.is_finite() & ((r < rmin) | (r <= 0.0)));
-            self.seen[s as usize] |= !invalid;
+        for &(s, a, b) in &self.runs {
+            let seen = &mut self.seen[s as usize];
+            // (a sector already seen needs no more beams)
+            if !*seen {
+                *seen = scan.ranges[a as usize..b as usize].iter().any(|&r| {
+                    // not Beam::Invalid: NaN, or finite and below range_min or not above zero
+                    !(r.is_nan() | (r.is_finite() & ((r < rmin) | (r <= 0.0))))
+                });
+            }
         }
-        debug_assert!(scan
-            .ranges
-            .iter()
-            .zip(&self.beam_sector)
-            .all(|(&r, &s)| matches!(scan.beam(r), Beam::Invalid) || self.seen[s as usize]));
+        debug_assert!(scan.ranges.iter().enumerate().all(|(k, &r)| matches!(
+            scan.beam(r),
+            Beam::Invalid
+        ) || self.seen
+            [self.sector(yaw + scan.angle_min + k as f64 * scan.angle_increment)]));
         for (a, &s) in self.age.iter_mut().zip(&self.seen) {
             *a = if s { 0.0 } else { *a + dt };
         }

@@ -102,16 +102,23 @@ impl Default for SafetyReport {
 }
 
 /// How far \[m\] the footprint can translate along the unit direction `dir` before a circle
-/// touches one of `points` (0 when one already overlaps; `+inf` when none is in the way).
-pub fn free_distance(circles: &[Circle], points: &[[f64; 2]], dir: [f64; 2]) -> f64 {
-    // a point farther from the line of travel than every circle's band cannot be hit
+/// touches one of `points` (0 when one already overlaps; `+inf` when none is in the way), up to
+/// `horizon`: points that no circle can reach within `horizon` of travel are left out, so a
+/// result above `horizon` means only "at least `horizon`".
+pub fn free_distance(circles: &[Circle], points: &[[f64; 2]], dir: [f64; 2], horizon: f64) -> f64 {
+    // a point farther from the line of travel than every circle's band cannot be hit, nor one
+    // farther from the origin than the circles reach plus the horizon
     let mut band = 0.0f64;
+    let mut reach = 0.0f64;
     for c in circles {
         band = band.max((c.center[0] * dir[1] - c.center[1] * dir[0]).abs() + c.radius);
+        reach = reach.max(c.center[0].hypot(c.center[1]) + c.radius);
     }
+    let far = reach + horizon.max(0.0);
+    let far2 = far * far;
     let mut best = f64::INFINITY;
     for p in points {
-        if (p[0] * dir[1] - p[1] * dir[0]).abs() > band {
+        if (p[0] * dir[1] - p[1] * dir[0]).abs() > band || p[0] * p[0] + p[1] * p[1] > far2 {
             continue;
         }
         for c in circles {
@@ -142,10 +149,14 @@ mod tests {
     fn free_distance_of_a_circle_to_a_wall() {
         let c = [Circle::new([0.0, 0.0], 0.3).unwrap()];
         let wall: Vec<[f64; 2]> = (0..41).map(|i| [1.0, -2.0 + 0.1 * i as f64]).collect();
-        assert!((free_distance(&c, &wall, [1.0, 0.0]) - 0.7).abs() < 1e-12);
-        assert_eq!(free_distance(&c, &wall, [-1.0, 0.0]), f64::INFINITY);
+        let h = f64::INFINITY;
+        assert!((free_distance(&c, &wall, [1.0, 0.0], h) - 0.7).abs() < 1e-12);
+        assert_eq!(free_distance(&c, &wall, [-1.0, 0.0], h), f64::INFINITY);
         // along the wall nothing is in the way
-        assert_eq!(free_distance(&c, &wall, [0.0, 1.0]), f64::INFINITY);
-        assert_eq!(free_distance(&c, &[[0.1, 0.0]], [0.0, 1.0]), 0.0);
+        assert_eq!(free_distance(&c, &wall, [0.0, 1.0], h), f64::INFINITY);
+        assert_eq!(free_distance(&c, &[[0.1, 0.0]], [0.0, 1.0], h), 0.0);
+        // beyond the horizon: "at least the horizon"
+        assert!(free_distance(&c, &wall, [1.0, 0.0], 0.5) >= 0.5);
+        assert!((free_distance(&c, &wall, [1.0, 0.0], 0.8) - 0.7).abs() < 1e-12);
     }
 }
