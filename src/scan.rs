@@ -160,7 +160,7 @@ impl<'a> LaserScan<'a> {
         }
     }
 
-    /// Whether beam range `r` (after [`LaserScan::return_range`]) is a return.
+    /// Whether beam range `r` (with `-inf` already read as [`LaserScan::too_close`]) is a return.
     #[inline]
     pub fn is_valid_range(&self, r: f64) -> bool {
         // finite, above zero, `range_min <= r <= range_max`: comparisons without branches for
