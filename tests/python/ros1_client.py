@@ -11,7 +11,9 @@ JSON object: ``{"phases": {name: [start, end]}, "twists": [[t, phase, lx, ly, az
 * ``stale``: odometry only, the scans stop.
 
 The robot stands at (1, 1) facing +y (yaw pi/2) in the odometry frame, the goal is (1, 4): 3 m
-straight ahead in the robot frame. Exits 3 if the node never connects.
+straight ahead in the robot frame. The odometry's twist is the last ``/cmd_vel`` received (a
+base that follows its command; the node's safety layer reads it as the present velocity), its
+pose stays. Exits 3 if the node never connects.
 """
 
 from __future__ import annotations
@@ -85,11 +87,14 @@ def main() -> int:
     twists: list[list] = []
     phase = ["connect"]
 
+    last = [0.0, 0.0, 0.0]
+
     def on_twist(msg: Twist) -> None:
         with lock:
             twists.append(
                 [time.monotonic() - t0, phase[0], msg.linear.x, msg.linear.y, msg.angular.z]
             )
+            last[:] = [msg.linear.x, msg.linear.y, msg.angular.z]
 
     scan_pub = rospy.Publisher("/scan", LaserScan, queue_size=1)
     odom_pub = rospy.Publisher("/odom", Odometry, queue_size=1)
@@ -126,6 +131,9 @@ def main() -> int:
         while time.monotonic() - t0 < end:
             stamp = rospy.Time.now()
             odom.header.stamp = stamp
+            with lock:
+                odom.twist.twist.linear.x, odom.twist.twist.linear.y = last[0], last[1]
+                odom.twist.twist.angular.z = last[2]
             odom_pub.publish(odom)
             if scan is not None:
                 scan.header.stamp = stamp

@@ -39,7 +39,7 @@ CLIENT = HERE / "ros1_client.py"
 ROS_PYTHON = os.environ.get("FUZZYAVOID_ROS1_PYTHON", "/usr/bin/python3")
 SYSTEM_PATH = "/usr/bin:/bin:/usr/sbin:/sbin"
 SCAN_TIMEOUT = 0.5
-PHASE_TIME = 2.0
+PHASE_TIME = 3.0
 
 
 def _unavailable(reason: str) -> None:
@@ -210,9 +210,15 @@ def _check_common(data: dict, v_max: float) -> None:
 def test_node_drives_stops_and_avoids(master):
     data = _run_scenario(master, ["__name:=fuzzyavoid"])
     _check_common(data, 0.5)
-    # free space, goal 3 m ahead in the robot frame (odometry yaw 90 deg): straight ahead
-    for _, _, lx, ly, az in _window(data, "free", 0.5):
-        assert lx > 0.4 and abs(ly) < 0.05 and az == 0.0, (lx, ly, az)
+    # free space, goal 3 m ahead in the robot frame (odometry yaw 90 deg): straight ahead, the
+    # speed rising by at most a_max dt = 0.05 m/s per cycle from rest (the default mode's
+    # dynamic window; the odometry's twist follows the command), then at full speed
+    rows = _window(data, "free", 0.0)
+    for (_, _, lx0, ly0, _), (_, _, lx, ly, az) in zip(rows, rows[1:]):
+        assert math.hypot(lx - lx0, ly - ly0) <= 0.05 + 1e-6, (lx0, lx)
+        assert abs(ly) < 0.05 and az == 0.0, (lx, ly, az)
+    for _, _, lx, ly, az in _window(data, "free", 1.6):
+        assert lx > 0.4, (lx, ly, az)
     # wall 1.5 m ahead, goal behind it: slows down or moves off the straight line
     for _, _, lx, ly, _ in _window(data, "wall", 0.5):
         speed, heading = math.hypot(lx, ly), math.atan2(ly, lx)
