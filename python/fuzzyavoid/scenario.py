@@ -1,4 +1,4 @@
-"""Scenario files: one TOML file fully describes one simulated run (SPEC section 7).
+"""Scenario files: one TOML file fully describes one simulated run.
 
 A scenario gives the robot (footprint), the controller parameters, the motion limits, the
 simulated lidar, the obstacles, the start pose, the goal and the time limit::
@@ -39,9 +39,8 @@ simulated lidar, the obstacles, the start pose, the goal and the time limit::
 
 Units: metres, seconds, radians. Degrees appear only under keys whose name ends in ``_deg``
 (``angle_deg``, ``omega_max_deg``, ``alpha_max_deg``, ``fov_deg``, ``yaw_deg``) and as the third
-element of ``start.pose``, which SPEC section 7 defines as ``[x, y, yaw_deg]``. Every angle key
-has a radian twin without the suffix (``angle``, ``omega_max``, ``alpha_max``, ``fov``, ``yaw``);
-give one of the two, not both.
+element of ``start.pose`` (``[x, y, yaw_deg]``). Every angle key has a radian twin without the
+suffix (``angle``, ``omega_max``, ``alpha_max``, ``fov``, ``yaw``); give one of the two, not both.
 
 Defaults are the paper's values (Yorozu & Takahashi 2016, section 4.2 and Table 3): the robot
 is the proposed one (body radius 0.35 m, two arms of radius 0.25 m on axes (0, +-0.25) at
@@ -127,8 +126,9 @@ class ScenarioError(ValueError):
 
 @dataclass(frozen=True)
 class ArmSpec:
-    """One arm of the footprint (SPEC section 1): circle of ``radius`` at ``length`` from
-    ``axis`` (robot frame, metres), joint angle ``angle`` in radians (0 = forward)."""
+    """One arm of the footprint (docs/ALGORITHM.md, "Readings of the paper"): circle of
+    ``radius`` at ``length`` from ``axis`` (robot frame, metres), joint angle ``angle`` in
+    radians (0 = forward)."""
 
     side: str
     axis: Point
@@ -180,7 +180,7 @@ class RobotSpec:
 
 @dataclass(frozen=True)
 class ControllerSpec:
-    """Controller parameters (SPEC sections 3, 4, 4a); SI units, ``omega_max`` in rad/s."""
+    """Controller parameters (the ``Params`` keywords); SI units, ``omega_max`` in rad/s."""
 
     safe_distance: float = 0.2
     t_threshold: float = 2.0
@@ -239,6 +239,10 @@ class SensorSpec:
     blackout: tuple[float, float] | None = None
 
 
+#: The safety layer's defaults, as the extension defines them (one place for them).
+_SAFETY_DEFAULTS: dict[str, Any] = Safety().as_dict()
+
+
 @dataclass(frozen=True)
 class SafetySpec:
     """The safety layer after the fuzzy command (``[safety]``): the ``governor`` (both modes),
@@ -248,14 +252,14 @@ class SafetySpec:
     for ``blind_time`` [s] within ``blind_half_angle`` [rad] of the motion. The motion limits
     are those of ``[motion]``."""
 
-    governor: bool = True
-    window: bool = True
-    braking: bool = True
-    margin: float = 0.005
-    latency: float = 0.0
-    sectors: int = 36
-    blind_time: float = 0.5
-    blind_half_angle: float = math.radians(60.0)
+    governor: bool = _SAFETY_DEFAULTS["governor"]
+    window: bool = _SAFETY_DEFAULTS["window"]
+    braking: bool = _SAFETY_DEFAULTS["braking"]
+    margin: float = _SAFETY_DEFAULTS["margin"]
+    latency: float = _SAFETY_DEFAULTS["latency"]
+    sectors: int = _SAFETY_DEFAULTS["sectors"]
+    blind_time: float = _SAFETY_DEFAULTS["blind_time"]
+    blind_half_angle: float = _SAFETY_DEFAULTS["blind_half_angle"]
 
     def safety(self, motion: MotionSpec | None = None) -> Safety:
         """The native :class:`fuzzyavoid.Safety` (with the limits of ``motion``)."""
@@ -363,7 +367,7 @@ class Scenario:
     ``start`` is ``(x, y, yaw)`` with yaw in radians, ``goal`` ``(x, y)``, both world frame;
     ``tolerance`` is the goal tolerance [m], ``max_time`` the time limit [s]; the episode is
     stuck when the robot moved less than ``stuck_distance`` [m] in the last ``stuck_window``
-    [s] (SPEC section 6: 0.05 m in 10 s). ``source`` names
+    [s] (by default 0.05 m in 10 s; docs/ALGORITHM.md, "Simulator"). ``source`` names
     the file or built-in the scenario came from (not part of the scenario's content).
     """
 
@@ -986,22 +990,26 @@ def _parse_blackout(t: _Table) -> tuple[float, float] | None:
 
 
 def _parse_safety(t: _Table) -> SafetySpec:
-    """The ``[safety]`` table."""
+    """The ``[safety]`` table (defaults: :class:`SafetySpec`'s, the extension's own)."""
+    d = SafetySpec()
     s = SafetySpec(
-        governor=t.boolean("governor", True),
-        window=t.boolean("window", True),
-        braking=t.boolean("braking", True),
-        margin=_non_negative(t.key("margin"), t.number("margin", 0.005)),
-        latency=_non_negative(t.key("latency"), t.number("latency", 0.0)),
+        governor=t.boolean("governor", d.governor),
+        window=t.boolean("window", d.window),
+        braking=t.boolean("braking", d.braking),
+        margin=_non_negative(t.key("margin"), t.number("margin", d.margin)),
+        latency=_non_negative(t.key("latency"), t.number("latency", d.latency)),
         sectors=int(
             _check(
-                t.key("sectors"), t.integer("sectors", 36), lambda n: 4 <= n <= 3600, "in 4..3600"
+                t.key("sectors"),
+                t.integer("sectors", d.sectors),
+                lambda n: 4 <= n <= 3600,
+                "in 4..3600",
             )
         ),
-        blind_time=_positive(t.key("blind_time"), t.number("blind_time", 0.5)),
+        blind_time=_positive(t.key("blind_time"), t.number("blind_time", d.blind_time)),
         blind_half_angle=_check(
             t.angle_key("blind_half_angle"),
-            t.angle("blind_half_angle", math.radians(60.0)),
+            t.angle("blind_half_angle", d.blind_half_angle),
             lambda x: 0 < x <= math.pi,
             "in (0, 180] degrees",
         ),

@@ -13,6 +13,15 @@ use pyo3::exceptions::PyValueError;
 use pyo3::prelude::*;
 use pyo3::types::PyDict;
 
+/// The defaults of the settings (`GovernorConfig::DEFAULT`). The signatures below write them out
+/// as numbers, so that Python shows them; these checks keep the two the same at compile time.
+const D: GovernorConfig = GovernorConfig::DEFAULT;
+const _: () = assert!(D.safe_distance == 0.2 && D.margin == 0.005 && D.latency == 0.0);
+const _: () = assert!(D.limits.a_max == 0.5 && D.limits.dt == 0.1);
+const _: () = assert!(D.limits.alpha_max == 1.0471975511965976);
+const _: () = assert!(D.sectors == 36 && D.blind_time == 0.5);
+const _: () = assert!(D.blind_half_angle == 1.0471975511965976);
+
 named_args! {
     g_governor: bool_arg -> bool = "governor";
     g_window: bool_arg -> bool = "window";
@@ -82,8 +91,8 @@ pub struct PySafety {
 impl PySafety {
     #[new]
     #[pyo3(signature = (*, governor=true, window=true, braking=true, margin=0.005, a_max=0.5,
-                        alpha_max=std::f64::consts::PI / 3.0, dt=0.1, latency=0.0, sectors=36,
-                        blind_time=0.5, blind_half_angle=std::f64::consts::PI / 3.0))]
+                        alpha_max=1.0471975511965976, dt=0.1, latency=0.0, sectors=36,
+                        blind_time=0.5, blind_half_angle=1.0471975511965976))]
     #[allow(clippy::too_many_arguments)]
     fn new(
         #[pyo3(from_py_with = g_governor)] governor: bool,
@@ -99,7 +108,7 @@ impl PySafety {
         #[pyo3(from_py_with = g_blind_half_angle)] blind_half_angle: f64,
     ) -> PyResult<Self> {
         let settings = settings(
-            0.2,
+            D.safe_distance,
             margin,
             a_max,
             alpha_max,
@@ -197,8 +206,8 @@ pub struct PyGovernor {
 impl PyGovernor {
     #[new]
     #[pyo3(signature = (footprint, *, safe_distance=0.2, margin=0.005, a_max=0.5,
-                        alpha_max=std::f64::consts::PI / 3.0, dt=0.1, latency=0.0, sectors=36,
-                        blind_time=0.5, blind_half_angle=std::f64::consts::PI / 3.0))]
+                        alpha_max=1.0471975511965976, dt=0.1, latency=0.0, sectors=36,
+                        blind_time=0.5, blind_half_angle=1.0471975511965976))]
     #[allow(clippy::too_many_arguments)]
     fn new(
         #[pyo3(from_py_with = a_footprint_req)] footprint: PyRef<'_, super::PyFootprint>,

@@ -28,7 +28,7 @@ const CLOSE_STEP: f64 = 0.001;
 /// ... and how much \[m\] nearer than at the start such a point may come between checks.
 const CLOSE_SLACK: f64 = 0.0005;
 /// Scale steps of the search for the largest safe fraction of a command.
-const BISECTIONS: usize = 5;
+const BISECTIONS: usize = 4;
 
 /// Settings of the [`Governor`].
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -55,19 +55,23 @@ pub struct GovernorConfig {
 
 impl Default for GovernorConfig {
     fn default() -> Self {
-        GovernorConfig {
-            safe_distance: 0.2,
-            margin: 0.005,
-            limits: MotionLimits::default(),
-            latency: 0.0,
-            sectors: 36,
-            blind_time: 0.5,
-            blind_half_angle: 60f64.to_radians(),
-        }
+        GovernorConfig::DEFAULT
     }
 }
 
 impl GovernorConfig {
+    /// The defaults: `d_s` 0.2 m, margin 5 mm, the simulator's limits, no latency, 36 sectors,
+    /// 0.5 s, 60 degrees.
+    pub const DEFAULT: GovernorConfig = GovernorConfig {
+        safe_distance: 0.2,
+        margin: 0.005,
+        limits: MotionLimits::DEFAULT,
+        latency: 0.0,
+        sectors: 36,
+        blind_time: 0.5,
+        blind_half_angle: super::limits::SIXTY_DEGREES,
+    };
+
     /// Check every field; the error names the field.
     pub fn validate(&self) -> Result<()> {
         non_negative("safe_distance", self.safe_distance)?;
@@ -315,7 +319,7 @@ impl Governor {
         scan.validate()?;
         let mut points = std::mem::take(&mut self.points);
         self.trig.points(scan, &mut points);
-        let g = self.govern_checked(scan_or_points::Scan(scan), &points, command, velocity);
+        let g = self.govern_checked(Source::Scan(scan), &points, command, velocity);
         self.points = points;
         g
     }
@@ -330,7 +334,7 @@ impl Governor {
         velocity: Option<[f64; 3]>,
     ) -> Result<Governed> {
         validate_points(points)?;
-        self.govern_checked(scan_or_points::Points, points, command, velocity)
+        self.govern_checked(Source::Points, points, command, velocity)
     }
 
     /// The controller's entry: `points` are `scan`'s returns (or the user's points when `scan`
@@ -343,15 +347,15 @@ impl Governor {
         velocity: Option<[f64; 3]>,
     ) -> Result<Governed> {
         let src = match scan {
-            Some(s) => scan_or_points::Scan(s),
-            None => scan_or_points::Points,
+            Some(s) => Source::Scan(s),
+            None => Source::Points,
         };
         self.govern_checked(src, points, command, velocity)
     }
 
     fn govern_checked(
         &mut self,
-        src: scan_or_points,
+        src: Source,
         points: &[[f64; 2]],
         command: [f64; 3],
         velocity: Option<[f64; 3]>,
@@ -361,8 +365,8 @@ impl Governor {
             check_velocity("velocity", v)?;
         }
         match src {
-            scan_or_points::Scan(s) => self.blind.observe(s, self.config.limits.dt),
-            scan_or_points::Points => self.blind.all_seen(),
+            Source::Scan(s) => self.blind.observe(s, self.config.limits.dt),
+            Source::Points => self.blind.all_seen(),
         }
         let v0 = velocity.unwrap_or(self.last);
         let g = self.decide(points, command, v0);
@@ -454,10 +458,10 @@ impl Governor {
             |gov: &mut Self, s: f64| gov.trajectory_is_safe([s * u[0], s * u[1], s * u[2]], v0);
         let kept = if safe(self, 1.0) {
             1.0
-        } else if !safe(self, 0.0) {
-            0.0
         } else {
-            // the largest safe fraction, by bisection (0 is safe, 1 is not)
+            // the largest safe fraction to 1/16, by bisection (1 is not safe; the stop is the
+            // answer when no fraction is, whether or not the stop itself keeps the clearance:
+            // nothing brakes harder)
             let (mut lo, mut hi) = (0.0, 1.0);
             for _ in 0..BISECTIONS {
                 let mid = 0.5 * (lo + hi);
@@ -781,9 +785,8 @@ fn disc_hits(a: [f64; 2], dir: [f64; 2], len: f64, rho2: f64, p: [f64; 2]) -> bo
 }
 
 /// Where the points of a call came from.
-#[allow(non_camel_case_types)]
 #[derive(Clone, Copy)]
-enum scan_or_points<'a> {
+enum Source<'a> {
     Scan(&'a LaserScan<'a>),
     Points,
 }

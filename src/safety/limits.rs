@@ -4,6 +4,10 @@
 use crate::distance::hypot;
 use crate::error::{finite, positive, Error, Result};
 
+/// 60 degrees in radians, as `60f64.to_radians()` rounds it (1.0471975511965976, an ulp below
+/// `FRAC_PI_3`): the paper's limits, written the same way everywhere.
+pub(crate) const SIXTY_DEGREES: f64 = 1.047_197_551_196_597_6;
+
 /// Motion limits of an omnidirectional base. Defaults: the paper's (0.5 m/s^2, 60 deg/s^2,
 /// 0.1 s), the same as the simulator's.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -18,15 +22,18 @@ pub struct MotionLimits {
 
 impl Default for MotionLimits {
     fn default() -> Self {
-        MotionLimits {
-            a_max: 0.5,
-            alpha_max: 60f64.to_radians(),
-            dt: 0.1,
-        }
+        MotionLimits::DEFAULT
     }
 }
 
 impl MotionLimits {
+    /// The defaults: 0.5 m/s^2, 60 deg/s^2, 0.1 s.
+    pub const DEFAULT: MotionLimits = MotionLimits {
+        a_max: 0.5,
+        alpha_max: SIXTY_DEGREES,
+        dt: 0.1,
+    };
+
     /// Check every field; the error names the field.
     pub fn validate(&self) -> Result<()> {
         positive("a_max", self.a_max)?;
@@ -88,6 +95,12 @@ pub fn check_velocity(name: &str, v: [f64; 3]) -> Result<()> {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn sixty_degrees_is_what_to_radians_gives() {
+        assert_eq!(SIXTY_DEGREES.to_bits(), 60f64.to_radians().to_bits());
+        assert_eq!(MotionLimits::default().alpha_max, 60f64.to_radians());
+    }
 
     #[test]
     fn braking_speed_inverts_stopping_distance() {

@@ -56,19 +56,7 @@ impl SafetyConfig {
         governor: false,
         window: false,
         braking: false,
-        settings: GovernorConfig {
-            safe_distance: 0.2,
-            margin: 0.005,
-            limits: MotionLimits {
-                a_max: 0.5,
-                alpha_max: std::f64::consts::PI / 3.0,
-                dt: 0.1,
-            },
-            latency: 0.0,
-            sectors: 36,
-            blind_time: 0.5,
-            blind_half_angle: std::f64::consts::PI / 3.0,
-        },
+        settings: GovernorConfig::DEFAULT,
     };
 
     /// Whether any stage runs.
