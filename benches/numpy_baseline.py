@@ -1,5 +1,5 @@
-"""A straightforward vectorised NumPy implementation of the paper mode (eq. 3-21 as the
-specification writes them), for comparison with the Rust controller.
+"""A straightforward vectorised NumPy implementation of the paper mode (eq. 3-21 with the
+readings of docs/ALGORITHM.md, "Readings of the paper"), for comparison with the Rust controller.
 
 Every membership function is an array over the direction grid, built from (points x circles x
 bins) arrays: O(M N) memory and work, no loop over bins. The segmentation of eq. 10, 11 loops

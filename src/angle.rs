@@ -1,4 +1,5 @@
-//! Angle conventions of SPEC section 0 (REP-103: CCW from the robot's front, radians).
+//! Angle conventions (`docs/ALGORITHM.md`, "Conventions"; REP-103: CCW from the robot's front,
+//! radians).
 
 use std::f64::consts::{FRAC_PI_2, PI, TAU};
 

@@ -1,4 +1,5 @@
-//! The controller: one cycle of translational and rotational inference (SPEC sections 3-5).
+//! The controller: one cycle of translational and rotational inference (paper section 3;
+//! `docs/ALGORITHM.md`).
 //!
 //! All buffers live in the [`Controller`]; once warm (after a step with at least as many
 //! points), a step allocates nothing.
@@ -31,7 +32,7 @@ const TIGHT_SLACK: f64 = 0.3;
 /// D8: spacing of the virtual points across a gap the robot cannot pass \[m\].
 pub const VIRTUAL_SPACING: f64 = 0.05;
 
-/// The command of one cycle (SPEC section 5). Robot frame, SI units.
+/// The command of one cycle (`docs/ALGORITHM.md`, "Command and explain()"). Robot frame, SI units.
 #[derive(Debug, Clone, Copy, PartialEq, Default)]
 pub struct Command {
     /// Forward velocity \[m/s\].
@@ -56,7 +57,8 @@ pub struct Command {
     pub safety: SafetyReport,
 }
 
-/// Every membership function of the last cycle, on the direction grid (SPEC section 9).
+/// Every membership function of the last cycle, on the direction grid (`docs/ALGORITHM.md`,
+/// "Command and explain()").
 #[derive(Debug, Clone, Default, PartialEq)]
 pub struct Memberships {
     /// Translational obstacle MF (eq. 3, 4).
@@ -919,12 +921,12 @@ fn grow<T: Copy>(v: &mut Vec<T>, n: usize, fill: T) {
     }
 }
 
-/// `points` in the order of `(atan2(y, x), |P|, index)` (SPEC 2), into `pts` (`keys`, `order`:
-/// scratch). The keys come from [`atan2_fast`](crate::angle::atan2_fast); two keys closer than
-/// twice its error are compared by `atan2` itself, equal angles by `hypot`, so the order is
-/// exactly that of `(atan2, hypot, index)`. A sequence already in that order, or in that order
-/// but for where it starts (a scan from another first beam: one descent, and the last point
-/// before the first), is copied as it is or rotated after an O(M) check; anything else is
+/// `points` in the order of `(atan2(y, x), |P|, index)` (`docs/ALGORITHM.md`, "Scan input"), into
+/// `pts` (`keys`, `order`: scratch). The keys come from [`atan2_fast`](crate::angle::atan2_fast);
+/// two keys closer than twice its error are compared by `atan2` itself, equal angles by `hypot`, so
+/// the order is exactly that of `(atan2, hypot, index)`. A sequence already in that order, or in
+/// that order but for where it starts (a scan from another first beam: one descent, and the last
+/// point before the first), is copied as it is or rotated after an O(M) check; anything else is
 /// sorted.
 fn angular_order(
     points: &[[f64; 2]],

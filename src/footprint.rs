@@ -59,8 +59,9 @@ impl std::str::FromStr for Side {
 
 /// A moving part: a circle of `radius` at distance `length` from the joint `axis`.
 ///
-/// Centre (SPEC section 1): left `A + L (cos t, sin t)`, right `A + L (cos t, -sin t)`;
-/// `angle = 0` points the arm forward, positive angles swing it outward.
+/// Centre (paper section 2; `docs/ALGORITHM.md`, "Readings of the paper"): left
+/// `A + L (cos t, sin t)`, right `A + L (cos t, -sin t)`; `angle = 0` points the arm forward,
+/// positive angles swing it outward.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Arm {
     /// Mounting side.
@@ -89,7 +90,7 @@ impl Arm {
         Ok(())
     }
 
-    /// The arm's circle (SPEC section 1).
+    /// The arm's circle (`docs/ALGORITHM.md`, "Readings of the paper").
     pub fn circle(&self) -> Circle {
         let (s, c) = self.angle.sin_cos();
         let sy = match self.side {
@@ -255,7 +256,7 @@ impl Footprint {
     }
 
     /// The narrowest travel direction `phi_star` on a 0.1 degree grid, in [-pi/2, pi/2),
-    /// ties broken towards 0 (SPEC section 1).
+    /// ties broken towards 0 (`docs/ALGORITHM.md`, "Readings of the paper").
     pub fn narrowest_direction(&self) -> f64 {
         let grid = DirectionGrid::new(3600).expect("3600 is a valid grid size");
         wrap_half(self.tables(&grid).phi_star)
@@ -351,7 +352,8 @@ pub(crate) fn width_of(circles: &[Circle], c: f64, s: f64) -> f64 {
     hi - lo
 }
 
-/// `l_R`, `w_R` on the direction grid and the derived values of SPEC section 1.
+/// `l_R`, `w_R` on the direction grid and the derived values `w_min`, `w_max`, `phi_star`
+/// (`docs/ALGORITHM.md`, "Footprint").
 #[derive(Debug, Clone, Default, PartialEq)]
 pub struct FootprintTables {
     /// `l_R(phi_k)` (eq. 1).

@@ -1,5 +1,5 @@
-//! Segmentation and gaps (paper section 3.2.1, SPEC section 4): edges (eq. 10), obstacle gaps
-//! and movable gaps (eq. 11).
+//! Segmentation and gaps (paper section 3.2.1; `docs/ALGORITHM.md`, "Readings of the paper"): edges
+//! (eq. 10), obstacle gaps and movable gaps (eq. 11).
 
 use crate::distance::hypot;
 
@@ -171,7 +171,7 @@ pub struct GapFinder {
 }
 
 impl GapFinder {
-    /// Edges (eq. 10) and obstacle gaps (SPEC 4) of `pts`, the points with `|P| < r_l_th` in
+    /// Edges (eq. 10) and obstacle gaps (eq. 11) of `pts`, the points with `|P| < r_l_th` in
     /// angular order. An edge follows point j when `|P_{j+1} - P_j| > 2 d_s`; with `cyclic`
     /// (full-circle scan) the last and first points are consecutive too. Every gap is appended
     /// to `out` (movable or not; see [`is_movable`]).

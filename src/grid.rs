@@ -1,6 +1,6 @@
-//! The membership grid: N direction bins `phi_k = -pi + 2 pi k / N` (SPEC section 0), the
-//! argmax-with-ties rule, arcs of bins, and the interval-minimum painter that turns eq. 3/4
-//! and the free-distance scan of eq. 15 into O(M log M + N) work.
+//! The membership grid: N direction bins `phi_k = -pi + 2 pi k / N` (`docs/ALGORITHM.md`,
+//! "Conventions"), the argmax-with-ties rule, arcs of bins, and the interval-minimum painter that
+//! turns eq. 3/4 and the free-distance scan of eq. 15 into O(M log M + N) work.
 
 use crate::angle::{wrap, wrap_half};
 use crate::error::{Error, Result};
@@ -146,7 +146,7 @@ pub(crate) fn wrap_half_near(a: f64) -> f64 {
 /// Largest supported number of direction bins.
 pub const MAX_DIRECTIONS: usize = 1 << 17;
 
-/// Tolerance of the argmax-with-ties rule (SPEC section 0).
+/// Tolerance of the argmax-with-ties rule (`docs/ALGORITHM.md`, "Conventions").
 pub const TIE_EPS: f64 = 1e-12;
 
 /// The direction grid with cached angles, cosines and sines.
@@ -239,8 +239,8 @@ impl DirectionGrid {
         (k as isize + shift).rem_euclid(self.len() as isize) as usize
     }
 
-    /// argmax with ties (SPEC section 0): among bins within [`TIE_EPS`] of the maximum, the one
-    /// with the smallest `|wrap(phi_k - preferred)|`, then the lowest k.
+    /// argmax with ties (`docs/ALGORITHM.md`, "Conventions"): among bins within [`TIE_EPS`] of the
+    /// maximum, the one with the smallest `|wrap(phi_k - preferred)|`, then the lowest k.
     pub fn argmax_with_ties(&self, value: impl Fn(usize) -> f64, preferred: f64) -> usize {
         self.argmax_within(value, preferred, TIE_EPS)
     }

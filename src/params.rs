@@ -1,4 +1,5 @@
-//! Controller parameters (SPEC sections 3, 4, 4a) and their validation.
+//! Controller parameters (paper sections 3.1, 3.2; the two modes: `docs/ALGORITHM.md`) and their
+//! validation.
 
 use crate::error::{non_negative, positive, Error, Result};
 use crate::grid::MAX_DIRECTIONS;
@@ -10,7 +11,8 @@ pub enum Mode {
     /// `docs/ALGORITHM.md`, each switchable in [`Departures`].
     #[default]
     Default,
-    /// The equations as printed, with the readings fixed by the spec. No departure is active.
+    /// The equations as printed, with the readings of `docs/ALGORITHM.md`, "Readings of the paper".
+    /// No departure is active.
     Paper,
 }
 
@@ -110,7 +112,7 @@ impl Default for Departures {
     }
 }
 
-/// Parameters of the controller. Field names follow the Python `Params` (SPEC section 9).
+/// Parameters of the controller. Field names are the keywords of the Python `Params`.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Params {
     /// Safe distance `d_s` \[m\] (0.2).

@@ -1,6 +1,6 @@
-//! Rotational motion (paper section 3.2, SPEC section 4): the gate, gap MFs (eq. 12-14), the
-//! free-space width and its MF (eq. 15), `r_mu_fix` (eq. 16), the rotational goal MF
-//! (eq. 17, 18), mixing and defuzzification (eq. 19-21).
+//! Rotational motion (paper section 3.2; `docs/ALGORITHM.md`, "Readings of the paper"): the gate,
+//! gap MFs (eq. 12-14), the free-space width and its MF (eq. 15), `r_mu_fix` (eq. 16), the
+//! rotational goal MF (eq. 17, 18), mixing and defuzzification (eq. 19-21).
 
 use crate::angle::wrap_half;
 use crate::distance::hypot;
@@ -10,9 +10,9 @@ use crate::grid::{wrap_half_diff, wrap_half_near, wrap_near, DirectionGrid, MinP
 use crate::translational::circle_window;
 use std::f64::consts::FRAC_PI_2;
 
-/// The gate (SPEC 4): with the footprint turned so its front faces the goal (`rotated`), is the
-/// travel direction `phi_g` free of every point in `near` (points with `|P| < t_l_th`)?
-/// `true` = open: no rotational obstacle MF is needed.
+/// The gate (`docs/ALGORITHM.md`, "Readings of the paper"): with the footprint turned so its front
+/// faces the goal (`rotated`), is the travel direction `phi_g` free of every point in `near`
+/// (points with `|P| < t_l_th`)? `true` = open: no rotational obstacle MF is needed.
 #[inline(never)]
 pub fn gate_open(rotated: &[Circle], near: &[(f64, [f64; 2])], phi_g: f64, d_s: f64) -> bool {
     let (s, c) = phi_g.sin_cos();
@@ -51,9 +51,9 @@ pub fn gate_open(rotated: &[Circle], near: &[(f64, [f64; 2])], phi_g: f64, d_s: 
     !rest.iter().any(|&(_, p)| blocks(p))
 }
 
-/// Free distance `D(alpha)` of eq. 15 (SPEC 4) on the grid: the smallest `|P_j|` among points
-/// (`near_r` = `(|P|, P)` with `|P| < r_l_th`, sorted by `|P|`) whose band of half-width
-/// `h = w_min / 2 + d_s` holds the direction, `r_l_th` where none does. Interval minimum.
+/// Free distance `D(alpha)` of eq. 15 on the grid: the smallest `|P_j|` among points (`near_r` =
+/// `(|P|, P)` with `|P| < r_l_th`, sorted by `|P|`) whose band of half-width `h = w_min / 2 + d_s`
+/// holds the direction, `r_l_th` where none does. Interval minimum.
 #[inline(never)]
 pub fn free_distance(
     grid: &DirectionGrid,

@@ -1,5 +1,5 @@
-//! Scan input (SPEC section 2): obstacle points in the robot frame, from an (M, 2) array or a
-//! ROS `sensor_msgs/LaserScan`-style polar scan.
+//! Scan input (`docs/ALGORITHM.md`, "Scan input"): obstacle points in the robot frame, from an
+//! (M, 2) array or a ROS `sensor_msgs/LaserScan`-style polar scan.
 
 use crate::error::{finite, Error, Result};
 use std::f64::consts::TAU;
@@ -122,7 +122,7 @@ impl<'a> LaserScan<'a> {
     }
 
     /// Whether the beams cover the full circle: `|N * increment| >= 2 pi - increment / 2`.
-    /// Only then is the point sequence cyclic in the gap search (SPEC section 4).
+    /// Only then is the point sequence cyclic in the gap search (eq. 10).
     pub fn is_full_circle(&self) -> bool {
         let inc = self.angle_increment.abs();
         self.ranges.len() as f64 * inc >= TAU - inc / 2.0

@@ -1,5 +1,6 @@
-//! Translational motion (paper section 3.1, SPEC section 3): collision windows and the
-//! obstacle MF (eq. 3, 4), the goal MF (eq. 5, 6), mixing and defuzzification (eq. 7-9).
+//! Translational motion (paper section 3.1; `docs/ALGORITHM.md`, "Readings of the paper"):
+//! collision windows and the obstacle MF (eq. 3, 4), the goal MF (eq. 5, 6), mixing and
+//! defuzzification (eq. 7-9).
 
 #[cfg(any(target_arch = "x86_64", test))]
 use crate::angle::{atan2_f32, atan2_f32_first_quadrant, ATAN2_F32_ERROR};
@@ -10,9 +11,10 @@ use crate::gaps::{segment_distance, Run, Runs};
 use crate::grid::{wrap_diff, wrap_near, ArcMinimum, DirectionGrid, MinPainter};
 use std::f64::consts::{FRAC_PI_2, PI, TAU};
 
-/// The collision window of one footprint circle for point `p` (eq. 3, SPEC 3): the travel
-/// directions `phi` with `|wrap(phi - center)| < half` bring the circle, inflated by `d_s`,
-/// onto `p`. Returns `(center, half)`; `half = pi/2` when `p` is already inside the margin.
+/// The collision window of one footprint circle for point `p` (eq. 3; `docs/ALGORITHM.md`,
+/// "Readings of the paper"): the travel directions `phi` with `|wrap(phi - center)| < half` bring
+/// the circle, inflated by `d_s`, onto `p`. Returns `(center, half)`; `half = pi/2` when `p` is
+/// already inside the margin.
 #[inline]
 pub fn circle_window(circle: &Circle, p: [f64; 2], d_s: f64) -> (f64, f64) {
     let qx = p[0] - circle.center[0];
@@ -537,7 +539,7 @@ fn span_or_exact(
     }
 }
 
-/// The window of eq. 3 (SPEC 3) of circle `ci` for point `p` as a span of bins
+/// The window of eq. 3 of circle `ci` for point `p` as a span of bins
 /// `(first, count)`, `first < N`, cyclic: the same bins as
 /// `grid.arc(circle_window(ci, p, d_s))`. The double-precision estimate ([`window_edges`],
 /// [`span_of_edges`]) decides unless an edge lies within [`EDGE_MARGIN`] of a bin, or the
@@ -892,7 +894,7 @@ pub(crate) fn nearest_in_windows_of(
 
 /// Interval minimum of eq. 4 (and of eq. 15's free distance, with one circle of radius
 /// `w_min / 2 + d_s` at the origin and `d_s = 0`): `out[k]` = the smallest `|P_j|` among the
-/// points `near` (`(|P|, P)`) whose window (union over `circles`, SPEC 3) holds bin k, or
+/// points `near` (`(|P|, P)`) whose window (union over `circles`, eq. 3) holds bin k, or
 /// `limit` where none does (points at `limit` or farther are skipped). Each window is located
 /// in O(1) ([`estimate_spans`], in a vectorised loop) and, unless a neighbour's window holds it
 /// ([`windows_to_record`]; points in scan order leave most windows out), recorded in O(1)

@@ -1,5 +1,5 @@
-//! A warm controller allocates nothing per step (SPEC section 5), proved with a counting
-//! global allocator (counting per thread). This file is its own test binary.
+//! A warm controller allocates nothing per step (`docs/ALGORITHM.md`, "Command and explain()"),
+//! proved with a counting global allocator (counting per thread). This file is its own test binary.
 
 mod common;
 use common::*;

@@ -1,5 +1,5 @@
 //! Controller-level tests: the gate, defuzzification ties, rotation off, and the invariants of
-//! SPEC section 5 as property tests.
+//! `docs/ALGORITHM.md`, "Command and explain()", as property tests.
 
 mod common;
 use common::*;

@@ -1,4 +1,5 @@
-//! The paper's Tables 1-3 (SPEC section 1) and the Table 2 snapshots (SPEC section 8), paper mode.
+//! The paper's Tables 1-3 and the Table 2 snapshots, paper mode (`docs/ALGORITHM.md`,
+//! "Verification of paper mode").
 
 mod common;
 use common::*;

@@ -1,5 +1,6 @@
-//! The simulator (SPEC section 6): ray casting, noise, kinematics, collision and clearance,
-//! validation, and whole episodes including the paper-4.2 scenario (SPEC section 8).
+//! The simulator (`docs/ALGORITHM.md`, "Simulator"): ray casting, noise, kinematics, collision
+//! and clearance, validation, and whole episodes including the paper-4.2 scenario
+//! (`docs/ALGORITHM.md`, "Built-in scenarios").
 
 mod common;
 use common::*;
@@ -29,7 +30,7 @@ fn rect(name: &str, x: [f64; 2], y: [f64; 2]) -> Obstacle {
     obstacle(name, ObstacleShape::from_ranges(x, y))
 }
 
-/// The paper-4.2 layout (SPEC section 8).
+/// The paper-4.2 layout (`docs/ALGORITHM.md`, "Built-in scenarios").
 fn paper_42_world() -> World {
     World::new(vec![
         segment("left wall", [-1.0, 1.2], [9.0, 1.2]),

@@ -51,7 +51,7 @@ pub fn disc(r: f64) -> Footprint {
     .unwrap()
 }
 
-/// paper-4.2 (SPEC section 8): a 2.4 m passage with three boxes.
+/// paper-4.2 (`docs/ALGORITHM.md`, "Built-in scenarios"): a 2.4 m passage with three boxes.
 pub fn paper_42() -> World {
     World::new(vec![
         segment("left wall", [-1.0, 1.2], [9.0, 1.2]),
@@ -63,7 +63,8 @@ pub fn paper_42() -> World {
     .unwrap()
 }
 
-/// paper-4.1 (SPEC section 8): two posts of radius 0.40 at x = 1.5, y = +-(w_G / 2 + 0.40).
+/// paper-4.1 (`docs/ALGORITHM.md`, "Built-in scenarios"): two posts of radius 0.40 at x = 1.5,
+/// y = +-(w_G / 2 + 0.40).
 pub fn paper_41(w_gap: f64) -> World {
     let y = w_gap / 2.0 + 0.40;
     World::new(vec![

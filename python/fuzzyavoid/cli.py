@@ -1,4 +1,4 @@
-"""The ``fuzzyavoid`` command line (SPEC sections 7 and 9).
+"""The ``fuzzyavoid`` command line (docs/ALGORITHM.md, "Scenario files and the command line").
 
 ::
 

@@ -1,4 +1,5 @@
-"""Run a :class:`~fuzzyavoid.scenario.Scenario` in the native simulator (SPEC section 6).
+"""Run a :class:`~fuzzyavoid.scenario.Scenario` in the native simulator (docs/ALGORITHM.md,
+"Simulator").
 
 >>> from fuzzyavoid.scenario import load_builtin
 >>> from fuzzyavoid.sim import run
@@ -61,8 +62,8 @@ __all__ = [
 #: Columns of :attr:`Result.trajectory`; vx, vy are robot frame, yaw in radians.
 TRAJECTORY_COLUMNS: tuple[str, ...] = ("t", "x", "y", "yaw", "vx", "vy", "omega")
 
-#: Keys of :meth:`Result.to_json_dict`: SPEC section 9, then ``outcome``, ``name``, ``mode``
-#: (and ``trajectory`` when asked for).
+#: Keys of :meth:`Result.to_json_dict`, in order (docs/ALGORITHM.md, "Scenario files and the command
+#: line"), and ``trajectory`` when asked for.
 JSON_KEYS: tuple[str, ...] = (
     "reached",
     "collided",
@@ -112,7 +113,7 @@ class SimulatorUnavailableError(RuntimeError):
 
 @dataclass(frozen=True, eq=False)
 class Result:
-    """The outcome of one episode (SPEC sections 6 and 9).
+    """The outcome of one episode (docs/ALGORITHM.md, "Simulator").
 
     ``time`` [s], ``path_length`` [m], clearances [m] (distance from the footprint to the
     obstacle; ``clearance`` maps obstacle name -> its minimum over the run), rotations in

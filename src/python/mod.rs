@@ -430,7 +430,8 @@ pub(crate) fn triple(obj: &Bound<'_, PyAny>, name: &str) -> PyResult<[f64; 3]> {
     )))
 }
 
-/// One moving part of the footprint (paper section 2, SPEC section 1).
+/// One moving part of the footprint (paper section 2; `docs/ALGORITHM.md`, "Readings of the
+/// paper").
 #[pyclass(name = "Arm", module = "fuzzyavoid._core", frozen, skip_from_py_object)]
 #[derive(Clone)]
 pub struct PyArm {
@@ -682,7 +683,8 @@ impl PyFootprint {
     }
 }
 
-/// Controller parameters (SPEC sections 3, 4, 4a); radians and SI units.
+/// Controller parameters (paper sections 3.1, 3.2; the two modes: `docs/ALGORITHM.md`); radians
+/// and SI units.
 #[pyclass(
     name = "Params",
     module = "fuzzyavoid._core",
@@ -864,7 +866,8 @@ impl PyParams {
     }
 }
 
-/// The command of one cycle (SPEC section 5): robot frame, SI units.
+/// The command of one cycle (`docs/ALGORITHM.md`, "Command and explain()"): robot frame, SI
+/// units.
 #[pyclass(
     name = "Command",
     module = "fuzzyavoid._core",
@@ -971,7 +974,7 @@ pub(crate) fn memberships_dict<'py>(
     Ok(d)
 }
 
-/// The reactive controller (SPEC sections 3-5).
+/// The reactive controller (paper section 3; `docs/ALGORITHM.md`).
 #[pyclass(name = "Controller", module = "fuzzyavoid._core")]
 pub struct PyController {
     pub(crate) inner: Controller,

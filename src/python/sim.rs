@@ -154,9 +154,9 @@ fn result_dict<'py>(py: Python<'py>, r: &EpisodeResult) -> PyResult<Bound<'py, P
     Ok(d)
 }
 
-/// An episode of the 2D kinematic simulator (SPEC section 6): world of obstacles, full-circle
-/// lidar, omnidirectional kinematics with acceleration limits, endings goal / collision /
-/// stuck / timeout. `run()` releases the GIL.
+/// An episode of the 2D kinematic simulator (`docs/ALGORITHM.md`, "Simulator"): world of
+/// obstacles, full-circle lidar, omnidirectional kinematics with acceleration limits, endings
+/// goal / collision / stuck / timeout. `run()` releases the GIL.
 #[pyclass(name = "Simulator", module = "fuzzyavoid._core")]
 pub struct PySimulator {
     inner: Simulation,

@@ -1,5 +1,5 @@
-//! The simulated lidar (SPEC section 6): evenly spread beams, ray cast against the world from
-//! the robot origin, optional seeded Gaussian range noise.
+//! The simulated lidar (`docs/ALGORITHM.md`, "Simulator"): evenly spread beams, ray cast
+//! against the world from the robot origin, optional seeded Gaussian range noise.
 
 use super::world::{ScanScratch, World};
 use crate::error::{non_negative, Error, Result};

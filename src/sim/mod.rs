@@ -1,4 +1,4 @@
-//! A 2D kinematic simulator for tests, demos and benchmarks (SPEC section 6).
+//! A 2D kinematic simulator for tests, demos and benchmarks (`docs/ALGORITHM.md`, "Simulator").
 //!
 //! A [`Simulation`] runs one episode: each control cycle scans the [`World`] with a simulated
 //! [`Lidar`] from the robot origin, gives the scan and the goal (robot frame) to the
@@ -161,7 +161,7 @@ pub struct Sample {
     pub omega: f64,
 }
 
-/// The summary of an episode (SPEC section 6).
+/// The summary of an episode (`docs/ALGORITHM.md`, "Simulator").
 #[derive(Debug, Clone, PartialEq)]
 pub struct EpisodeResult {
     /// How the episode ended ([`Outcome::Running`] if it has not).

@@ -1,4 +1,4 @@
-//! Obstacles and the world of the simulator (SPEC section 6).
+//! Obstacles and the world of the simulator (`docs/ALGORITHM.md`, "Simulator").
 //!
 //! Solid circles, boxes and polygons, open segments and polylines (walls), and circles that
 //! move at a constant velocity. Every obstacle is turned once into a parry shape (for the

@@ -1,5 +1,5 @@
-"""The command line (SPEC sections 7 and 9): ``scenarios``, ``run`` (human summary, ``--json``,
-``--mode``, plots) and ``demo``."""
+"""The command line (docs/ALGORITHM.md, "Scenario files and the command line"): ``scenarios``,
+``run`` (human summary, ``--json``, ``--mode``, plots) and ``demo``."""
 
 from __future__ import annotations
 
@@ -14,7 +14,8 @@ from fuzzyavoid.cli import main
 from fuzzyavoid.scenario import builtin_names
 from fuzzyavoid.sim import JSON_KEYS
 
-#: The ``--json`` keys SPEC section 9 fixes.
+#: The ``--json`` keys of the episode summary (docs/ALGORITHM.md, "Scenario files and the command
+#: line").
 SPEC_JSON_KEYS = {
     "reached",
     "collided",
@@ -27,7 +28,7 @@ SPEC_JSON_KEYS = {
     "max_abs_yaw_deg",
     "cycles",
 }
-#: What this implementation adds to them.
+#: The keys after them: the safety layer's, and the run's outcome, name and mode.
 EXTRA_JSON_KEYS = {"outcome", "name", "mode", "interventions", "min_speed_limit"}
 
 PNG_MAGIC = b"\x89PNG\r\n\x1a\n"

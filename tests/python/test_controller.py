@@ -1,4 +1,5 @@
-"""Controller: Table 2 snapshots (SPEC 8), invariants (SPEC 5), explain(), bad input."""
+"""Controller: Table 2 snapshots (paper section 4.1), invariants (docs/ALGORITHM.md, "Command and
+explain()"), explain(), bad input."""
 
 from __future__ import annotations
 

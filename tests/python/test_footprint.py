@@ -1,4 +1,4 @@
-"""Footprint: the paper's Tables 1-3 (SPEC section 1) and bad input."""
+"""Footprint: the paper's Tables 1-3 and bad input."""
 
 from __future__ import annotations
 

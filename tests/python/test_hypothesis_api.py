@@ -1,9 +1,9 @@
 """Property tests of the Python API: shapes, dtypes, layouts and values of every argument.
 
-test_controller.py already checks the SPEC section 5 invariants on finite (M, 2) float64
-points in [-3, 3] (and order independence); these tests cover the rest of the input space: any
-shape, any dtype, any memory layout, any float (NaN, inf, subnormal, huge), LaserScan fields,
-Params fields one at a time, footprints against a NumPy reference of eq. 1 and 2.
+test_controller.py already checks the invariants of docs/ALGORITHM.md, "Command and explain()", on
+finite (M, 2) float64 points in [-3, 3] (and order independence); these tests cover the rest of the
+input space: any shape, any dtype, any memory layout, any float (NaN, inf, subnormal, huge),
+LaserScan fields, Params fields one at a time, footprints against a NumPy reference of eq. 1 and 2.
 """
 
 from __future__ import annotations
@@ -308,7 +308,7 @@ def test_any_valid_params_give_valid_commands(
         mode=mode,
     )
     phis = -math.pi + 2 * math.pi * np.arange(n) / n
-    if t <= FP.contour(phis).max() + sd:  # SPEC 3: t_l_th > max_k l_R(phi_k) + d_s on the grid
+    if t <= FP.contour(phis).max() + sd:  # eq. 3 needs t_l_th > max_k l_R(phi_k) + d_s on the grid
         with pytest.raises(ValueError, match="^t_threshold:"):
             fa.Controller(FP, p)
         return

@@ -1,5 +1,6 @@
-"""Scenario files (SPEC section 7): the built-ins (SPEC section 8), the defaults, and one clear
-error line with exit status 2 for every kind of bad file."""
+"""Scenario files (docs/ALGORITHM.md, "Scenario files and the command line"): the built-ins
+("Built-in scenarios"), the defaults, and one clear error line with exit status 2 for every kind of
+bad file."""
 
 from __future__ import annotations
 

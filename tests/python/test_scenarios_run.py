@@ -1,4 +1,5 @@
-"""Closed-loop runs of the built-in scenarios in the simulator (SPEC sections 6 and 8).
+"""Closed-loop runs of the built-in scenarios in the simulator (docs/ALGORITHM.md, "Simulator",
+"Built-in scenarios").
 
 The safety bar: no built-in scenario may end in a collision, in either mode. The paper's
 conventional robot must stop in front of obstacle 2 without colliding. Whether the proposed

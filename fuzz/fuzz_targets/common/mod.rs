@@ -283,7 +283,7 @@ fn goal(u: &mut Unstructured) -> Result<[f64; 2]> {
     })
 }
 
-/// The invariants of SPEC section 5 for an accepted input.
+/// The invariants of `docs/ALGORITHM.md`, "Command and explain()", for an accepted input.
 pub fn check_command(ctrl: &Controller, cmd: &Command, p: &Params, goal: [f64; 2]) {
     for (name, v) in [
         ("vx", cmd.vx),
