@@ -28,7 +28,7 @@ const CLOSE_STEP: f64 = 0.001;
 /// ... and how much \[m\] nearer than at the start such a point may come between checks.
 const CLOSE_SLACK: f64 = 0.0005;
 /// Scale steps of the search for the largest safe fraction of a command.
-const BISECTIONS: usize = 4;
+const BISECTIONS: usize = 5;
 
 /// Settings of the [`Governor`].
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -459,7 +459,7 @@ impl Governor {
         let kept = if safe(self, 1.0) {
             1.0
         } else {
-            // the largest safe fraction to 1/16, by bisection (1 is not safe; the stop is the
+            // the largest safe fraction to 1/32, by bisection (1 is not safe; the stop is the
             // answer when no fraction is, whether or not the stop itself keeps the clearance:
             // nothing brakes harder)
             let (mut lo, mut hi) = (0.0, 1.0);
