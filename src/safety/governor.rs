@@ -142,8 +142,9 @@ pub struct Governed {
     pub scale: f64,
     /// What the governor did.
     pub intervention: Intervention,
-    /// The footprint's clearance to the nearest scan point now \[m\] (`+inf` without points;
-    /// negative when a point lies inside a circle).
+    /// The footprint's clearance to the nearest scan point now \[m\], among the points within
+    /// reach of this cycle's stopping trajectory (`+inf` when there is none; negative when a
+    /// point lies inside a circle).
     pub clearance: f64,
 }
 
