@@ -46,8 +46,10 @@ Defaults are the paper's values (Yorozu & Takahashi 2016, section 4.2 and Table 
 is the proposed one (body radius 0.35 m, two arms of radius 0.25 m on axes (0, +-0.25) at
 length 0.25 m and 45 deg); ``d_s`` = 0.2 m, thresholds 2.0 m, ``eta`` = 0.2, 0.5 m/s, 60 deg/s,
 0.5 m/s^2, 60 deg/s^2, 0.1 s cycle, a 1440-beam 360 deg lidar of range 4.0 m, goal tolerance
-0.1 m, 120 s. Each key has its own default: a ``[robot]`` table without ``arms`` keeps the
-paper's arms (write ``arms = []`` for a round robot).
+0.1 m, 120 s. Not from the paper: the mode defaults to ``"default"`` (every departure on), the
+safety layer (``[safety]``) is on, and an episode is stuck after 0.05 m in 10 s. Each key has
+its own default: a ``[robot]`` table without ``arms`` keeps the paper's arms (write
+``arms = []`` for a round robot). ``docs/scenario-format.md`` lists every key.
 
 ``obstacles``, ``start`` and ``goal`` are required (``obstacles = []`` is an empty world).
 Anything else in the file is an error: unknown keys are rejected by name, so a typo never
