@@ -214,3 +214,20 @@ def test_json_stdout_stays_parseable_with_plots(tmp_path: Path) -> None:
     assert proc.returncode == 0, proc.stderr
     json.loads(proc.stdout)  # the "wrote ..." note goes to stderr
     assert png.exists()
+
+
+def test_version_prints_the_package_version_and_exits_0(
+    capsys: pytest.CaptureFixture[str],
+) -> None:
+    import fuzzyavoid
+
+    assert main(["--version"]) == 0
+    assert capsys.readouterr().out.strip() == f"fuzzyavoid {fuzzyavoid.__version__}"
+    proc = subprocess.run(
+        [sys.executable, "-m", "fuzzyavoid", "--version"],
+        capture_output=True,
+        text=True,
+        timeout=60,
+    )
+    assert proc.returncode == 0, proc.stderr
+    assert proc.stdout.strip() == f"fuzzyavoid {fuzzyavoid.__version__}"
