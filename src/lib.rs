@@ -34,6 +34,7 @@ pub mod footprint;
 pub mod gaps;
 pub mod geometry;
 pub mod grid;
+pub mod nav;
 pub mod params;
 pub mod rotational;
 pub mod safety;
