@@ -306,9 +306,9 @@ pub(crate) struct BeamTrig {
 }
 
 impl BeamTrig {
-    /// `scan.points_into(out)` (after clearing `out`), with the trigonometry kept from the
-    /// last call of the same layout: the same numbers.
-    pub(crate) fn points(&mut self, scan: &LaserScan, out: &mut Vec<[f64; 2]>) {
+    /// The `[cos, sin]` of every beam of `scan` (angle `mount yaw + angle_min + k inc`),
+    /// computed again only when the layout changed since the last call.
+    pub(crate) fn of(&mut self, scan: &LaserScan) -> &[[f64; 2]] {
         let myaw = scan.mount.map_or(0.0, |m| m[2]);
         let n = scan.ranges.len();
         let key = (
@@ -326,11 +326,19 @@ impl BeamTrig {
             }));
             self.key = Some(key);
         }
+        &self.trig
+    }
+
+    /// `scan.points_into(out)` (after clearing `out`), with the trigonometry kept from the
+    /// last call of the same layout: the same numbers.
+    pub(crate) fn points(&mut self, scan: &LaserScan, out: &mut Vec<[f64; 2]>) {
+        let n = scan.ranges.len();
+        let trig = self.of(scan);
         // (into a buffer that only grows, then cut to the kept length)
         if out.len() < n {
             out.resize(n, [0.0; 2]);
         }
-        let len = scan.points_with(&self.trig, out);
+        let len = scan.points_with(trig, out);
         out.truncate(len);
     }
 }

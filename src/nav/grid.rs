@@ -1,7 +1,7 @@
 //! The rolling occupancy grid ([`OccupancyGrid`]; see the documentation of [`crate::nav`]).
 
 use crate::error::{finite, Error, Result};
-use crate::scan::{Beam, LaserScan, MAX_ANGLE};
+use crate::scan::{Beam, BeamTrig, LaserScan, MAX_ANGLE};
 
 /// Smallest accepted [`GridConfig::resolution`] \[m\] (0.1 mm): it keeps every cell index of a
 /// pose within [`MAX_COORDINATE`] exact in an `f64`.
@@ -188,10 +188,8 @@ pub struct OccupancyGrid {
     time: Option<f64>,
     /// `1 / decay` \[1/s\] (0: no decay).
     inv_decay: f64,
-    /// Robot-frame `[cos, sin]` of each beam of the last scan layout ...
-    trig: Vec<[f64; 2]>,
-    /// ... which is this: bits of mount yaw, angle_min, angle_increment; beam count.
-    layout: Option<(u64, u64, u64, usize)>,
+    /// Robot-frame `[cos, sin]` of each beam of the last scan layout.
+    trig: BeamTrig,
 }
 
 impl OccupancyGrid {
@@ -214,8 +212,7 @@ impl OccupancyGrid {
             } else {
                 1.0 / config.decay
             },
-            trig: Vec::new(),
-            layout: None,
+            trig: BeamTrig::default(),
         };
         g.origin = g.origin_for(0.0, 0.0);
         g.offset = g.offset_of(g.origin);
@@ -417,7 +414,7 @@ impl OccupancyGrid {
             self.stamp.fill(0);
             self.scan_id = 1;
         }
-        self.cache_layout(scan);
+        let trig = self.trig.of(scan);
 
         let res = self.config.resolution;
         let n = self.n;
@@ -440,7 +437,7 @@ impl OccupancyGrid {
         let cells = &mut self.cells;
         let stamp = &mut self.stamp;
         let dir = |k: usize| {
-            let [c, s] = self.trig[k];
+            let [c, s] = trig[k];
             [cy * c - sy * s, sy * c + cy * s]
         };
         // the endpoints first, so that a ray crossing an endpoint's cell leaves it marked
@@ -476,26 +473,6 @@ impl OccupancyGrid {
             });
         }
         Ok(())
-    }
-
-    /// Cache the robot-frame directions of the scan's beams when its layout changed.
-    fn cache_layout(&mut self, scan: &LaserScan) {
-        let myaw = scan.mount.map_or(0.0, |m| m[2]);
-        let n = scan.ranges.len();
-        let key = (
-            myaw.to_bits(),
-            scan.angle_min.to_bits(),
-            scan.angle_increment.to_bits(),
-            n,
-        );
-        if self.layout != Some(key) {
-            self.trig.clear();
-            self.trig.extend((0..n).map(|k| {
-                let (s, c) = (myaw + scan.angle_min + k as f64 * scan.angle_increment).sin_cos();
-                [c, s]
-            }));
-            self.layout = Some(key);
-        }
     }
 
     /// The log-odds of the cell holding world point `(x, y)` \[m\], decayed to the present
