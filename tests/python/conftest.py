@@ -1,8 +1,9 @@
 """Shared fixtures for the Python tests.
 
 ``fa_io`` gives the :mod:`fuzzyavoid.io` module. ``carmen_logs`` locates the CARMEN laser logs
-used by the reader tests; they are not part of the repository (see ``read_carmen``'s module
-docstring for their origin and credits).
+used by the reader tests and ``barn_file`` BARN's worlds; they are not part of the repository
+(see ``read_carmen``'s module docstring and the data's own provenance file for their origin and
+credits).
 """
 
 from __future__ import annotations
@@ -32,10 +33,10 @@ def carmen_data_dir() -> Path:
     return REPO_ROOT.parent / "shared" / "data"
 
 
-def _missing_data(reason: str) -> None:
-    """Skip the test, or fail it when running in CI (``CI=true``)."""
+def _missing_data(reason: str, required: str = "the laser logs") -> None:
+    """Skip the test, or fail it when running in CI (``CI=true``: ``required`` are required)."""
     if os.environ.get("CI", "").strip().lower() == "true":
-        pytest.fail(f"{reason} (CI=true: the laser logs are required)")
+        pytest.fail(f"{reason} (CI=true: {required} are required)")
     pytest.skip(reason)
 
 
@@ -43,6 +44,20 @@ def _missing_data(reason: str) -> None:
 def fa_io() -> ModuleType:
     """Return the ``fuzzyavoid.io`` module."""
     return importlib.import_module("fuzzyavoid.io")
+
+
+@pytest.fixture(scope="session")
+def barn_file() -> Path:
+    """Path of BARN's ``barn/worlds.json`` in the data directory (see :func:`carmen_data_dir`);
+    skips (fails under ``CI=true``) when it is absent."""
+    path = carmen_data_dir() / "barn" / "worlds.json"
+    if not path.is_file():
+        _missing_data(
+            f"BARN worlds file not found: {path} (set FUZZYAVOID_DATA to the folder holding "
+            "barn/worlds.json)",
+            required="the BARN worlds",
+        )
+    return path
 
 
 @pytest.fixture(scope="session")

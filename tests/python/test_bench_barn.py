@@ -1,8 +1,8 @@
 """The BARN benchmark runner (``fuzzyavoid.bench``, ``fuzzyavoid bench barn``).
 
-The tests that need BARN's ``worlds.json`` (not part of the repository; see
-``shared/data/PROVENANCE.md``) find it at ``$FUZZYAVOID_DATA/barn/worlds.json`` or
-``<repo>/../shared/data/barn/worlds.json`` and skip when it is absent (fail under ``CI=true``).
+The tests that need BARN's ``worlds.json`` (not part of the repository) take it from the
+``barn_file`` fixture of ``conftest.py``: ``$FUZZYAVOID_DATA/barn/worlds.json`` or
+``<repo>/../shared/data/barn/worlds.json``, skipped when absent (failed under ``CI=true``).
 The others use small worlds files written here.
 """
 
@@ -10,7 +10,6 @@ from __future__ import annotations
 
 import json
 import math
-import os
 import subprocess
 import sys
 from dataclasses import dataclass, field
@@ -22,40 +21,12 @@ import pytest
 from fuzzyavoid import bench
 from fuzzyavoid.cli import main as cli_main
 
-REPO_ROOT = Path(__file__).resolve().parents[2]
-
 #: BARN's header (the values of the real file).
 HEADER: dict[str, Any] = {
     "cylinder_radius": 0.075,
     "init": [-2.25, 3.0, 90.0],
     "goal": [-2.25, 13.0],
 }
-
-
-def barn_worlds_path() -> Path:
-    """``$FUZZYAVOID_DATA/barn/worlds.json`` or ``<repo>/../shared/data/barn/worlds.json``."""
-    env = os.environ.get("FUZZYAVOID_DATA")
-    data_dir = Path(env) if env else REPO_ROOT.parent / "shared" / "data"
-    return data_dir / "barn" / "worlds.json"
-
-
-def _missing_data(reason: str) -> None:
-    """Skip the test, or fail it when running in CI (``CI=true``)."""
-    if os.environ.get("CI", "").strip().lower() == "true":
-        pytest.fail(f"{reason} (CI=true: the BARN worlds are required)")
-    pytest.skip(reason)
-
-
-@pytest.fixture(scope="module")
-def barn_file() -> Path:
-    """Path of BARN's worlds.json; skips (fails under CI=true) when it is absent."""
-    path = barn_worlds_path()
-    if not path.is_file():
-        _missing_data(
-            f"BARN worlds file not found: {path} (set FUZZYAVOID_DATA to the folder holding "
-            "barn/worlds.json)"
-        )
-    return path
 
 
 @pytest.fixture(scope="module")
