@@ -464,3 +464,37 @@ fn bad_input_is_named() {
     .unwrap_err();
     assert_eq!(e.argument(), "blackout");
 }
+
+/// Speeds whose stopping distance overflows (a fuzzed `v_max` of 1e200, a base reported at
+/// that speed) are refused as unsafe, not turned into NaN: the governor returns a finite
+/// command and never panics, with points around or none.
+#[test]
+fn absurd_speeds_give_finite_commands() {
+    let fp = jackal();
+    let wall: Vec<[f64; 2]> = (0..41).map(|i| [1.0, -2.0 + 0.1 * i as f64]).collect();
+    for points in [&wall[..], &[]] {
+        for (command, velocity) in [
+            ([1e200, 0.0, 0.0], Some([1e200, 0.0, 0.0])),
+            ([1e200, -1e200, 1e200], Some([1e200, 1e200, -1e200])),
+            ([0.0, 0.0, 1e300], Some([0.0, 0.0, 1e300])),
+            ([1e300, 0.0, 0.0], None),
+            (
+                [f64::MAX, f64::MAX, f64::MAX],
+                Some([f64::MAX, -f64::MAX, f64::MAX]),
+            ),
+        ] {
+            let mut gov = Governor::new(&fp, GovernorConfig::default()).unwrap();
+            for _ in 0..3 {
+                let g = gov.govern_points(points, command, velocity).unwrap();
+                assert!(
+                    g.vx.is_finite() && g.vy.is_finite() && g.omega.is_finite(),
+                    "{command:?} {velocity:?}: {g:?}"
+                );
+                assert!(
+                    g.scale.is_finite() && (0.0..=1.0).contains(&g.scale),
+                    "{g:?}"
+                );
+            }
+        }
+    }
+}

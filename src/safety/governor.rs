@@ -543,6 +543,12 @@ impl Governor {
         let t_turn = v1[2].abs() / lim.alpha_max;
         let total_turn = v1[2].abs() * hold + v1[2] * v1[2] / (2.0 * lim.alpha_max);
         let t_end = hold + t_stop.max(t_turn);
+        // a stop too long for f64 (speeds near 1e150 and beyond, or tiny limits) is refused
+        // as unsafe; the headroom keeps every intermediate of s_at and th_at finite
+        let s_stop = speed * hold + speed * speed / (2.0 * lim.a_max);
+        if !(4.0 * (s_stop + total_turn + t_end)).is_finite() {
+            return false;
+        }
         // origin distance and heading at time t
         let s_at = |t: f64| {
             if t <= hold {

@@ -46,8 +46,17 @@ impl MotionLimits {
     /// reach from `velocity` within one cycle: the translational change limited to
     /// `a_max * dt` in norm (along the change), the turn-rate change to `alpha_max * dt`.
     pub fn window(&self, velocity: [f64; 3], command: [f64; 3]) -> [f64; 3] {
-        let (dx, dy) = (command[0] - velocity[0], command[1] - velocity[1]);
-        let norm = hypot(dx, dy);
+        let (mut dx, mut dy) = (command[0] - velocity[0], command[1] - velocity[1]);
+        let mut norm = hypot(dx, dy);
+        if norm == f64::INFINITY {
+            // a change beyond f64's range (finite inputs near f64::MAX): its direction from
+            // the halves, so that `inf * 0` never makes a NaN
+            (dx, dy) = (
+                0.5 * command[0] - 0.5 * velocity[0],
+                0.5 * command[1] - 0.5 * velocity[1],
+            );
+            norm = hypot(dx, dy);
+        }
         let lim = self.a_max * self.dt;
         let f = if norm > lim { lim / norm } else { 1.0 };
         let dw = self.alpha_max * self.dt;
@@ -127,6 +136,9 @@ mod tests {
         let dv = hypot(w[0] - 0.9, w[1] - 0.4);
         assert!((dv - 0.05).abs() < 1e-12);
         assert!((w[2] - m.alpha_max * m.dt).abs() < 1e-12);
+        // a change beyond f64's range keeps its direction, with no NaN
+        let w = m.window([-f64::MAX, 0.0, 0.0], [f64::MAX, 0.0, f64::MAX]);
+        assert_eq!(w, [-f64::MAX + 0.05, 0.0, m.alpha_max * m.dt]);
         // a reachable command is returned as it is
         assert_eq!(
             m.window([0.1, 0.0, 0.0], [0.12, 0.01, 0.05]),
