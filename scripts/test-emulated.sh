@@ -16,6 +16,9 @@
 # With --if-possible, a part whose set-up cannot be made gets a message and is left out (CI
 # uses it so); otherwise that is a failure. Once set up, any failing test fails the script.
 set -euo pipefail
+# the property and fuzz tests (proptest) draw the same cases on every run, so that a result
+# can be reproduced; set PROPTEST_RNG_SEED to another number for other cases (CONTRIBUTING.md)
+export PROPTEST_RNG_SEED="${PROPTEST_RNG_SEED:-20261220}"
 cd "$(dirname "$0")/.."
 lenient=0
 [ "${1:-}" = "--if-possible" ] && lenient=1

@@ -10,6 +10,9 @@ if [ "$(id -u)" -eq 0 ] && command -v apt-get >/dev/null 2>&1; then
 else
     echo "test.sh: not root on a Debian machine: ROS 1 packages not installed" >&2
 fi
+# the property and fuzz tests (proptest) draw the same cases on every run, so that a result
+# can be reproduced; set PROPTEST_RNG_SEED to another number for other cases (CONTRIBUTING.md)
+export PROPTEST_RNG_SEED="${PROPTEST_RNG_SEED:-20261220}"
 python3 -m venv .venv
 . .venv/bin/activate
 python -m pip install -q --upgrade pip

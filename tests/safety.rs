@@ -88,8 +88,16 @@ fn footprint_strategy() -> impl Strategy<Value = Footprint> {
     })
 }
 
+/// Cases of the property test: `PROPTEST_CASES`, 1000 unless set.
+fn cases() -> u32 {
+    std::env::var("PROPTEST_CASES")
+        .ok()
+        .and_then(|v| v.parse().ok())
+        .unwrap_or(1000)
+}
+
 proptest! {
-    #![proptest_config(ProptestConfig::with_cases(1000))]
+    #![proptest_config(ProptestConfig::with_cases(cases()))]
 
     /// The governor's promise: the governed command, followed by braking, never brings a circle
     /// closer than `d_s / 2` to a point it was not already that close to, and never moves
