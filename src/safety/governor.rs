@@ -27,6 +27,9 @@ const PAIRING: f64 = 0.5;
 const CLOSE_STEP: f64 = 0.001;
 /// ... and how much \[m\] nearer than at the start such a point may come between checks.
 const CLOSE_SLACK: f64 = 0.0005;
+/// The most headings checked per circle there (a turn that moves a centre by more than 4 m
+/// is checked at coarser steps).
+const CLOSE_HEADINGS: usize = 4096;
 /// Scale steps of the search for the largest safe fraction of a command.
 const BISECTIONS: usize = 5;
 
@@ -142,9 +145,8 @@ pub struct Governed {
     pub scale: f64,
     /// What the governor did.
     pub intervention: Intervention,
-    /// The footprint's clearance to the nearest scan point now \[m\], among the points within
-    /// reach of this cycle's stopping trajectory (`+inf` when there is none; negative when a
-    /// point lies inside a circle).
+    /// The footprint's clearance to the nearest scan point now \[m\] (`+inf` when there is
+    /// none; negative when a point lies inside a circle).
     pub clearance: f64,
 }
 
@@ -228,8 +230,10 @@ pub struct Governor {
     /// Scratch: the points that a trajectory of this cycle can come near, farther than the
     /// kept clearance now.
     near: Points,
-    /// Scratch: the smallest squared distance of a point to each circle's centre.
+    /// Scratch: the smallest squared distance of a point to each circle's centre, and per
+    /// circle the lanes it is found in.
     nearest2: Vec<f64>,
+    lanes: Vec<[f64; SORT_BLOCK]>,
     /// Scratch of the sweep: the points inside the bounds of the pieces being checked (at most
     /// `MAX_DEPTH + 1` subsets of the points at once).
     arena: Vec<[f64; 2]>,
@@ -257,6 +261,7 @@ impl Governor {
             close: Vec::new(),
             arena: Vec::new(),
             nearest2: Vec::new(),
+            lanes: Vec::new(),
             last: [0.0; 3],
             stats: Interventions::default(),
         };
@@ -415,35 +420,21 @@ impl Governor {
         let radius = self.circles.iter().map(|c| c.radius).fold(0.0, f64::max);
         let reach = self.center_reach + radius + keep + travel + 2.0 * ROTATION_STEP;
         let reach2 = reach * reach;
-        self.near.clear();
-        self.close.clear();
-        // per circle the smallest squared centre distance (the clearance is its root minus
-        // the radius); a point nearer than `keep` to a circle goes to `close`
+        // one pass: per circle the smallest squared centre distance over every point (the
+        // clearance is its root minus the radius); the points in reach to `near`, those nearer
+        // than `keep` to a circle to `close` instead, with the circles they are near
         let mut nearest2 = std::mem::take(&mut self.nearest2);
-        nearest2.clear();
-        nearest2.resize(self.circles.len(), f64::INFINITY);
-        for p in points
-            .iter()
-            .filter(|p| p[0] * p[0] + p[1] * p[1] <= reach2)
-        {
-            let mut mask = 0u64;
-            for (i, c) in self.circles.iter().enumerate() {
-                let (dx, dy) = (p[0] - c.center[0], p[1] - c.center[1]);
-                let d2 = dx * dx + dy * dy;
-                let lim = c.radius + keep;
-                nearest2[i] = nearest2[i].min(d2);
-                // (a point near only circles beyond the 64th stays with the others: every
-                // sweep tests it, which blocks any motion of those circles, on the safe side)
-                if i < 64 && d2 < lim * lim {
-                    mask |= 1 << i;
-                }
-            }
-            if mask != 0 {
-                self.close.push((*p, mask));
-            } else {
-                self.near.push(*p);
-            }
-        }
+        sort_points(
+            points,
+            &self.circles,
+            (keep, reach2),
+            Sorted {
+                near: &mut self.near,
+                close: &mut self.close,
+                lanes: &mut self.lanes,
+                nearest2: &mut nearest2,
+            },
+        );
         let clearance = self
             .circles
             .iter()
@@ -451,8 +442,10 @@ impl Governor {
             .map(|(c, &d2)| d2.sqrt() - c.radius)
             .fold(f64::INFINITY, f64::min);
         self.nearest2 = nearest2;
-        // room for the sweep's subsets, once per scan size (no allocation once warm)
-        let most = (self.near.x.len() + self.close.len()) * (MAX_DEPTH + 1);
+        // room for the sweep's subsets and the close check's headings, once per scan size (no
+        // allocation once warm)
+        let most =
+            ((self.near.x.len() + self.close.len()) * (MAX_DEPTH + 1)).max(CLOSE_HEADINGS + 1);
         self.arena.reserve(most.saturating_sub(self.arena.len()));
 
         let safe =
@@ -623,22 +616,38 @@ impl Governor {
         if !self.close.is_empty() {
             let (s_end, turn) = (s_at(t_end), th_at(t_end));
             let seg = [s_end * dir[0], s_end * dir[1]];
+            let l2 = seg[0] * seg[0] + seg[1] * seg[1];
+            let inv_l2 = if l2 > 0.0 { 1.0 / l2 } else { 0.0 };
             for (i, c) in self.circles.iter().enumerate() {
+                if !self.close.iter().any(|&(_, mask)| near_to(mask, i)) {
+                    continue;
+                }
+                // the circle's centre at each heading checked (the arena is free again)
                 let arm = hypot(c.center[0], c.center[1]);
-                let steps = ((turn.abs() * arm / CLOSE_STEP).ceil() as usize).clamp(1, 4096);
-                for j in 0..=steps {
+                let steps =
+                    ((turn.abs() * arm / CLOSE_STEP).ceil() as usize).clamp(1, CLOSE_HEADINGS);
+                arena.clear();
+                arena.extend((0..=steps).map(|j| {
                     let (sn, cs) = (turn * j as f64 / steps as f64).sin_cos();
-                    let rc = [
+                    [
                         cs * c.center[0] - sn * c.center[1],
                         sn * c.center[0] + cs * c.center[1],
-                    ];
-                    for &(p, mask) in &self.close {
-                        if !near_to(mask, i) {
-                            continue;
-                        }
-                        let d0 = hypot(p[0] - c.center[0], p[1] - c.center[1]);
-                        let d = segment_distance([p[0] - rc[0], p[1] - rc[1]], seg);
-                        if d < d0 - CLOSE_SLACK {
+                    ]
+                }));
+                for &(p, mask) in &self.close {
+                    if !near_to(mask, i) {
+                        continue;
+                    }
+                    // d < d0 - CLOSE_SLACK, squared; never when d0 <= CLOSE_SLACK
+                    let (dx, dy) = (p[0] - c.center[0], p[1] - c.center[1]);
+                    let floor = (dx * dx + dy * dy).sqrt() - CLOSE_SLACK;
+                    if floor <= 0.0 {
+                        continue;
+                    }
+                    let floor2 = floor * floor;
+                    for rc in arena.iter() {
+                        let q = [p[0] - rc[0], p[1] - rc[1]];
+                        if segment_distance2(q, seg, inv_l2) < floor2 {
                             return false;
                         }
                     }
@@ -710,15 +719,13 @@ fn time_at_turn(turn: f64, th_at: &impl Fn(f64) -> f64, t_end: f64) -> f64 {
     hi
 }
 
-/// The distance from `q` to the segment from the origin to `seg`.
-fn segment_distance(q: [f64; 2], seg: [f64; 2]) -> f64 {
-    let l2 = seg[0] * seg[0] + seg[1] * seg[1];
-    let f = if l2 > 0.0 {
-        ((q[0] * seg[0] + q[1] * seg[1]) / l2).clamp(0.0, 1.0)
-    } else {
-        0.0
-    };
-    hypot(q[0] - f * seg[0], q[1] - f * seg[1])
+/// The squared distance from `q` to the segment from the origin to `seg`, given
+/// `inv_l2 = 1 / |seg|^2` (0 for a segment of no length).
+#[inline]
+fn segment_distance2(q: [f64; 2], seg: [f64; 2], inv_l2: f64) -> f64 {
+    let f = ((q[0] * seg[0] + q[1] * seg[1]) * inv_l2).clamp(0.0, 1.0);
+    let (dx, dy) = (q[0] - f * seg[0], q[1] - f * seg[1]);
+    dx * dx + dy * dy
 }
 
 /// Whether point `p` was near circle `i` at the start (`mask` from the partition of `decide`;
@@ -740,10 +747,109 @@ impl Points {
         self.y.clear();
     }
 
+    fn extend(&mut self, points: &[[f64; 2]]) {
+        self.x.extend(points.iter().map(|p| p[0]));
+        self.y.extend(points.iter().map(|p| p[1]));
+    }
+
     fn push(&mut self, p: [f64; 2]) {
         self.x.push(p[0]);
         self.y.push(p[1]);
     }
+}
+
+/// Points per block of [`sort_points`].
+const SORT_BLOCK: usize = 16;
+
+/// Where [`sort_points`] writes: the governor's scratch.
+struct Sorted<'a> {
+    near: &'a mut Points,
+    close: &'a mut Vec<([f64; 2], u64)>,
+    lanes: &'a mut Vec<[f64; SORT_BLOCK]>,
+    nearest2: &'a mut Vec<f64>,
+}
+
+/// Sort `points` for one cycle (`limits`: `(keep, reach2)`): into `near` those within
+/// `sqrt(reach2)` of the origin, except those nearer than `keep` to a circle, which go to `close` with the set of the circles (of
+/// the first 64) they are that near to (a point near only circles beyond the 64th stays in
+/// `near`: every sweep tests it, which blocks any motion of those circles, on the safe side);
+/// both in order. `nearest2` gets per circle the smallest squared distance of any point to its
+/// centre (`+inf` for none). In blocks, each first computed branch-free (the compiler runs
+/// several points at a time, `lanes` holding the running minima side by side): a block in
+/// reach and near no circle, the common case, moves to `near` as it is.
+/// On x86-64 CPUs with AVX2 (checked at run time) the same arithmetic four points at a time:
+/// the same result.
+fn sort_points(points: &[[f64; 2]], circles: &[Circle], limits: (f64, f64), out: Sorted) {
+    #[cfg(target_arch = "x86_64")]
+    if std::arch::is_x86_feature_detected!("avx2") {
+        // SAFETY: the CPU supports AVX2 (checked just above).
+        return unsafe { sort_points_avx2(points, circles, limits, out) };
+    }
+    sort_points_body(points, circles, limits, out)
+}
+
+/// [`sort_points`] compiled for AVX2.
+#[cfg(target_arch = "x86_64")]
+#[target_feature(enable = "avx2")]
+fn sort_points_avx2(points: &[[f64; 2]], circles: &[Circle], limits: (f64, f64), out: Sorted) {
+    sort_points_body(points, circles, limits, out)
+}
+
+/// The body of [`sort_points`], inlined into each variant.
+#[inline(always)]
+fn sort_points_body(points: &[[f64; 2]], circles: &[Circle], limits: (f64, f64), out: Sorted) {
+    let (keep, reach2) = limits;
+    let Sorted {
+        near,
+        close,
+        lanes,
+        nearest2,
+    } = out;
+    near.clear();
+    close.clear();
+    lanes.clear();
+    lanes.resize(circles.len(), [f64::INFINITY; SORT_BLOCK]);
+    for block in points.chunks(SORT_BLOCK) {
+        let n = block.len();
+        let mut inside = 0usize;
+        let mut masks = [0u64; SORT_BLOCK];
+        for p in block {
+            inside += (p[0] * p[0] + p[1] * p[1] <= reach2) as usize;
+        }
+        for (i, (c, lane)) in circles.iter().zip(lanes.iter_mut()).enumerate() {
+            let lim2 = (c.radius + keep) * (c.radius + keep);
+            let bit = if i < 64 { 1u64 << i } else { 0 };
+            for (q, p) in block.iter().enumerate() {
+                let (dx, dy) = (p[0] - c.center[0], p[1] - c.center[1]);
+                let d2 = dx * dx + dy * dy;
+                lane[q] = if d2 < lane[q] { d2 } else { lane[q] };
+                masks[q] |= if d2 < lim2 { bit } else { 0 };
+            }
+        }
+        if inside == 0 {
+            continue;
+        }
+        let any_close = masks[..n].iter().fold(0u64, |a, &m| a | m) != 0;
+        if inside == n && !any_close {
+            near.extend(block);
+            continue;
+        }
+        for (p, &mask) in block.iter().zip(&masks) {
+            if p[0] * p[0] + p[1] * p[1] > reach2 {
+                continue;
+            }
+            if mask != 0 {
+                close.push((*p, mask));
+            } else {
+                near.push(*p);
+            }
+        }
+    }
+    nearest2.clear();
+    nearest2.extend(lanes.iter().map(|l| {
+        l.iter()
+            .fold(f64::INFINITY, |a, &b| if b < a { b } else { a })
+    }));
 }
 
 /// Append to `out` the points that a disc of radius `sqrt(rho2)` whose centre moves from `a`
