@@ -145,8 +145,9 @@ pub struct Governed {
     pub scale: f64,
     /// What the governor did.
     pub intervention: Intervention,
-    /// The footprint's clearance to the nearest scan point now \[m\] (`+inf` when there is
-    /// none; negative when a point lies inside a circle).
+    /// The footprint's clearance to the nearest scan point now \[m\], among the points within
+    /// reach of this cycle's stopping trajectory (`+inf` when there is none; negative when a
+    /// point lies inside a circle).
     pub clearance: f64,
 }
 
@@ -420,7 +421,7 @@ impl Governor {
         let radius = self.circles.iter().map(|c| c.radius).fold(0.0, f64::max);
         let reach = self.center_reach + radius + keep + travel + 2.0 * ROTATION_STEP;
         let reach2 = reach * reach;
-        // one pass: per circle the smallest squared centre distance over every point (the
+        // one pass: per circle the smallest squared centre distance of a point in reach (the
         // clearance is its root minus the radius); the points in reach to `near`, those nearer
         // than `keep` to a circle to `close` instead, with the circles they are near
         let mut nearest2 = std::mem::take(&mut self.nearest2);
@@ -773,8 +774,8 @@ struct Sorted<'a> {
 /// `sqrt(reach2)` of the origin, except those nearer than `keep` to a circle, which go to `close` with the set of the circles (of
 /// the first 64) they are that near to (a point near only circles beyond the 64th stays in
 /// `near`: every sweep tests it, which blocks any motion of those circles, on the safe side);
-/// both in order. `nearest2` gets per circle the smallest squared distance of any point to its
-/// centre (`+inf` for none). In blocks, each first computed branch-free (the compiler runs
+/// both in order. `nearest2` gets per circle the smallest squared distance of a point in reach
+/// to its centre (`+inf` for none). In blocks, each first computed branch-free (the compiler runs
 /// several points at a time, `lanes` holding the running minima side by side): a block in
 /// reach and near no circle, the common case, moves to `near` as it is.
 /// On x86-64 CPUs with AVX2 (checked at run time) the same arithmetic four points at a time:
@@ -809,32 +810,46 @@ fn sort_points_body(points: &[[f64; 2]], circles: &[Circle], limits: (f64, f64),
     close.clear();
     lanes.clear();
     lanes.resize(circles.len(), [f64::INFINITY; SORT_BLOCK]);
-    for block in points.chunks(SORT_BLOCK) {
-        let n = block.len();
+    // full blocks as they are, the last one padded with points at infinity (never in
+    // reach, near nothing, no nearer than any point): each block a fixed trip count
+    let mut full = points.chunks_exact(SORT_BLOCK);
+    let tail = full.remainder();
+    let mut padded = [[f64::INFINITY, 0.0]; SORT_BLOCK];
+    padded[..tail.len()].copy_from_slice(tail);
+    let blocks = full
+        .by_ref()
+        .map(|b| (b, SORT_BLOCK))
+        .chain((!tail.is_empty()).then_some((&padded[..], tail.len())));
+    for (block, n) in blocks {
+        let block: &[[f64; 2]; SORT_BLOCK] = block.try_into().expect("a full block");
         let mut inside = 0usize;
-        let mut masks = [0u64; SORT_BLOCK];
-        for p in block {
-            inside += (p[0] * p[0] + p[1] * p[1] <= reach2) as usize;
-        }
-        for (i, (c, lane)) in circles.iter().zip(lanes.iter_mut()).enumerate() {
-            let lim2 = (c.radius + keep) * (c.radius + keep);
-            let bit = if i < 64 { 1u64 << i } else { 0 };
-            for (q, p) in block.iter().enumerate() {
-                let (dx, dy) = (p[0] - c.center[0], p[1] - c.center[1]);
-                let d2 = dx * dx + dy * dy;
-                lane[q] = if d2 < lane[q] { d2 } else { lane[q] };
-                masks[q] |= if d2 < lim2 { bit } else { 0 };
-            }
+        let mut far = [0.0f64; SORT_BLOCK];
+        for (q, p) in block.iter().enumerate() {
+            let out = p[0] * p[0] + p[1] * p[1] > reach2;
+            inside += !out as usize;
+            far[q] = if out { f64::INFINITY } else { 0.0 };
         }
         if inside == 0 {
             continue;
         }
-        let any_close = masks[..n].iter().fold(0u64, |a, &m| a | m) != 0;
-        if inside == n && !any_close {
+        let mut masks = [0u64; SORT_BLOCK];
+        for (i, (c, lane)) in circles.iter().zip(lanes.iter_mut()).enumerate() {
+            let lim2 = (c.radius + keep) * (c.radius + keep);
+            let bit = if i < 64 { 1u64 << i } else { 0 };
+            for q in 0..SORT_BLOCK {
+                let (dx, dy) = (block[q][0] - c.center[0], block[q][1] - c.center[1]);
+                // a point out of reach counts for nothing (+inf)
+                let d2 = dx * dx + dy * dy + far[q];
+                lane[q] = if d2 < lane[q] { d2 } else { lane[q] };
+                masks[q] |= if d2 < lim2 { bit } else { 0 };
+            }
+        }
+        let any_close = masks.iter().fold(0u64, |a, &m| a | m) != 0;
+        if inside == SORT_BLOCK && !any_close {
             near.extend(block);
             continue;
         }
-        for (p, &mask) in block.iter().zip(&masks) {
+        for (p, &mask) in block[..n].iter().zip(&masks) {
             if p[0] * p[0] + p[1] * p[1] > reach2 {
                 continue;
             }

@@ -104,25 +104,33 @@ pub fn free_distance(circles: &[Circle], points: &[[f64; 2]], dir: [f64; 2], hor
     }
     let far = reach + horizon.max(0.0);
     let far2 = far * far;
+    let outside = |p: &[f64; 2]| {
+        ((p[0] * dir[1] - p[1] * dir[0]).abs() > band) | (p[0] * p[0] + p[1] * p[1] > far2)
+    };
     let mut best = f64::INFINITY;
-    for p in points {
-        if (p[0] * dir[1] - p[1] * dir[0]).abs() > band || p[0] * p[0] + p[1] * p[1] > far2 {
+    // blocks with no point in the way (most) are skipped after a branch-free test
+    const BLOCK: usize = 16;
+    for block in points.chunks(BLOCK) {
+        let candidates: u32 = block.iter().map(|p| !outside(p) as u32).sum();
+        if candidates == 0 {
             continue;
         }
-        for c in circles {
-            let q = [p[0] - c.center[0], p[1] - c.center[1]];
-            let along = q[0] * dir[0] + q[1] * dir[1];
-            let q2 = q[0] * q[0] + q[1] * q[1];
-            let r2 = c.radius * c.radius;
-            if q2 <= r2 {
-                return 0.0;
-            }
-            if along <= 0.0 {
-                continue;
-            }
-            let perp2 = q2 - along * along;
-            if perp2 < r2 {
-                best = best.min(along - (r2 - perp2).sqrt());
+        for p in block.iter().filter(|p| !outside(p)) {
+            for c in circles {
+                let q = [p[0] - c.center[0], p[1] - c.center[1]];
+                let along = q[0] * dir[0] + q[1] * dir[1];
+                let q2 = q[0] * q[0] + q[1] * q[1];
+                let r2 = c.radius * c.radius;
+                if q2 <= r2 {
+                    return 0.0;
+                }
+                if along <= 0.0 {
+                    continue;
+                }
+                let perp2 = q2 - along * along;
+                if perp2 < r2 {
+                    best = best.min(along - (r2 - perp2).sqrt());
+                }
             }
         }
     }

@@ -453,8 +453,10 @@ def test_governed_commands_keep_half_the_safe_distance(
     half, keep = d_s / 2.0, d_s / 2.0 + margin
     d0 = start_clearance(cs, points)
     close = d0 < keep
-    # the clearance now, over every point
-    assert g["clearance"] == pytest.approx(d0.min(), abs=1e-9)
+    # the clearance is computed over the points in reach of this cycle: exact when one is near
+    assert g["clearance"] >= d0.min() - 1e-9
+    if close.any():
+        assert g["clearance"] == pytest.approx(d0.min(), abs=1e-9)
     d = closest_along_stop(cs, points, v0, out, a_max, alpha_max, dt)
     floor = np.where(close, np.minimum(d0, half), half)
     bad = d < floor - np.where(close, CLOSE_SLACK, 1e-9)
