@@ -18,6 +18,8 @@ python3 -m venv .venv
 python -m pip install -q --upgrade pip
 python -m pip install -q '.[test,irsim]'
 cargo test --all-targets
+# the golden outputs once more with the plain loops forced (src/simd.rs): the same bits
+FUZZYAVOID_SIMD=plain cargo test --test golden
 cargo test --doc
 # the API documentation builds without warnings (broken links included)
 RUSTDOCFLAGS="-D warnings" cargo doc --no-deps --quiet

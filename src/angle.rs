@@ -180,7 +180,7 @@ pub(crate) fn atan2_fast_points(points: &[[f64; 2]], out: &mut Vec<f64>) {
     out.resize(points.len(), 0.0);
     #[cfg(target_arch = "x86_64")]
     {
-        if std::arch::is_x86_feature_detected!("avx2") {
+        if crate::simd::avx2() {
             // SAFETY: the CPU supports AVX2 (checked just above).
             unsafe { atan2_points_avx2(points, out) };
             return;

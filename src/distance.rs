@@ -78,7 +78,7 @@ pub(crate) fn ranges_into(points: &[[f64; 2]], beyond2: f64, out: &mut [f64]) {
     let done = {
         #[cfg(target_arch = "x86_64")]
         {
-            if std::arch::is_x86_feature_detected!("avx2") {
+            if crate::simd::avx2() {
                 // SAFETY: AVX2 is available (checked above)
                 unsafe { ranges_avx2(points, beyond2, out) }
             } else {

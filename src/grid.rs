@@ -288,7 +288,7 @@ impl DirectionGrid {
         let values = &values[..self.len()];
         #[cfg(target_arch = "x86_64")]
         {
-            if std::arch::is_x86_feature_detected!("avx2") {
+            if crate::simd::avx2() {
                 // SAFETY: the CPU supports AVX2 (checked just above).
                 return unsafe { argmax_slice_avx2(&self.phi, values, preferred, tol) };
             }
@@ -559,7 +559,7 @@ impl ArcMinimum {
         let base = limit.min(self.full);
         out.clear();
         #[cfg(target_arch = "x86_64")]
-        let done = if std::arch::is_x86_feature_detected!("avx2") {
+        let done = if crate::simd::avx2() {
             // SAFETY: the CPU supports AVX2 (checked just above).
             unsafe { push_down_avx2(&mut self.table, self.n, levels, base, out) };
             true
@@ -855,7 +855,7 @@ pub(crate) mod tests {
     #[test]
     fn avx2_loops_equal_the_plain_ones() {
         #[cfg(target_arch = "x86_64")]
-        if std::arch::is_x86_feature_detected!("avx2") {
+        if crate::simd::avx2() {
             let mut rnd = xorshift(0x9e37_79b9_7f4a_7c15);
             for &n in &[8usize, 12, 20, 360, 513, 720, 1023, 1024] {
                 let g = DirectionGrid::new(n - n % 4).unwrap();

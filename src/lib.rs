@@ -40,6 +40,7 @@ pub mod rotational;
 pub mod safety;
 pub mod scan;
 pub mod sim;
+pub mod simd;
 pub mod translational;
 
 #[cfg(feature = "python")]

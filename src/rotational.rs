@@ -112,7 +112,7 @@ pub fn environment_mf(
     let (out, w_e) = (&mut out[..n], &w_e[..n]);
     #[cfg(target_arch = "x86_64")]
     {
-        if std::arch::is_x86_feature_detected!("avx2") {
+        if crate::simd::avx2() {
             // SAFETY: the CPU supports AVX2 (checked just above).
             unsafe { environment_mf_avx2(w_e, off, num, out) };
             return;
@@ -182,7 +182,7 @@ pub fn gap_mf(
         // the first triangle against the zeros the MF starts from, without reading them
         #[cfg(target_arch = "x86_64")]
         {
-            if std::arch::is_x86_feature_detected!("avx2") {
+            if crate::simd::avx2() {
                 // SAFETY: the CPU supports AVX2 (checked just above).
                 unsafe { max_triangle_avx2(phis, mu, delta_k, i == 0, out) };
                 continue;
@@ -513,7 +513,7 @@ mod tests {
     #[test]
     fn avx2_loops_equal_the_plain_ones() {
         #[cfg(target_arch = "x86_64")]
-        if std::arch::is_x86_feature_detected!("avx2") {
+        if crate::simd::avx2() {
             use crate::grid::tests::{odd_value, xorshift};
             let mut rnd = xorshift(0x51_7cc1_b727_220a);
             let bits = |v: &[f64]| v.iter().map(|x| x.to_bits()).collect::<Vec<_>>();

@@ -195,7 +195,7 @@ impl<'a> LaserScan<'a> {
         let n = self.ranges.len();
         let (trig, out) = (&trig[..n], &mut out[..n]);
         #[cfg(target_arch = "x86_64")]
-        if std::arch::is_x86_feature_detected!("avx2") {
+        if crate::simd::avx2() {
             // SAFETY: the CPU supports AVX2 (checked just above).
             return unsafe { self.points_with_avx2(trig, out) };
         }

@@ -149,8 +149,7 @@ fn estimate_spans(
 ) {
     #[cfg(target_arch = "x86_64")]
     {
-        if std::arch::is_x86_feature_detected!("avx2") && std::arch::is_x86_feature_detected!("fma")
-        {
+        if crate::simd::avx2_fma() {
             if n <= F32_MAX_DIRECTIONS && (1e-6..=1e6).contains(&(ci.radius + d_s)) {
                 // SAFETY: the CPU supports AVX2 and FMA (checked just above).
                 unsafe { estimate_spans_f32_avx2(n, ci, xs, ys, d_s, firsts, counts) };
@@ -1002,7 +1001,7 @@ fn windows_to_record(
     bits.clear();
     bits.resize(m.div_ceil(64), 0);
     #[cfg(target_arch = "x86_64")]
-    let j = if std::arch::is_x86_feature_detected!("avx2") {
+    let j = if crate::simd::avx2() {
         // SAFETY: the CPU supports AVX2 (checked just above).
         unsafe { windows_to_record_avx2(n, firsts, counts, ds, limit, bits) }
     } else {
@@ -1205,7 +1204,7 @@ pub(crate) fn obstacle_mf_from_nearest(
     let (nearest, contour) = (&nearest[..n], &tables.contour[..n]);
     #[cfg(target_arch = "x86_64")]
     {
-        if std::arch::is_x86_feature_detected!("avx2") {
+        if crate::simd::avx2() {
             // SAFETY: the CPU supports AVX2 (checked just above).
             unsafe { grades_from_nearest_avx2(contour, nearest, d_s, t_threshold, out) };
             return;
@@ -1282,7 +1281,7 @@ pub(crate) fn obstacle_mf_travel_runs(
     }
     pairs.sort_unstable_by(|a, b| a.0.total_cmp(&b.0).then(a.1.cmp(&b.1)).then(a.2.cmp(&b.2)));
     #[cfg(target_arch = "x86_64")]
-    if std::arch::is_x86_feature_detected!("avx2") {
+    if crate::simd::avx2() {
         // SAFETY: the CPU supports AVX2 (checked just above).
         unsafe { travel_pairs_avx2(grid, circles, runs, d_s, pairs, best) };
     } else {
@@ -1793,7 +1792,7 @@ pub(crate) fn goal_triangle(
         // lanes on x86-64 CPUs with AVX2, checked at run time, with the same values)
         #[cfg(target_arch = "x86_64")]
         {
-            if std::arch::is_x86_feature_detected!("avx2") {
+            if crate::simd::avx2() {
                 // SAFETY: the CPU supports AVX2 (checked just above).
                 unsafe { triangle_near_avx2(grid.phis(), gmax, gmin, phi_g, out) };
                 return;
@@ -1892,7 +1891,7 @@ pub(crate) fn committed_argmax_into(
 ) -> (usize, i8) {
     #[cfg(target_arch = "x86_64")]
     {
-        if std::arch::is_x86_feature_detected!("avx2") {
+        if crate::simd::avx2() {
             // SAFETY: the CPU supports AVX2 (checked just above).
             return unsafe { committed_argmax_avx2(grid, mix, phi_t, prev, band, side, sided) };
         }
@@ -1995,7 +1994,7 @@ mod tests {
     #[test]
     fn avx2_loops_equal_the_plain_ones() {
         #[cfg(target_arch = "x86_64")]
-        if std::arch::is_x86_feature_detected!("avx2") {
+        if crate::simd::avx2() {
             use crate::grid::tests::{odd_value, xorshift};
             let mut rnd = xorshift(0x2d35_8dcc_aa6c_78a5);
             let bits = |v: &[f64]| v.iter().map(|x| x.to_bits()).collect::<Vec<_>>();
@@ -2056,7 +2055,7 @@ mod tests {
     #[test]
     fn four_bin_starts_equal_the_plain_ones() {
         #[cfg(target_arch = "x86_64")]
-        if std::arch::is_x86_feature_detected!("avx2") {
+        if crate::simd::avx2() {
             use crate::grid::tests::xorshift;
             #[target_feature(enable = "avx2")]
             fn four(
@@ -2741,10 +2740,7 @@ mod tests {
                     })
                     .collect();
                 #[cfg(target_arch = "x86_64")]
-                if n <= F32_MAX_DIRECTIONS
-                    && std::arch::is_x86_feature_detected!("avx2")
-                    && std::arch::is_x86_feature_detected!("fma")
-                {
+                if n <= F32_MAX_DIRECTIONS && crate::simd::avx2_fma() {
                     let (mut fv, mut cv) = (vec![0i32; m], vec![0i32; m]);
                     // SAFETY: the CPU supports AVX2 and FMA (checked just above).
                     unsafe { estimate_spans_f32_avx2(n, &ci, &xs, &ys, d_s, &mut fv, &mut cv) };
@@ -2782,8 +2778,7 @@ mod tests {
             "{estimated} of {total} by the estimate"
         );
         #[cfg(target_arch = "x86_64")]
-        if std::arch::is_x86_feature_detected!("avx2") && std::arch::is_x86_feature_detected!("fma")
-        {
+        if crate::simd::avx2_fma() {
             assert!(vectorised > 0);
         }
     }

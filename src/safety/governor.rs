@@ -782,7 +782,7 @@ struct Sorted<'a> {
 /// the same result.
 fn sort_points(points: &[[f64; 2]], circles: &[Circle], limits: (f64, f64), out: Sorted) {
     #[cfg(target_arch = "x86_64")]
-    if std::arch::is_x86_feature_detected!("avx2") {
+    if crate::simd::avx2() {
         // SAFETY: the CPU supports AVX2 (checked just above).
         return unsafe { sort_points_avx2(points, circles, limits, out) };
     }
