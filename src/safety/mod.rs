@@ -18,6 +18,7 @@
 mod blind;
 mod governor;
 mod limits;
+mod points;
 
 pub use governor::{Governed, Governor, GovernorConfig, Intervention, Interventions};
 pub use limits::{check_velocity, MotionLimits};
