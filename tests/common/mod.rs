@@ -4,6 +4,7 @@
 // The robots and the paper-4.1 situations are the ones the benchmarks use.
 #[path = "../../benches/support/scenes.rs"]
 pub mod scenes;
+pub mod worlds;
 #[allow(unused_imports)]
 pub use scenes::{arm_robot, disc, situations};
 use std::f64::consts::{PI, TAU};
