@@ -1,13 +1,17 @@
 //! The rolling occupancy grid (`fuzzyavoid::nav::OccupancyGrid`) on scans of simple simulator
 //! worlds: walls become occupied cells with free space before them, beams are read as REP 117
 //! does, old obstacles are cleared, cells decay, the window follows the robot without losing
-//! what stays in it, rays miss no cell, bad input is named, extreme input keeps the grid sound,
-//! and a warm insert allocates nothing (a counting global allocator, counting per thread: this
-//! file is its own test binary).
+//! what stays in it, rays miss no cell, and a warm insert allocates nothing (a counting global
+//! allocator, counting per thread: this file is its own test binary). Bad and extreme input:
+//! `tests/nav_grid_input.rs`.
 
 use fuzzyavoid::nav::{CellState, GridConfig, OccupancyGrid, FREE_LOG_ODDS};
-use fuzzyavoid::sim::{Lidar, LidarConfig, Obstacle, ObstacleShape, World};
+use fuzzyavoid::sim::{Obstacle, ObstacleShape, World};
 use fuzzyavoid::LaserScan;
+
+#[path = "common/grids.rs"]
+mod grids;
+use grids::*;
 
 #[path = "common/counting.rs"]
 mod counting;
@@ -15,56 +19,6 @@ use counting::allocations;
 
 #[global_allocator]
 static GLOBAL: counting::Counting = counting::Counting;
-
-/// The default lidar (1440 beams, full circle) with this `range_max`.
-fn new_lidar(range_max: f64) -> Lidar {
-    Lidar::new(LidarConfig {
-        range_max,
-        ..LidarConfig::default()
-    })
-    .unwrap()
-}
-
-/// `ranges` as a scan of `lidar`'s layout (sensor at the robot origin).
-fn scan_of<'a>(lidar: &Lidar, ranges: &'a [f64]) -> LaserScan<'a> {
-    let (angle_min, inc) = lidar.angles();
-    let mut s = LaserScan::new(ranges, angle_min, inc);
-    s.range_max = lidar.config().range_max;
-    s
-}
-
-/// Scan `world` from `pose` at `time` and insert the scan.
-fn observe(grid: &mut OccupancyGrid, lidar: &mut Lidar, world: &World, pose: [f64; 3], t: f64) {
-    let ranges = lidar.scan(world, pose, t).to_vec();
-    grid.insert_scan(pose, &scan_of(lidar, &ranges), t).unwrap();
-}
-
-fn segment(a: [f64; 2], b: [f64; 2]) -> Obstacle {
-    Obstacle::new("wall", ObstacleShape::Segment { a, b }).unwrap()
-}
-
-fn no_decay() -> GridConfig {
-    GridConfig {
-        decay: f64::INFINITY,
-        ..GridConfig::default()
-    }
-}
-
-/// Centres of all cells of the window, row by row.
-fn centres(grid: &OccupancyGrid) -> Vec<[f64; 2]> {
-    let (lo, _) = grid.window();
-    let (res, n) = (grid.resolution(), grid.side_cells());
-    let mut v = Vec::with_capacity(n * n);
-    for j in 0..n {
-        for i in 0..n {
-            v.push([
-                lo[0] + (i as f64 + 0.5) * res,
-                lo[1] + (j as f64 + 0.5) * res,
-            ]);
-        }
-    }
-    v
-}
 
 #[test]
 fn a_wall_becomes_occupied_cells_with_free_space_before_it() {
@@ -153,24 +107,6 @@ fn a_corridor_driven_through_stays_in_place_in_the_world_frame() {
         );
         assert_eq!(grid.state(x, 0.025), CellState::Free, "x = {x}");
     }
-}
-
-/// Ranges of `lidar` with the beams at robot-frame angles within `half` rad of 0 set by `f`
-/// (`f(k)`, k counting those beams) and the others `+inf`.
-fn sector_scan(lidar: &Lidar, half: f64, f: impl Fn(usize) -> f64) -> Vec<f64> {
-    let (angle_min, inc) = lidar.angles();
-    let mut k_in = 0;
-    (0..lidar.config().beams)
-        .map(|k| {
-            let a = angle_min + k as f64 * inc;
-            if a.abs() <= half {
-                k_in += 1;
-                f(k_in - 1)
-            } else {
-                f64::INFINITY
-            }
-        })
-        .collect()
 }
 
 #[test]
@@ -560,150 +496,6 @@ fn a_beam_clears_every_cell_its_ray_crosses() {
 }
 
 #[test]
-fn bad_input_is_named() {
-    let bad = |c: GridConfig| OccupancyGrid::new(c).unwrap_err().argument().to_string();
-    let d = GridConfig::default();
-    for (name, c) in [
-        (
-            "resolution",
-            GridConfig {
-                resolution: 0.0,
-                ..d
-            },
-        ),
-        (
-            "resolution",
-            GridConfig {
-                resolution: f64::NAN,
-                ..d
-            },
-        ),
-        (
-            "resolution",
-            GridConfig {
-                resolution: 1e-5,
-                ..d
-            },
-        ),
-        ("size", GridConfig { size: -1.0, ..d }),
-        ("size", GridConfig { size: 0.01, ..d }),
-        ("size", GridConfig { size: 1e4, ..d }),
-        (
-            "size",
-            GridConfig {
-                size: f64::INFINITY,
-                ..d
-            },
-        ),
-        ("hit", GridConfig { hit: 0.0, ..d }),
-        ("miss", GridConfig { miss: 0.1, ..d }),
-        (
-            "miss",
-            GridConfig {
-                miss: f64::NEG_INFINITY,
-                ..d
-            },
-        ),
-        (
-            "clamp",
-            GridConfig {
-                clamp: [0.0, 3.5],
-                ..d
-            },
-        ),
-        (
-            "clamp",
-            GridConfig {
-                clamp: [-2.0, f64::NAN],
-                ..d
-            },
-        ),
-        ("occupied", GridConfig { occupied: 4.0, ..d }),
-        (
-            "occupied",
-            GridConfig {
-                occupied: -0.1,
-                ..d
-            },
-        ),
-        ("decay", GridConfig { decay: 0.0, ..d }),
-        (
-            "decay",
-            GridConfig {
-                decay: f64::NAN,
-                ..d
-            },
-        ),
-    ] {
-        assert_eq!(bad(c), name, "{c:?}");
-        assert_eq!(c.validate().unwrap_err().argument(), name);
-    }
-    assert!(d.validate().is_ok());
-
-    let mut grid = OccupancyGrid::new(d).unwrap();
-    let ranges = vec![1.0; 360];
-    let scan = LaserScan::new(&ranges, -3.1, 0.0174);
-    grid.insert_scan([0.0, 0.0, 0.0], &scan, 1.0).unwrap();
-    let snapshot = |g: &OccupancyGrid| (g.window(), g.log_odds(1.0, 0.0), g.time());
-    let was = snapshot(&grid);
-    let err = |g: &mut OccupancyGrid, pose: [f64; 3], s: &LaserScan, t: f64| {
-        g.insert_scan(pose, s, t)
-            .unwrap_err()
-            .argument()
-            .to_string()
-    };
-    assert_eq!(err(&mut grid, [f64::NAN, 0.0, 0.0], &scan, 2.0), "pose");
-    assert_eq!(
-        err(&mut grid, [0.0, f64::INFINITY, 0.0], &scan, 2.0),
-        "pose"
-    );
-    assert_eq!(err(&mut grid, [0.0, 0.0, f64::NAN], &scan, 2.0), "pose");
-    assert_eq!(err(&mut grid, [1e7, 0.0, 0.0], &scan, 2.0), "pose");
-    assert_eq!(err(&mut grid, [0.0, 0.0, 1e300], &scan, 2.0), "pose");
-    let zero_inc = LaserScan::new(&ranges, -3.1, 0.0);
-    assert_eq!(err(&mut grid, [0.0; 3], &zero_inc, 2.0), "angle_increment");
-    let mut no_max = scan;
-    no_max.range_max = -1.0;
-    assert_eq!(err(&mut grid, [0.0; 3], &no_max, 2.0), "range_max");
-    let mut mount = scan;
-    mount.mount = Some([0.0, f64::NAN, 0.0]);
-    assert_eq!(err(&mut grid, [0.0; 3], &mount, 2.0), "mount");
-    mount.mount = Some([1e300, 0.0, 0.0]);
-    assert_eq!(err(&mut grid, [0.0; 3], &mount, 2.0), "mount");
-    assert_eq!(err(&mut grid, [0.0; 3], &scan, f64::NAN), "time");
-    assert_eq!(err(&mut grid, [0.0; 3], &scan, f64::INFINITY), "time");
-    assert_eq!(err(&mut grid, [3.0, 0.0, 0.0], &scan, 0.5), "time");
-    // nothing changed, not even the window
-    assert_eq!(snapshot(&grid), was);
-    // the same time again is fine
-    grid.insert_scan([0.0, 0.0, 0.0], &scan, 1.0).unwrap();
-
-    assert_eq!(grid.recenter(f64::NAN, 0.0).unwrap_err().argument(), "x");
-    assert_eq!(grid.recenter(0.0, -2e6).unwrap_err().argument(), "y");
-    assert_eq!(
-        grid.clear_around(0.0, 0.0, -1.0).unwrap_err().argument(),
-        "radius"
-    );
-    assert_eq!(
-        grid.clear_around(0.0, 0.0, f64::NAN)
-            .unwrap_err()
-            .argument(),
-        "radius"
-    );
-    assert_eq!(
-        grid.clear_around(f64::INFINITY, 0.0, 1.0)
-            .unwrap_err()
-            .argument(),
-        "x"
-    );
-    assert_eq!(grid.advance_to(f64::NAN).unwrap_err().argument(), "time");
-    assert_eq!(grid.advance_to(0.9).unwrap_err().argument(), "time");
-    // and a message that says what to fix
-    let e = grid.insert_scan([0.0; 3], &scan, 0.5).unwrap_err();
-    assert!(e.to_string().starts_with("time: "), "{e}");
-}
-
-#[test]
 fn clear_around_makes_cells_unknown() {
     let world = World::new(vec![segment([2.025, -1.5], [2.025, 1.5])]).unwrap();
     let mut grid = OccupancyGrid::new(GridConfig::default()).unwrap();
@@ -784,116 +576,4 @@ fn a_warm_insert_does_not_allocate() {
     assert_eq!(after - before, 0, "{} allocations", after - before);
     assert!(occ.len() > 100 && occ.len() < 10_000, "{}", occ.len());
     eprintln!("insert_scan, 1440 beams, 4 m, 5 cm cells: {per_scan:?} per scan");
-}
-
-#[test]
-fn odd_scans_keep_the_grid_sound() {
-    // extreme but valid input: no panic (the debug build checks overflow too), and every cell
-    // stays finite within clamp
-    let inf = f64::INFINITY;
-    // the grid, the pose, the ranges, range_max, range_min, the mount
-    type Case = (GridConfig, [f64; 3], Vec<f64>, f64, f64, Option<[f64; 3]>);
-    let cases: [Case; 8] = [
-        // range_max tiny, and huge but finite, with +inf beams
-        (
-            GridConfig::default(),
-            [0.3, 0.1, 0.2],
-            vec![inf; 90],
-            1e-9,
-            0.0,
-            None,
-        ),
-        (
-            GridConfig::default(),
-            [0.0; 3],
-            vec![inf, 1e300, 3.0],
-            1e300,
-            0.0,
-            None,
-        ),
-        // enormous returns with an infinite range_max, and -inf (too close)
-        (
-            GridConfig::default(),
-            [0.0; 3],
-            vec![1e300, -inf, f64::MAX],
-            inf,
-            0.0,
-            None,
-        ),
-        // a sensor mounted far outside the window, rays that cross it or miss it
-        (
-            GridConfig::default(),
-            [1.0, 2.0, 0.5],
-            vec![20.0; 360],
-            inf,
-            0.0,
-            Some([-10.0, 0.3, 0.0]),
-        ),
-        (
-            GridConfig::default(),
-            [1.0, 2.0, 0.5],
-            vec![inf; 360],
-            inf,
-            0.0,
-            Some([9e5, -9e5, 1.0]),
-        ),
-        // far from the origin, yaw many turns round
-        (
-            GridConfig::default(),
-            [-9.9e5, 9.9e5, 9e5],
-            vec![2.0; 720],
-            4.0,
-            0.1,
-            None,
-        ),
-        // the finest grid, and a one-cell one
-        (
-            GridConfig {
-                resolution: 1e-4,
-                size: 0.05,
-                ..GridConfig::default()
-            },
-            [5.0, 5.0, 0.0],
-            vec![0.02; 100],
-            inf,
-            0.0,
-            None,
-        ),
-        (
-            GridConfig {
-                size: 0.05,
-                ..GridConfig::default()
-            },
-            [0.0; 3],
-            vec![inf, 0.01],
-            inf,
-            0.0,
-            None,
-        ),
-    ];
-    for (case, (cfg, pose, ranges, range_max, range_min, mount)) in cases.into_iter().enumerate() {
-        let mut grid = OccupancyGrid::new(cfg).unwrap();
-        let n = ranges.len().max(1) as f64;
-        for (k, inc) in [std::f64::consts::TAU / n, -std::f64::consts::TAU / n]
-            .into_iter()
-            .enumerate()
-        {
-            let mut scan = LaserScan::new(&ranges, 1.0, inc);
-            scan.range_max = range_max;
-            scan.range_min = range_min;
-            scan.mount = mount;
-            grid.insert_scan(pose, &scan, k as f64).unwrap();
-        }
-        let mut touched = 0;
-        for c in centres(&grid) {
-            let l = grid.log_odds(c[0], c[1]).unwrap();
-            assert!(
-                l.is_finite() && (cfg.clamp[0]..=cfg.clamp[1]).contains(&l),
-                "case {case}: {l}"
-            );
-            touched += (l != 0.0) as usize;
-        }
-        // every case but the far-mounted sensor whose rays miss the window sees something
-        assert_eq!(touched == 0, case == 4, "case {case}: {touched} cells");
-    }
 }
