@@ -1,6 +1,6 @@
 //! The Rust-side rows of `docs/BAD_INPUT.md`: every rejected input is an `Error` naming the
 //! argument, every accepted odd input has the documented behaviour. The Python rows are in
-//! `tests/python/test_bad_input.py`.
+//! `tests/python/test_bad_input.py` and `tests/python/test_bad_input_config.py`.
 
 mod common;
 use common::*;

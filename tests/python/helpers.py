@@ -3,9 +3,11 @@
 from __future__ import annotations
 
 import math
+from typing import Any, Callable
 
 import fuzzyavoid as fa
 import numpy as np
+import pytest
 
 
 def arm_robot(left_deg: float, right_deg: float) -> fa.Footprint:
@@ -56,3 +58,19 @@ def situations() -> list[tuple[str, fa.Footprint, float, float]]:
         ("B1", arm_robot(90, 0), 90.0, 1.20),
         ("B2", arm_robot(90, 0), 72.0, 1.20),
     ]
+
+
+def finite_command(c: fa.Command, v_max: float = 0.5, omega_max: float = math.pi / 3) -> None:
+    for v in (c.vx, c.vy, c.omega, c.heading, c.speed, c.turn):
+        assert math.isfinite(v)
+    assert 0.0 <= c.speed <= v_max + 1e-12
+    assert abs(c.omega) <= omega_max + 1e-12
+
+
+def raises(exc: type[BaseException], arg: str, fn: Callable[[], Any]) -> BaseException:
+    """``fn()`` raises ``exc`` whose message starts with ``arg`` (the argument's name)."""
+    with pytest.raises(exc) as info:
+        fn()
+    assert type(info.value) is exc, f"{type(info.value).__name__}: {info.value}"
+    assert str(info.value).startswith(arg), str(info.value)
+    return info.value
