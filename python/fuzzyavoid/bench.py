@@ -59,9 +59,27 @@ import sys
 import time as _time
 from collections.abc import Iterable, Iterator, Mapping, Sequence
 from pathlib import Path
-from typing import Any, Callable, TextIO
+from typing import Any, TextIO
 
 from fuzzyavoid import sim as _sim
+from fuzzyavoid.barn import (
+    BARN_A_MAX,
+    BARN_GOAL_TOLERANCE,
+    BARN_GRID_DS,
+    BARN_GRID_V,
+    BARN_MAX_TIME,
+    BARN_SENSOR,
+    JACKAL_CIRCLES,
+    OUTCOMES,
+    WorldsFileError,
+    barn_metric,
+    cell_to_metres,
+    default_worlds_paths,
+    load_worlds,
+    optimal_time,
+    path_polyline,
+)
+from fuzzyavoid.bench_report import grid_markdown, summarize, summary_line
 from fuzzyavoid.scenario import Scenario, ScenarioError
 
 if sys.version_info >= (3, 11):
@@ -101,31 +119,6 @@ EXIT_OK = 0
 EXIT_ERROR = 1
 EXIT_BAD_INPUT = 2
 
-#: The Jackal's footprint: (x, y, radius) of two circles in the robot frame [m]. The Jackal is
-#: 0.508 m x 0.430 m; these two circles cover it.
-JACKAL_CIRCLES: tuple[tuple[float, float, float], ...] = ((0.127, 0.0, 0.25), (-0.127, 0.0, 0.25))
-#: The Jackal's top speed [m/s], which BARN's optimal time assumes.
-JACKAL_SPEED = 2.0
-#: Goal tolerance [m] and time limit [s] of a BARN run.
-BARN_GOAL_TOLERANCE = 1.0
-BARN_MAX_TIME = 100.0
-#: Translational acceleration limit [m/s^2] of the episodes.
-BARN_A_MAX = 0.5
-#: The lidar: beams, field of view [deg], range [m].
-BARN_SENSOR: dict[str, Any] = {"beams": 1440, "fov_deg": 360.0, "range_max": 4.0}
-#: BARN's occupancy grid: cell size [m] and the offsets of ``cell_to_metres`` [m].
-BARN_CELL = 0.15
-BARN_X0 = -0.075 - 4.5
-BARN_Y0 = 0.075 + 5.0
-#: The ``--grid`` sweep: v_max [m/s] and safe_distance [m].
-BARN_GRID_V: tuple[float, ...] = (0.5, 1.0, 1.5)
-BARN_GRID_DS: tuple[float, ...] = (0.02, 0.05, 0.1, 0.2)
-#: Where the worlds file lies inside a data directory.
-BARN_WORLDS_RELPATH = Path("barn") / "worlds.json"
-
-#: Outcomes of a row, in the order the summaries list them.
-OUTCOMES: tuple[str, ...] = ("reached", "collided", "stuck", "timeout", "error")
-
 #: Leading keys of a row, in order; the result's other scalar attributes follow.
 ROW_KEYS: tuple[str, ...] = (
     "world",
@@ -144,110 +137,6 @@ ROW_KEYS: tuple[str, ...] = (
 # Result attributes that are not copied into a row as extras (the row has its own version, or
 # they are not scalars worth a column).
 _SKIP_RESULT_ATTRS = frozenset({"trajectory", "name", "mode", "outcome", "clearance"})
-
-
-class WorldsFileError(Exception):
-    """The worlds file is missing, unreadable or not shaped like BARN's ``worlds.json``.
-    ``str(error)`` is one line naming the path(s)."""
-
-
-# --------------------------------------------------------------------------------------------
-# The worlds file
-
-
-def default_worlds_paths() -> list[Path]:
-    """Where the worlds file is looked for when no path is given, in order:
-    ``$FUZZYAVOID_DATA/barn/worlds.json`` (when the variable is set) and
-    ``../shared/data/barn/worlds.json`` relative to the current directory."""
-    paths: list[Path] = []
-    env = os.environ.get("FUZZYAVOID_DATA")
-    if env:
-        paths.append(Path(env) / BARN_WORLDS_RELPATH)
-    paths.append(Path.cwd().parent / "shared" / "data" / BARN_WORLDS_RELPATH)
-    return paths
-
-
-def load_worlds(path: str | Path | None = None) -> dict[str, Any]:
-    """Read BARN's ``worlds.json`` (``path``, or the first of :func:`default_worlds_paths` that
-    exists) and return its dict: ``cylinder_radius`` [m], ``init`` [x, y, yaw_deg], ``goal``
-    [x, y] and ``worlds`` (each ``index``, ``cylinders`` [[x, y], ...] in metres and
-    ``path_cells`` [[col, row], ...]).
-
-    Raises :class:`WorldsFileError` (one line, naming the paths tried) when it is missing,
-    unreadable or lacks those keys.
-    """
-    if path is not None:
-        tried = [Path(path)]
-    else:
-        tried = default_worlds_paths()
-    found = next((p for p in tried if p.is_file()), None)
-    if found is None:
-        if path is not None:
-            raise WorldsFileError(f"BARN worlds file not found: {tried[0]}")
-        raise WorldsFileError(
-            "BARN worlds file not found; tried "
-            + ", ".join(str(p) for p in tried)
-            + " (give --worlds-file PATH or set FUZZYAVOID_DATA to the data folder)"
-        )
-    try:
-        data = json.loads(found.read_text(encoding="utf-8"))
-    except (OSError, UnicodeDecodeError, ValueError) as e:
-        reason = getattr(e, "strerror", None) or " ".join(str(e).split())
-        raise WorldsFileError(f"{found}: cannot read the BARN worlds file: {reason}") from None
-    _check_worlds(data, found)
-    return data
-
-
-def _check_worlds(data: Any, path: Path) -> None:
-    """Raise :class:`WorldsFileError` unless ``data`` has the keys :func:`load_worlds` names."""
-
-    def bad(problem: str) -> WorldsFileError:
-        return WorldsFileError(f"{path}: not a BARN worlds file: {problem}")
-
-    if not isinstance(data, dict):
-        raise bad("expected a JSON object")
-    for key in ("cylinder_radius", "init", "goal", "worlds"):
-        if key not in data:
-            raise bad(f"missing key '{key}'")
-    if not isinstance(data["worlds"], list) or not data["worlds"]:
-        raise bad("'worlds' must be a non-empty list")
-    for i, w in enumerate(data["worlds"]):
-        if not isinstance(w, dict) or not all(k in w for k in ("index", "cylinders")):
-            raise bad(f"worlds[{i}] needs 'index' and 'cylinders'")
-
-
-def cell_to_metres(col: float, row: float) -> tuple[float, float]:
-    """A cell of BARN's 30 x 30 grid, ``(col, row)``, as world coordinates ``(x, y)`` [m]
-    (as BARN's ``run.py`` converts its A* path)."""
-    return (col * BARN_CELL + BARN_X0, row * BARN_CELL + BARN_Y0)
-
-
-def path_polyline(world: Mapping[str, Any], header: Mapping[str, Any]) -> list[tuple[float, float]]:
-    """The reference path of a world [m]: the start, the world's A* ``path_cells`` in metres,
-    the goal."""
-    start = (float(header["init"][0]), float(header["init"][1]))
-    goal = (float(header["goal"][0]), float(header["goal"][1]))
-    cells = [cell_to_metres(float(c), float(r)) for c, r in world.get("path_cells", [])]
-    return [start, *cells, goal]
-
-
-def optimal_time(world: Mapping[str, Any], header: Mapping[str, Any]) -> float:
-    """BARN's optimal time [s]: the length of :func:`path_polyline` over the Jackal's 2 m/s."""
-    pts = path_polyline(world, header)
-    length = sum(math.hypot(b[0] - a[0], b[1] - a[1]) for a, b in zip(pts, pts[1:]))
-    return length / JACKAL_SPEED
-
-
-def barn_metric(reached: bool, time: float | None, ot: float) -> float:
-    """BARN's score of one run: ``reached * OT / clip(time, 2 OT, 8 OT)`` (``time`` and the
-    optimal time ``ot`` in seconds); 0 for a run that did not reach the goal."""
-    if not reached or time is None or ot <= 0.0:
-        return 0.0
-    return ot / min(max(float(time), 2.0 * ot), 8.0 * ot)
-
-
-# --------------------------------------------------------------------------------------------
-# Scenarios
 
 
 def parse_set(items: Iterable[str]) -> dict[str, Any]:
@@ -588,144 +477,6 @@ def barn(
 
 # --------------------------------------------------------------------------------------------
 # Summaries and tables
-
-
-def _mean(xs: Sequence[float]) -> float | None:
-    """The mean, or None of nothing."""
-    return sum(xs) / len(xs) if xs else None
-
-
-def summarize(rows: Sequence[Mapping[str, Any]]) -> dict[str, Any]:
-    """The summary of a list of rows: ``episodes``; the share of episodes (errors counted in
-    the denominator) that ``reached`` (``success_rate``), ``collided``, timed out and got
-    stuck; ``errors`` (count); ``mean_metric``; ``min_clearance`` [m] (the minimum over the
-    episodes of their min clearance), ``min_clearance_minus_half_ds`` [m] (the minimum of
-    min clearance - safe_distance / 2), ``below_half_ds`` (the number of episodes whose min
-    clearance is below safe_distance / 2); ``mean_time_reached`` [s] (successful episodes).
-    Rates and means are None for no episode."""
-    n = len(rows)
-    count = {o: sum(1 for r in rows if r.get("outcome") == o) for o in OUTCOMES}
-    clear = [r for r in rows if r.get("min_clearance") is not None]
-    margins = [float(r["min_clearance"]) - float(r["safe_distance"]) / 2.0 for r in clear]
-    reached_times = [float(r["time"]) for r in rows if r.get("outcome") == "reached"]
-
-    def rate(k: str) -> float | None:
-        return count[k] / n if n else None
-
-    return {
-        "summary": True,
-        "episodes": n,
-        "success_rate": rate("reached"),
-        "collision_rate": rate("collided"),
-        "timeout_rate": rate("timeout"),
-        "stuck_rate": rate("stuck"),
-        "errors": count["error"],
-        "mean_metric": _mean([float(r.get("metric") or 0.0) for r in rows]),
-        "min_clearance": min((float(r["min_clearance"]) for r in clear), default=None),
-        "min_clearance_minus_half_ds": min(margins, default=None),
-        "below_half_ds": sum(1 for m in margins if m < 0.0),
-        "mean_time_reached": _mean(reached_times),
-    }
-
-
-def _pct(x: float | None) -> str:
-    """A rate as a percentage with one decimal."""
-    return "n/a" if x is None else f"{100.0 * x:.1f}"
-
-
-def _m(x: float | None, digits: int = 3) -> str:
-    """Metres (or seconds) with ``digits`` decimals, ``n/a`` for None."""
-    return "n/a" if x is None else f"{x:.{digits}f}"
-
-
-def summary_line(s: Mapping[str, Any], label: str = "barn") -> str:
-    """The human one-line version of :func:`summarize`'s dict."""
-    return (
-        f"{label}: {s['episodes']} episodes: reached {_pct(s['success_rate'])} %, collided "
-        f"{_pct(s['collision_rate'])} %, timeout {_pct(s['timeout_rate'])} %, stuck "
-        f"{_pct(s['stuck_rate'])} %, errors {s['errors']}; mean metric {_m(s['mean_metric'], 4)}; "
-        f"min clearance {_m(s['min_clearance'])} m, {s['below_half_ds']} below ds/2 (min "
-        f"clearance - ds/2 {_m(s['min_clearance_minus_half_ds'])} m); mean time (reached) "
-        f"{_m(s['mean_time_reached'], 1)} s"
-    )
-
-
-def _cell_key(row: Mapping[str, Any]) -> tuple[str, float, float]:
-    """(mode, v_max, safe_distance) of a row."""
-    return (str(row["mode"]), float(row["v_max"]), float(row["safe_distance"]))
-
-
-def grid_markdown(
-    rows: Sequence[Mapping[str, Any]],
-    *,
-    modes: Sequence[str] | None = None,
-    v_values: Sequence[float] = BARN_GRID_V,
-    ds_values: Sequence[float] = BARN_GRID_DS,
-    title: str = "",
-) -> str:
-    """Markdown tables of a grid run: one row per (mode, v_max), one column per safe
-    distance; cells "collided % / reached % / min clearance [m]", then how close the
-    episodes came relative to ds/2, then timeout % / stuck % / mean metric."""
-    by_cell: dict[tuple[str, float, float], list[Mapping[str, Any]]] = {}
-    for r in rows:
-        by_cell.setdefault(_cell_key(r), []).append(r)
-    if modes is None:
-        modes = list(dict.fromkeys(str(r["mode"]) for r in rows))
-    head = "| mode, v_max [m/s] | " + " | ".join(f"ds {float(ds)!r} m" for ds in ds_values) + " |"
-    rule = "| --- |" + " --- |" * len(ds_values)
-
-    def table(cell: Callable[[list[Mapping[str, Any]], float], str]) -> list[str]:
-        lines = [head, rule]
-        for mode in modes:
-            for v in v_values:
-                cells = []
-                for ds in ds_values:
-                    group = by_cell.get((mode, float(v), float(ds)), [])
-                    cells.append(cell(group, ds) if group else "-")
-                lines.append(f"| {mode}, {float(v)!r} | " + " | ".join(cells) + " |")
-        return lines
-
-    def main_cell(group: list[Mapping[str, Any]], ds: float) -> str:
-        s = summarize(group)
-        return f"{_pct(s['collision_rate'])} / {_pct(s['success_rate'])} / {_m(s['min_clearance'])}"
-
-    def margin_cell(group: list[Mapping[str, Any]], ds: float) -> str:
-        s = summarize(group)
-        safe = [r for r in group if r.get("outcome") not in ("collided", "error")]
-        m_safe = summarize(safe)["min_clearance_minus_half_ds"] if safe else None
-        return f"{_m(s['min_clearance_minus_half_ds'])} / {_m(m_safe)} ({s['below_half_ds']})"
-
-    def other_cell(group: list[Mapping[str, Any]], ds: float) -> str:
-        s = summarize(group)
-        return f"{_pct(s['timeout_rate'])} / {_pct(s['stuck_rate'])} / {_m(s['mean_metric'], 4)}"
-
-    out: list[str] = []
-    if title:
-        out += [title, ""]
-    out += ["collided % / reached % / min clearance [m] (the minimum over the episodes)", ""]
-    out += table(main_cell)
-    out += [
-        "",
-        "min over the episodes of (min clearance - ds/2) [m]: all episodes / the episodes "
-        "without a collision (number of episodes closer than ds/2)",
-        "",
-    ]
-    out += table(margin_cell)
-    out += ["", "timeout % / stuck % / mean BARN metric", ""]
-    out += table(other_cell)
-    overall = summarize(rows)
-    errors = overall["errors"]
-    out += [
-        "",
-        f"{overall['episodes']} episodes; {overall['below_half_ds']} came closer than ds/2 "
-        f"(min of min clearance - ds/2: {_m(overall['min_clearance_minus_half_ds'])} m); "
-        f"{errors} error{'s' if errors != 1 else ''}.",
-    ]
-    return "\n".join(out) + "\n"
-
-
-# --------------------------------------------------------------------------------------------
-# Progress
 
 
 class _Progress:
