@@ -151,7 +151,9 @@ def _parse_controller(t: _Table) -> ControllerSpec:
         t_eta=_check(t.key("t_eta"), t.number("t_eta", 0.2), lambda x: 0 <= x < 1, "in [0, 1)"),
         r_eta=_check(t.key("r_eta"), t.number("r_eta", 0.2), lambda x: 0 <= x < 1, "in [0, 1)"),
         v_max=_positive(t.key("v_max"), t.number("v_max", 0.5)),
-        omega_max=_positive(t.angle_key("omega_max"), t.angle("omega_max", math.radians(60.0))),
+        omega_max=_positive(
+            t.angle_key("omega_max"), t.angle("omega_max", math.radians(60.0)), angle=True
+        ),
         rotation=t.boolean("rotation", True),
         directions=int(
             _check(
@@ -181,7 +183,9 @@ def _parse_motion(t: _Table) -> MotionSpec:
     """The ``[motion]`` table."""
     m = MotionSpec(
         a_max=_positive(t.key("a_max"), t.number("a_max", 0.5)),
-        alpha_max=_positive(t.angle_key("alpha_max"), t.angle("alpha_max", math.radians(60.0))),
+        alpha_max=_positive(
+            t.angle_key("alpha_max"), t.angle("alpha_max", math.radians(60.0)), angle=True
+        ),
         dt=_positive(t.key("dt"), t.number("dt", 0.1)),
     )
     t.finish()
@@ -197,6 +201,7 @@ def _parse_sensor(t: _Table) -> SensorSpec:
             t.angle("fov", 2.0 * math.pi),
             lambda x: 0 < x <= 2.0 * math.pi + 1e-12,
             "in (0, 360] degrees",
+            angle=True,
         ),
         range_max=_positive(t.key("range_max"), t.number("range_max", 4.0)),
         noise_std=_non_negative(t.key("noise_std"), t.number("noise_std", 0.0)),
@@ -247,6 +252,7 @@ def _parse_safety(t: _Table) -> SafetySpec:
             t.angle("blind_half_angle", d.blind_half_angle),
             lambda x: 0 < x <= math.pi,
             "in (0, 180] degrees",
+            angle=True,
         ),
     )
     t.finish()

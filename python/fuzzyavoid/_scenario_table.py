@@ -182,16 +182,32 @@ def _pair(v: Any, key: str) -> Point:
     return (_number(v[0], f"{key}[0]"), _number(v[1], f"{key}[1]"))
 
 
-def _check(key: str, value: float, ok: Callable[[float], bool], rule: str) -> float:
-    """Return ``value`` if ``ok(value)``, else raise ``<key>: must be <rule>, got <value>``."""
+def _check(
+    key: str, value: float, ok: Callable[[float], bool], rule: str, *, angle: bool = False
+) -> float:
+    """Return ``value`` if ``ok(value)``, else raise ``<key>: must be <rule>, got <value>``.
+
+    ``angle``: ``value`` is an angle in radians, shown as the user wrote it: in degrees under
+    a ``_deg`` key, else in radians with the degrees beside it."""
     if not ok(value):
-        raise ScenarioError(key, f"must be {rule}, got {_fmt(value)}")
+        if angle and key.endswith("_deg"):
+            got = _fmt(_degrees(value))
+        elif angle:
+            got = f"{_fmt(value)} rad ({_fmt(_degrees(value))} deg)"
+        else:
+            got = _fmt(value)
+        raise ScenarioError(key, f"must be {rule}, got {got}")
     return value
 
 
-def _positive(key: str, v: float) -> float:
+def _degrees(rad: float) -> float:
+    """Radians to degrees, to 12 significant digits (so that 60 deg reads back as 60)."""
+    return float(f"{math.degrees(rad):.12g}")
+
+
+def _positive(key: str, v: float, *, angle: bool = False) -> float:
     """``v > 0``."""
-    return _check(key, v, lambda x: x > 0.0, "> 0")
+    return _check(key, v, lambda x: x > 0.0, "> 0", angle=angle)
 
 
 def _non_negative(key: str, v: float) -> float:

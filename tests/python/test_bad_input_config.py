@@ -322,6 +322,27 @@ SCENARIO_ROWS = [
         "controller.t_eta: must be in [0, 1), got 2",
     ),
     (
+        # an angle is shown in the unit it was given in
+        "F9-omega_max_deg-negative",
+        BASE + START + GOAL_T + "[controller]\nomega_max_deg = -5\n",
+        "controller.omega_max_deg: must be > 0, got -5.0",
+    ),
+    (
+        "F9-omega_max-negative",
+        BASE + START + GOAL_T + "[controller]\nomega_max = -0.5\n",
+        "controller.omega_max: must be > 0, got -0.5 rad (-28.6478897565 deg)",
+    ),
+    (
+        "F9-fov_deg-400",
+        BASE + START + GOAL_T + "[sensor]\nfov_deg = 400\n",
+        "sensor.fov_deg: must be in (0, 360] degrees, got 400.0",
+    ),
+    (
+        "F9-alpha_max_deg-zero",
+        BASE + START + GOAL_T + "[motion]\nalpha_max_deg = 0\n",
+        "motion.alpha_max_deg: must be > 0, got 0.0",
+    ),
+    (
         "F10-robot-too-big",
         BASE
         + START.replace("0.0, 0.0, 0.0", "-5.0, 0.0, 0.0")
