@@ -168,6 +168,15 @@ def _parse_controller(t: _Table) -> ControllerSpec:
     )
     if c.mode not in ("default", "paper"):
         raise ScenarioError(t.key("mode"), f'must be "default" or "paper", got "{c.mode}"')
+    # a departure switched on in a file that asks for the paper mode would be ignored there
+    # (every departure is off in it): say so instead of running something else than asked
+    on = [k for k, v in c.departures if v]
+    if c.mode == "paper" and on:
+        raise ScenarioError(
+            f"{t.key('departures')}.{on[0]}",
+            'has no effect in mode = "paper" (every departure is off there); remove it, or '
+            'use mode = "default"',
+        )
     t.finish()
     return c
 

@@ -343,6 +343,14 @@ SCENARIO_ROWS = [
         "motion.alpha_max_deg: must be > 0, got 0.0",
     ),
     (
+        "F9-departure-on-in-paper-mode",
+        BASE
+        + START
+        + GOAL_T
+        + '[controller]\nmode = "paper"\n[controller.departures]\ncommit = false\ndead_band = true\n',
+        'controller.departures.dead_band: has no effect in mode = "paper"',
+    ),
+    (
         "F10-robot-too-big",
         BASE
         + START.replace("0.0, 0.0, 0.0", "-5.0, 0.0, 0.0")
