@@ -347,7 +347,8 @@ SCENARIO_ROWS = [
         BASE
         + START
         + GOAL_T
-        + '[controller]\nmode = "paper"\n[controller.departures]\ncommit = false\ndead_band = true\n',
+        + '[controller]\nmode = "paper"\n'
+        + "[controller.departures]\ncommit = false\ndead_band = true\n",
         'controller.departures.dead_band: has no effect in mode = "paper"',
     ),
     (
