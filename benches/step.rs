@@ -2,7 +2,7 @@
 //!
 //! ```text
 //! cargo bench --bench step                 # everything (about 10 minutes)
-//! cargo bench --bench step -- 'step/'      # one group: step, safety, scaling, footprint, sim
+//! cargo bench --bench step -- 'step/'      # one group: step, safety, scaling, footprint, sim, nav
 //! ```
 //!
 //! Scenes (built with `fuzzyavoid::sim`): `corridor` is the paper-4.2 passage with the robot
@@ -192,5 +192,38 @@ fn sim(c: &mut Criterion) {
     g.finish();
 }
 
-criterion_group!(benches, step, safety, scaling, footprint, sim);
+/// The navigation layer on the paper-4.2 world seen from the corridor pose: a 12 m window of
+/// 5 cm cells (240 x 240), one scan inserted, the costs recomputed, a path planned to the goal.
+fn nav(c: &mut Criterion) {
+    use fuzzyavoid::nav::{CostConfig, Costmap, GridConfig, OccupancyGrid};
+    let mut g = c.benchmark_group("nav");
+    let world = paper_42();
+    let mut lidar = Lidar::new(LidarConfig::default()).unwrap();
+    let (angle_min, inc) = lidar.angles();
+    let ranges = lidar.scan(&world, CORRIDOR_POSE, 0.0).to_vec();
+    let mut scan = fuzzyavoid::LaserScan::new(&ranges, angle_min, inc);
+    scan.range_max = lidar.config().range_max;
+    let mut grid = OccupancyGrid::new(GridConfig::default()).unwrap();
+    grid.recenter(CORRIDOR_POSE[0], CORRIDOR_POSE[1]).unwrap();
+    grid.insert_scan(CORRIDOR_POSE, &scan, 0.0).unwrap();
+    let mut costs = Costmap::new(CostConfig {
+        inscribed: 0.35,
+        band: 0.9,
+        weight: 3.0,
+        unknown: 0.1,
+    })
+    .unwrap();
+    costs.update(&grid);
+    g.bench_function("costmap/update/240", |b| {
+        b.iter(|| costs.update(black_box(&grid)))
+    });
+    let mut path = Vec::new();
+    let start = [CORRIDOR_POSE[0], CORRIDOR_POSE[1]];
+    g.bench_function("costmap/plan/240", |b| {
+        b.iter(|| costs.plan(black_box(start), black_box(CORRIDOR_GOAL), &mut path))
+    });
+    g.finish();
+}
+
+criterion_group!(benches, step, safety, scaling, footprint, sim, nav);
 criterion_main!(benches);

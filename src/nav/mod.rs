@@ -2,9 +2,10 @@
 //! odometry (world) frame, so that a planner can route around clutter that the present scan
 //! alone does not show.
 //!
-//! For now it is the map only: [`OccupancyGrid`], a rolling log-odds grid centred on the
-//! robot, built from laser scans and the robot's pose. It stands alone: the controller, the
-//! simulator and the Python binding do not use it yet.
+//! For now the map and the planner: [`OccupancyGrid`], a rolling log-odds grid centred on the
+//! robot, built from laser scans and the robot's pose, and [`Costmap`], footprint-aware costs
+//! on it with an A* planner and the [`carrot`] that the controller would steer to. They stand
+//! alone: the controller, the simulator and the Python binding do not use them yet.
 //!
 //! - **Cells** are aligned with the world: cell `(I, J)` covers `[I res, (I + 1) res) x
 //!   [J res, (J + 1) res)`, so a cell keeps its value while the window moves over it.
@@ -44,8 +45,10 @@
 //! ```
 
 mod grid;
+mod plan;
 
 pub use grid::{
     CellState, GridConfig, OccupancyGrid, FREE_LOG_ODDS, MAX_COORDINATE, MAX_SIDE_CELLS,
     MIN_RESOLUTION,
 };
+pub use plan::{carrot, CostConfig, Costmap};

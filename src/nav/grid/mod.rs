@@ -498,6 +498,26 @@ impl OccupancyGrid {
         }
     }
 
+    /// The state of every cell of the window, row by row from the lower corner (local cell
+    /// `(i, j)` at `j * side_cells() + i`; its centre at `window().0 + (i + 0.5, j + 0.5) *
+    /// resolution()`), written to `out` (cleared first). No allocation once `out` has room.
+    pub fn states_into(&self, out: &mut Vec<CellState>) {
+        out.clear();
+        let occ = self.config.occupied;
+        for j in 0..self.n {
+            for i in 0..self.n {
+                let l = self.value(&self.cells[self.index(i, j)]);
+                out.push(if l >= occ {
+                    CellState::Occupied
+                } else if l < FREE_LOG_ODDS {
+                    CellState::Free
+                } else {
+                    CellState::Unknown
+                });
+            }
+        }
+    }
+
     /// The centres \[m\] (world frame) of the occupied cells of the window, row by row from the
     /// lower corner, written to `out` (cleared first). No allocation once `out` has room.
     pub fn occupied_cells(&self, out: &mut Vec<[f64; 2]>) {

@@ -1,0 +1,568 @@
+//! Footprint-aware costs on the occupancy grid and a grid planner over them (`docs/ALGORITHM.md`,
+//! "Navigation").
+//!
+//! - **Costs** ([`Costmap`]): the exact Euclidean distance of every cell to the nearest occupied
+//!   cell (Felzenszwalb & Huttenlocher's two-pass transform), then, as Nav2's inflation layer
+//!   does, lethal nearer than the footprint's inscribed radius, a soft band decreasing linearly
+//!   from 1 at the inscribed radius to 0 at the circumscribed radius plus `d_s`, free beyond.
+//!   Unknown cells are planned through (the reactive controller sees what the map has not), at
+//!   an extra cost.
+//! - **Planner** ([`Costmap::plan`]): A* over the 8-connected cells, a step costing its length
+//!   times `1 + weight * cost`; the octile heuristic (admissible). A goal outside the window is
+//!   reached through the window's edge: each edge cell links to the goal at the straight-line
+//!   distance, so the plan leaves the window where the rest of the way is shortest. The path
+//!   is then shortened by line of sight (a corner is cut where the straight segment crosses no
+//!   cell costlier than the path it replaces).
+//! - **Carrot** ([`carrot`]): the point `lookahead` metres along the path beyond the point of
+//!   the path nearest the robot; the reactive controller steers to it.
+
+use super::{CellState, OccupancyGrid};
+use crate::error::{finite, positive, Error, Result};
+use std::cmp::Ordering;
+use std::collections::BinaryHeap;
+
+/// What the costs are made of: the footprint's radii and the planner's weights.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct CostConfig {
+    /// Lethal nearer than this to an occupied cell \[m\]: the footprint's inscribed radius.
+    pub inscribed: f64,
+    /// Soft cost out to this \[m\]: the circumscribed radius plus `d_s`; at least `inscribed`.
+    pub band: f64,
+    /// Weight of the soft cost in a step's cost (a step costs `length * (1 + weight * cost)`).
+    pub weight: f64,
+    /// Cost of an unknown cell, in the soft cost's units (0..=1).
+    pub unknown: f64,
+}
+
+impl CostConfig {
+    /// Checks every field. Errors name the field.
+    pub fn validate(&self) -> Result<()> {
+        positive("inscribed", self.inscribed)?;
+        finite("band", self.band)?;
+        if self.band < self.inscribed {
+            return Err(Error::invalid(
+                "band",
+                format!(
+                    "must be >= inscribed ({} m), got {} m",
+                    self.inscribed, self.band
+                ),
+            ));
+        }
+        if !(self.weight.is_finite() && self.weight >= 0.0) {
+            return Err(Error::invalid(
+                "weight",
+                format!("must be finite and >= 0, got {}", self.weight),
+            ));
+        }
+        if !(0.0..=1.0).contains(&self.unknown) {
+            return Err(Error::invalid(
+                "unknown",
+                format!("must be in [0, 1], got {}", self.unknown),
+            ));
+        }
+        Ok(())
+    }
+}
+
+/// A step's cost of a lethal cell (never entered).
+const LETHAL: f64 = f64::INFINITY;
+
+/// The costs of one snapshot of an [`OccupancyGrid`]'s window, and the planner's scratch.
+#[derive(Debug, Clone)]
+pub struct Costmap {
+    config: CostConfig,
+    /// Cells on a side, cell size \[m\], world position of the window's lower corner \[m\].
+    n: usize,
+    res: f64,
+    corner: [f64; 2],
+    /// Per cell (row-major, local): 0..=1, or `LETHAL`.
+    cost: Vec<f64>,
+    // scratch
+    states: Vec<CellState>,
+    dist2: Vec<f64>,
+    column: Vec<f64>,
+    env_v: Vec<usize>,
+    env_f: Vec<f64>,
+    env_z: Vec<f64>,
+    g: Vec<f64>,
+    parent: Vec<u32>,
+    closed: Vec<bool>,
+    heap: BinaryHeap<Open>,
+}
+
+/// An open node of A*: `f = g + h`, the cell (`u32::MAX`: the goal outside the window).
+#[derive(Debug, Clone, Copy, PartialEq)]
+struct Open {
+    f: f64,
+    cell: u32,
+}
+
+impl Eq for Open {}
+
+impl Ord for Open {
+    fn cmp(&self, other: &Self) -> Ordering {
+        // a min-heap on f, ties to the lower cell index (deterministic)
+        other
+            .f
+            .total_cmp(&self.f)
+            .then_with(|| other.cell.cmp(&self.cell))
+    }
+}
+
+impl PartialOrd for Open {
+    fn partial_cmp(&self, other: &Self) -> Option<Ordering> {
+        Some(self.cmp(other))
+    }
+}
+
+/// The virtual node "the goal, outside the window".
+const OUTSIDE: u32 = u32::MAX;
+
+impl Costmap {
+    /// An empty costmap for `config`. Errors: a bad field of `config` (named).
+    pub fn new(config: CostConfig) -> Result<Self> {
+        config.validate()?;
+        Ok(Costmap {
+            config,
+            n: 0,
+            res: 1.0,
+            corner: [0.0; 2],
+            cost: Vec::new(),
+            states: Vec::new(),
+            dist2: Vec::new(),
+            column: Vec::new(),
+            env_v: Vec::new(),
+            env_f: Vec::new(),
+            env_z: Vec::new(),
+            g: Vec::new(),
+            parent: Vec::new(),
+            closed: Vec::new(),
+            heap: BinaryHeap::new(),
+        })
+    }
+
+    /// The configuration.
+    pub fn config(&self) -> &CostConfig {
+        &self.config
+    }
+
+    /// Recompute the costs from `grid`'s present window. No allocation once warm.
+    pub fn update(&mut self, grid: &OccupancyGrid) {
+        let n = grid.side_cells();
+        self.n = n;
+        self.res = grid.resolution();
+        self.corner = grid.window().0;
+        grid.states_into(&mut self.states);
+        // squared distance [cells^2] to the nearest occupied cell, exact
+        self.dist2.clear();
+        self.dist2.extend(self.states.iter().map(|s| {
+            if *s == CellState::Occupied {
+                0.0
+            } else {
+                f64::INFINITY
+            }
+        }));
+        self.transform();
+        let (ins, band) = (self.config.inscribed, self.config.band);
+        let res = self.res;
+        self.cost.clear();
+        for (d2, s) in self.dist2.iter().zip(&self.states) {
+            let d = d2.sqrt() * res;
+            let c = if d < ins {
+                LETHAL
+            } else if d < band {
+                1.0 - (d - ins) / (band - ins)
+            } else {
+                0.0
+            };
+            let c = if *s == CellState::Unknown && c != LETHAL {
+                c.max(self.config.unknown)
+            } else {
+                c
+            };
+            self.cost.push(c);
+        }
+    }
+
+    /// The 2-D squared Euclidean distance transform of `dist2` in place: along each column,
+    /// then each row (Felzenszwalb & Huttenlocher 2012).
+    fn transform(&mut self) {
+        let n = self.n;
+        let mut line = std::mem::take(&mut self.column);
+        line.resize(n, 0.0);
+        // columns (fixed i, varying j)
+        for i in 0..n {
+            for j in 0..n {
+                line[j] = self.dist2[j * n + i];
+            }
+            self.transform_line(&mut line);
+            for j in 0..n {
+                self.dist2[j * n + i] = line[j];
+            }
+        }
+        // rows
+        for j in 0..n {
+            line.copy_from_slice(&self.dist2[j * n..(j + 1) * n]);
+            self.transform_line(&mut line);
+            self.dist2[j * n..(j + 1) * n].copy_from_slice(&line);
+        }
+        self.column = line;
+    }
+
+    /// The 1-D transform `d(q) = min_p (q - p)^2 + f(p)` of `f` in place (lower envelope of
+    /// parabolas; infinite values are no parabola).
+    fn transform_line(&mut self, f: &mut [f64]) {
+        let n = f.len();
+        let (v, vf, z) = (&mut self.env_v, &mut self.env_f, &mut self.env_z);
+        v.clear();
+        vf.clear();
+        z.clear();
+        for q in 0..n {
+            if f[q] == f64::INFINITY {
+                continue;
+            }
+            let qf = q as f64;
+            loop {
+                let (Some(&p), Some(&fp), Some(&zl)) = (v.last(), vf.last(), z.last()) else {
+                    v.push(q);
+                    vf.push(f[q]);
+                    z.push(f64::NEG_INFINITY);
+                    break;
+                };
+                let pf = p as f64;
+                let s = ((f[q] + qf * qf) - (fp + pf * pf)) / (2.0 * (qf - pf));
+                if s <= zl {
+                    v.pop();
+                    vf.pop();
+                    z.pop();
+                } else {
+                    v.push(q);
+                    vf.push(f[q]);
+                    z.push(s);
+                    break;
+                }
+            }
+        }
+        if v.is_empty() {
+            return; // nothing occupied on this line: all stays infinite
+        }
+        let mut k = 0;
+        for (q, out) in f.iter_mut().enumerate() {
+            let qf = q as f64;
+            while k + 1 < z.len() && z[k + 1] < qf {
+                k += 1;
+            }
+            let d = qf - v[k] as f64;
+            *out = d * d + vf[k];
+        }
+    }
+
+    /// Cells on a side of the last window.
+    pub fn side_cells(&self) -> usize {
+        self.n
+    }
+
+    /// The cost of the cell holding world point `(x, y)` \[m\]: 0..=1, `+inf` for a lethal cell,
+    /// `None` outside the window.
+    pub fn cost_at(&self, x: f64, y: f64) -> Option<f64> {
+        self.cell_of([x, y]).map(|k| self.cost[k])
+    }
+
+    fn cell_of(&self, p: [f64; 2]) -> Option<usize> {
+        let u = ((p[0] - self.corner[0]) / self.res).floor();
+        let v = ((p[1] - self.corner[1]) / self.res).floor();
+        let n = self.n as f64;
+        if (0.0..n).contains(&u) && (0.0..n).contains(&v) {
+            Some(v as usize * self.n + u as usize)
+        } else {
+            None
+        }
+    }
+
+    fn centre(&self, k: usize) -> [f64; 2] {
+        let (i, j) = (k % self.n, k / self.n);
+        [
+            self.corner[0] + (i as f64 + 0.5) * self.res,
+            self.corner[1] + (j as f64 + 0.5) * self.res,
+        ]
+    }
+
+    /// A path (world frame \[m\], from `start` to `goal`, corners cut by line of sight) that
+    /// keeps the footprint out of lethal cells, written to `path` (cleared first); `Ok(false)`
+    /// when the map proves no such path within the window (a goal outside the window is
+    /// reached through its edge; the last point is then the goal itself). A start in a lethal
+    /// cell is planned from as it is (the robot must be able to leave it). Errors: a
+    /// non-finite `start` or `goal`, a `start` outside the window, no [`Costmap::update`] yet.
+    /// The search itself allocates nothing once warm; the path's points are gathered in two
+    /// small vectors per call.
+    pub fn plan(
+        &mut self,
+        start: [f64; 2],
+        goal: [f64; 2],
+        path: &mut Vec<[f64; 2]>,
+    ) -> Result<bool> {
+        path.clear();
+        for (name, p) in [("start", start), ("goal", goal)] {
+            if !(p[0].is_finite() && p[1].is_finite()) {
+                return Err(Error::invalid(
+                    name,
+                    format!("must be finite, got ({}, {})", p[0], p[1]),
+                ));
+            }
+        }
+        if self.n == 0 {
+            return Err(Error::invalid(
+                "costmap",
+                "has no window yet: call update first",
+            ));
+        }
+        let Some(s) = self.cell_of(start) else {
+            return Err(Error::invalid(
+                "start",
+                format!("({}, {}) is outside the map's window", start[0], start[1]),
+            ));
+        };
+        let goal_cell = self.cell_of(goal);
+        if let Some(gc) = goal_cell {
+            if self.cost[gc] == LETHAL {
+                return Ok(false);
+            }
+        }
+        let n = self.n;
+        let cells = n * n;
+        self.g.clear();
+        self.g.resize(cells, f64::INFINITY);
+        self.parent.clear();
+        self.parent.resize(cells, u32::MAX);
+        self.closed.clear();
+        self.closed.resize(cells, false);
+        self.heap.clear();
+        let res = self.res;
+        let w = self.config.weight;
+        // octile distance in metres between cell centres (admissible: every step costs at
+        // least its length), or the straight line to a goal outside the window
+        let h = |k: usize, centre: [f64; 2]| -> f64 {
+            match goal_cell {
+                Some(gc) => {
+                    let (di, dj) = (
+                        (k % n).abs_diff(gc % n) as f64,
+                        (k / n).abs_diff(gc / n) as f64,
+                    );
+                    let (a, b) = if di > dj { (di, dj) } else { (dj, di) };
+                    (a - b + b * std::f64::consts::SQRT_2) * res
+                }
+                None => ((centre[0] - goal[0]).powi(2) + (centre[1] - goal[1]).powi(2)).sqrt(),
+            }
+        };
+        // a lethal cell is passable (at the full soft cost) within the inscribed radius of the
+        // start: the robot is already there, and must be able to leave
+        let escape2 = self.config.inscribed * self.config.inscribed;
+        let cost = &self.cost;
+        let corner = self.corner;
+        let passable = |m: usize| -> Option<f64> {
+            let c = cost[m];
+            if c != LETHAL {
+                return Some(c);
+            }
+            let p = [
+                corner[0] + ((m % n) as f64 + 0.5) * res,
+                corner[1] + ((m / n) as f64 + 0.5) * res,
+            ];
+            let d2 = (p[0] - start[0]).powi(2) + (p[1] - start[1]).powi(2);
+            (d2 <= escape2).then_some(1.0)
+        };
+        self.g[s] = 0.0;
+        self.heap.push(Open {
+            f: h(s, self.centre(s)),
+            cell: s as u32,
+        });
+        let mut outside_g = f64::INFINITY;
+        let mut outside_parent = u32::MAX;
+        let mut found = false;
+        while let Some(Open { cell, .. }) = self.heap.pop() {
+            if cell == OUTSIDE {
+                found = true;
+                break;
+            }
+            let k = cell as usize;
+            if self.closed[k] {
+                continue;
+            }
+            self.closed[k] = true;
+            if Some(k) == goal_cell {
+                found = true;
+                break;
+            }
+            let (i, j) = (k % n, k / n);
+            let gk = self.g[k];
+            if goal_cell.is_none() && (i == 0 || j == 0 || i == n - 1 || j == n - 1) {
+                let c = self.centre(k);
+                let d = ((c[0] - goal[0]).powi(2) + (c[1] - goal[1]).powi(2)).sqrt();
+                if gk + d < outside_g {
+                    outside_g = gk + d;
+                    outside_parent = k as u32;
+                    self.heap.push(Open {
+                        f: outside_g,
+                        cell: OUTSIDE,
+                    });
+                }
+            }
+            for (di, dj) in [
+                (1i64, 0i64),
+                (-1, 0),
+                (0, 1),
+                (0, -1),
+                (1, 1),
+                (1, -1),
+                (-1, 1),
+                (-1, -1),
+            ] {
+                let (ni, nj) = (i as i64 + di, j as i64 + dj);
+                if ni < 0 || nj < 0 || ni >= n as i64 || nj >= n as i64 {
+                    continue;
+                }
+                let m = nj as usize * n + ni as usize;
+                if self.closed[m] {
+                    continue;
+                }
+                let Some(cm) = passable(m) else {
+                    continue;
+                };
+                // a diagonal step may not cut the corner of a lethal cell
+                if di != 0
+                    && dj != 0
+                    && (passable(j * n + ni as usize).is_none()
+                        || passable(nj as usize * n + i).is_none())
+                {
+                    continue;
+                }
+                let len = if di != 0 && dj != 0 {
+                    res * std::f64::consts::SQRT_2
+                } else {
+                    res
+                };
+                let step = len * (1.0 + w * 0.5 * (self.cost[k].min(1.0) + cm));
+                let gm = gk + step;
+                if gm < self.g[m] {
+                    self.g[m] = gm;
+                    self.parent[m] = k as u32;
+                    self.heap.push(Open {
+                        f: gm + h(m, self.centre(m)),
+                        cell: m as u32,
+                    });
+                }
+            }
+        }
+        if !found {
+            return Ok(false);
+        }
+        // the cells back from the goal (or from the edge cell the goal was reached through)
+        let mut k = match goal_cell {
+            Some(gc) => gc,
+            None => outside_parent as usize,
+        };
+        let mut cells_back = Vec::new();
+        loop {
+            cells_back.push(k);
+            if k == s {
+                break;
+            }
+            k = self.parent[k] as usize;
+        }
+        cells_back.reverse();
+        self.shortcut(&cells_back, start, goal, goal_cell.is_some(), path);
+        Ok(true)
+    }
+
+    /// Line-of-sight shortening of a cell path into world points (start and goal exact).
+    fn shortcut(
+        &self,
+        cells: &[usize],
+        start: [f64; 2],
+        goal: [f64; 2],
+        goal_inside: bool,
+        path: &mut Vec<[f64; 2]>,
+    ) {
+        let mut pts: Vec<[f64; 2]> = cells.iter().map(|&k| self.centre(k)).collect();
+        pts[0] = start;
+        if goal_inside {
+            *pts.last_mut().expect("a path has a cell") = goal;
+        } else {
+            pts.push(goal);
+        }
+        // from each kept point, the farthest point in line of sight: the straight segment may
+        // cross no cell costlier than the costliest of the stretch it replaces (never a lethal
+        // one)
+        let cost = |p: &[f64; 2]| self.cost_at(p[0], p[1]).unwrap_or(0.0).min(1.0);
+        path.push(pts[0]);
+        let mut a = 0;
+        while a + 1 < pts.len() {
+            let mut b = a + 1;
+            let mut worst = cost(&pts[a]).max(cost(&pts[b]));
+            while b + 1 < pts.len() {
+                let w = worst.max(cost(&pts[b + 1]));
+                if !self.segment_ok(pts[a], pts[b + 1], w) {
+                    break;
+                }
+                b += 1;
+                worst = w;
+            }
+            path.push(pts[b]);
+            a = b;
+        }
+    }
+
+    /// Whether the segment from `a` to `b` crosses no cell costlier than `limit` (samples every
+    /// quarter cell; outside the window counts as allowed).
+    fn segment_ok(&self, a: [f64; 2], b: [f64; 2], limit: f64) -> bool {
+        let len = ((b[0] - a[0]).powi(2) + (b[1] - a[1]).powi(2)).sqrt();
+        let steps = ((len / (0.25 * self.res)).ceil() as usize).max(1);
+        (0..=steps).all(|t| {
+            let f = t as f64 / steps as f64;
+            let p = [a[0] + f * (b[0] - a[0]), a[1] + f * (b[1] - a[1])];
+            self.cost_at(p[0], p[1]).is_none_or(|c| c <= limit + 1e-12)
+        })
+    }
+}
+
+/// The carrot: the point `lookahead` metres \[m\] along `path` beyond the point of the path
+/// nearest `position` (the path's end when it is shorter). `None` for an empty path.
+pub fn carrot(path: &[[f64; 2]], position: [f64; 2], lookahead: f64) -> Option<[f64; 2]> {
+    let first = *path.first()?;
+    if path.len() == 1 {
+        return Some(first);
+    }
+    // nearest point on the polyline: segment index and fraction
+    let mut best = (f64::INFINITY, 0usize, 0.0f64);
+    for (i, w) in path.windows(2).enumerate() {
+        let (a, b) = (w[0], w[1]);
+        let d = [b[0] - a[0], b[1] - a[1]];
+        let l2 = d[0] * d[0] + d[1] * d[1];
+        let t = if l2 > 0.0 {
+            (((position[0] - a[0]) * d[0] + (position[1] - a[1]) * d[1]) / l2).clamp(0.0, 1.0)
+        } else {
+            0.0
+        };
+        let q = [a[0] + t * d[0], a[1] + t * d[1]];
+        let e = (q[0] - position[0]).powi(2) + (q[1] - position[1]).powi(2);
+        if e < best.0 {
+            best = (e, i, t);
+        }
+    }
+    let (_, mut i, t) = best;
+    let seg_len = |i: usize| {
+        let (a, b) = (path[i], path[i + 1]);
+        ((b[0] - a[0]).powi(2) + (b[1] - a[1]).powi(2)).sqrt()
+    };
+    let mut left = lookahead.max(0.0) + t * seg_len(i);
+    loop {
+        let l = seg_len(i);
+        if left <= l || i + 2 == path.len() {
+            let f = if l > 0.0 { (left / l).min(1.0) } else { 1.0 };
+            let (a, b) = (path[i], path[i + 1]);
+            return Some([a[0] + f * (b[0] - a[0]), a[1] + f * (b[1] - a[1])]);
+        }
+        left -= l;
+        i += 1;
+    }
+}
