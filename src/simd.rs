@@ -60,12 +60,14 @@ fn detect() -> Level {
 
 /// Whether the AVX2 forms run (only ever true where the CPU has AVX2).
 #[inline]
+#[cfg_attr(not(target_arch = "x86_64"), allow(dead_code))] // (callers are x86-64 only)
 pub(crate) fn avx2() -> bool {
     level() >= Level::Avx2
 }
 
 /// Whether the AVX2 + FMA forms run (only ever true where the CPU has both).
 #[inline]
+#[cfg_attr(not(target_arch = "x86_64"), allow(dead_code))] // (callers are x86-64 only)
 pub(crate) fn avx2_fma() -> bool {
     level() == Level::Avx2Fma
 }

@@ -516,3 +516,83 @@ fn moving_obstacle_is_sensed_where_it_is() {
         1e-12
     ));
 }
+
+/// A U-shaped trap open towards the robot with the goal behind its back wall: the controller
+/// alone ends stuck in it, with the navigation layer (map, plan, carrot) it goes round, in both
+/// modes, keeping at least half the safe distance.
+#[test]
+fn the_navigation_layer_leaves_a_trap_the_controller_alone_is_stuck_in() {
+    use fuzzyavoid::nav::NavConfig;
+    let wall = |name: &str, a: [f64; 2], b: [f64; 2]| {
+        Obstacle::new(name, fuzzyavoid::sim::ObstacleShape::Segment { a, b }).unwrap()
+    };
+    let world = World::new(vec![
+        wall("back", [3.0, -1.5], [3.0, 1.5]),
+        wall("left", [1.2, 1.5], [3.0, 1.5]),
+        wall("right", [1.2, -1.5], [3.0, -1.5]),
+    ])
+    .unwrap();
+    let fp = Footprint::from_circles(vec![
+        fuzzyavoid::Circle::new([0.127, 0.0], 0.25).unwrap(),
+        fuzzyavoid::Circle::new([-0.127, 0.0], 0.25).unwrap(),
+    ])
+    .unwrap();
+    for mode in [fuzzyavoid::Mode::Default, fuzzyavoid::Mode::Paper] {
+        let params = Params {
+            mode,
+            ..Params::default()
+        };
+        let episode = EpisodeConfig {
+            goal_tolerance: 0.3,
+            max_time: 60.0,
+            ..EpisodeConfig::new([6.0, 0.0])
+        };
+        let run = |nav: Option<NavConfig>| {
+            let ctrl = Controller::new(fp.clone(), params).unwrap();
+            let mut s = Simulation::new(
+                fp.clone(),
+                ctrl,
+                world.clone(),
+                [0.0, 0.0, 0.0],
+                LidarConfig::default(),
+                MotionConfig::default(),
+                episode,
+            )
+            .unwrap();
+            s.set_navigation(nav).unwrap();
+            assert_eq!(s.navigator().is_some(), nav.is_some());
+            s.run()
+        };
+        let alone = run(None);
+        assert!(
+            !alone.reached && !alone.collided,
+            "{mode:?} alone: {alone:?}"
+        );
+        let planned = run(Some(NavConfig::default()));
+        assert!(
+            planned.reached && !planned.collided,
+            "{mode:?} planned: {planned:?}"
+        );
+        assert!(planned.min_clearance >= params.safe_distance / 2.0);
+    }
+    // bad settings are named
+    let ctrl = Controller::new(fp.clone(), Params::default()).unwrap();
+    let mut s = Simulation::new(
+        fp,
+        ctrl,
+        World::new(vec![]).unwrap(),
+        [0.0, 0.0, 0.0],
+        LidarConfig::default(),
+        MotionConfig::default(),
+        EpisodeConfig::new([3.0, 0.0]),
+    )
+    .unwrap();
+    let bad = NavConfig {
+        lookahead: 0.0,
+        ..NavConfig::default()
+    };
+    assert_eq!(
+        s.set_navigation(Some(bad)).unwrap_err().argument(),
+        "lookahead"
+    );
+}

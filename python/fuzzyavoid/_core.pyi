@@ -424,8 +424,11 @@ class Simulator:
         dropout: float = 0.0,
         blackout: _Pair | None = None,
         safety: Safety | None = None,
+        navigation: dict[str, float | None] | None = None,
     ) -> Self:
-        """start (x, y [m], yaw [rad]); dropout in [0, 1); blackout (t_start, t_end) [s]."""
+        """start (x, y [m], yaw [rad]); dropout in [0, 1); blackout (t_start, t_end) [s];
+        navigation: None (off) or a dict of resolution [m], size [m], replan_period [s],
+        lookahead [m], inflation [m] (None: the controller's safe_distance)."""
     def run(self) -> dict[str, Any]:
         """Run the episode to its end (GIL released); the result dict (SI units)."""
     def step(self) -> str:

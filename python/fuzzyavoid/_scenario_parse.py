@@ -34,6 +34,7 @@ from .scenario import (
     CircleSpec,
     ControllerSpec,
     MotionSpec,
+    NavigationSpec,
     Obstacle,
     RobotSpec,
     SafetySpec,
@@ -56,6 +57,7 @@ def _parse_scenario(d: Mapping[str, Any], source: str) -> Scenario:
     motion = _parse_motion(top.table("motion"))
     sensor = _parse_sensor(top.table("sensor"))
     safety = _parse_safety(top.table("safety"))
+    navigation = _parse_navigation(top.table("navigation"))
     obstacles = _parse_obstacles(top.array("obstacles", required=True))
     if not top.has("start"):
         raise ScenarioError("start", "missing")
@@ -82,6 +84,7 @@ def _parse_scenario(d: Mapping[str, Any], source: str) -> Scenario:
         motion=motion,
         sensor=sensor,
         safety=safety,
+        navigation=navigation,
         obstacles=obstacles,
         start=start,
         goal=goal,
@@ -266,6 +269,38 @@ def _parse_safety(t: _Table) -> SafetySpec:
     )
     t.finish()
     return s
+
+
+def _parse_navigation(t: _Table) -> NavigationSpec:
+    """The ``[navigation]`` table."""
+    d = NavigationSpec()
+    planner = t.string("planner", d.planner)
+    if planner not in ("none", "grid"):
+        raise ScenarioError(t.key("planner"), f'must be "none" or "grid", got "{planner}"')
+    n = NavigationSpec(
+        planner=planner,
+        resolution=_check(
+            t.key("resolution"),
+            t.number("resolution", d.resolution),
+            lambda x: x >= 1e-4,
+            ">= 0.0001",
+        ),
+        size=_positive(t.key("size"), t.number("size", d.size)),
+        replan_period=_positive(t.key("replan_period"), t.number("replan_period", d.replan_period)),
+        lookahead=_positive(t.key("lookahead"), t.number("lookahead", d.lookahead)),
+        inflation=(
+            _non_negative(t.key("inflation"), t.number("inflation", 0.0))
+            if t.has("inflation")
+            else None
+        ),
+    )
+    if n.size / n.resolution > 4096:
+        raise ScenarioError(
+            t.key("size"),
+            f"size / resolution must be at most 4096 cells, got {n.size / n.resolution:g}",
+        )
+    t.finish(("planner", "resolution", "size", "replan_period", "lookahead", "inflation"))
+    return n
 
 
 def _parse_obstacles(items: list[Any]) -> tuple[Obstacle, ...]:

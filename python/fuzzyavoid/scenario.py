@@ -85,6 +85,7 @@ __all__ = [
     "OBSTACLE_KINDS",
     "Obstacle",
     "RobotSpec",
+    "NavigationSpec",
     "SafetySpec",
     "Scenario",
     "ScenarioError",
@@ -265,6 +266,35 @@ class SafetySpec:
 
 
 @dataclass(frozen=True)
+class NavigationSpec:
+    """The navigation layer (``[navigation]``): ``planner = "grid"`` builds a rolling map from
+    the scans, plans a path on it every ``replan_period`` [s] (and when the path is blocked)
+    and hands the controller a carrot ``lookahead`` [m] along it; ``"none"`` (the default in
+    both modes for now) steers the controller to the goal. The map's cells are
+    ``resolution`` [m] over a ``size`` [m] window; the soft cost reaches ``inflation`` [m]
+    beyond the footprint (``None``: the controller's ``safe_distance``)."""
+
+    planner: str = "none"
+    resolution: float = 0.05
+    size: float = 12.0
+    replan_period: float = 1.0
+    lookahead: float = 1.0
+    inflation: float | None = None
+
+    def simulator_arg(self) -> dict[str, Any] | None:
+        """The ``navigation`` argument of ``fuzzyavoid._core.Simulator``."""
+        if self.planner == "none":
+            return None
+        return {
+            "resolution": self.resolution,
+            "size": self.size,
+            "replan_period": self.replan_period,
+            "lookahead": self.lookahead,
+            "inflation": self.inflation,
+        }
+
+
+@dataclass(frozen=True)
 class Obstacle:
     """One obstacle, world frame, metres and radians.
 
@@ -366,6 +396,7 @@ class Scenario:
     motion: MotionSpec = field(default_factory=MotionSpec)
     sensor: SensorSpec = field(default_factory=SensorSpec)
     safety: SafetySpec = field(default_factory=SafetySpec)
+    navigation: NavigationSpec = field(default_factory=NavigationSpec)
     tolerance: float = 0.1
     max_time: float = 120.0
     stuck_window: float = 10.0
@@ -457,6 +488,7 @@ class Scenario:
             "stuck_window": self.stuck_window,
             "stuck_distance": self.stuck_distance,
             "safety": self.safety.safety(self.motion),
+            "navigation": self.navigation.simulator_arg(),
         }
 
     # ---- writing
@@ -547,6 +579,18 @@ class Scenario:
                 "blind_time": self.safety.blind_time,
                 "blind_half_angle_deg": _deg(self.safety.blind_half_angle),
             },
+            "navigation": {
+                "planner": self.navigation.planner,
+                "resolution": self.navigation.resolution,
+                "size": self.navigation.size,
+                "replan_period": self.navigation.replan_period,
+                "lookahead": self.navigation.lookahead,
+                **(
+                    {"inflation": self.navigation.inflation}
+                    if self.navigation.inflation is not None
+                    else {}
+                ),
+            },
             "obstacles": obstacles,
             "start": {
                 "position": [self.start[0], self.start[1]],
@@ -623,6 +667,7 @@ _TOP_KEYS = (
     "motion",
     "sensor",
     "safety",
+    "navigation",
     "obstacles",
     "start",
     "goal",

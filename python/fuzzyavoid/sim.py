@@ -102,6 +102,7 @@ _SIM_ARG_KEYS: dict[str, str] = {
     "dropout": "sensor.dropout",
     "blackout": "sensor.blackout",
     "safety": "safety",
+    "navigation": "navigation",
     "stuck_window": "run.stuck_window",
     "stuck_distance": "run.stuck_distance",
 }

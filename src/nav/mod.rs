@@ -45,10 +45,12 @@
 //! ```
 
 mod grid;
+mod navigator;
 mod plan;
 
 pub use grid::{
     CellState, GridConfig, OccupancyGrid, FREE_LOG_ODDS, MAX_COORDINATE, MAX_SIDE_CELLS,
     MIN_RESOLUTION,
 };
+pub use navigator::{NavConfig, Navigator};
 pub use plan::{carrot, CostConfig, Costmap};

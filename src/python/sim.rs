@@ -5,6 +5,7 @@ use super::{
     a_footprint_req, a_params_req, a_safety, int_arg, memberships_dict, named_args, pair, real_arg,
     triple, u64_arg, value_error, PyCommand, PyFootprint, PyParams,
 };
+use crate::nav::NavConfig;
 use crate::sim::{
     EpisodeConfig, EpisodeResult, LidarConfig, MotionConfig, Obstacle, ObstacleShape, Simulation,
     World,
@@ -170,7 +171,7 @@ impl PySimulator {
                         max_time=120.0, dt=0.1, a_max=0.5, alpha_max=std::f64::consts::PI / 3.0,
                         beams=1440, fov=std::f64::consts::TAU, range_max=4.0, noise_std=0.0,
                         seed=0, stuck_window=10.0, stuck_distance=0.05, dropout=0.0,
-                        blackout=None, safety=None))]
+                        blackout=None, safety=None, navigation=None))]
     #[allow(clippy::too_many_arguments)]
     fn new(
         #[pyo3(from_py_with = a_footprint_req)] footprint: PyRef<'_, PyFootprint>,
@@ -193,7 +194,9 @@ impl PySimulator {
         #[pyo3(from_py_with = s_dropout)] dropout: f64,
         blackout: Option<&Bound<'_, PyAny>>,
         #[pyo3(from_py_with = a_safety)] safety: Option<PyRef<'_, PySafety>>,
+        navigation: Option<&Bound<'_, PyAny>>,
     ) -> PyResult<Self> {
+        let navigation = nav_config(navigation)?;
         let blackout = match blackout {
             Some(b) if !b.is_none() => Some(pair(b, "blackout")?),
             _ => None,
@@ -238,8 +241,9 @@ impl PySimulator {
             stuck_window,
             stuck_distance,
         };
-        let inner =
+        let mut inner =
             Simulation::new(fp, ctrl, world, start, lidar, motion, episode).map_err(value_error)?;
+        inner.set_navigation(navigation).map_err(value_error)?;
         Ok(PySimulator { inner })
     }
 
@@ -308,4 +312,45 @@ impl PySimulator {
 pub(crate) fn register(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_class::<PySimulator>()?;
     Ok(())
+}
+
+/// `navigation`: `None` (off) or a dict of `NavConfig` fields (`resolution`, `size`,
+/// `replan_period`, `lookahead`, `inflation`; each optional, `inflation` may be `None`: the
+/// controller's `d_s`). An unknown key or a wrong type is an error naming it.
+fn nav_config(obj: Option<&Bound<'_, PyAny>>) -> PyResult<Option<NavConfig>> {
+    let Some(obj) = obj.filter(|o| !o.is_none()) else {
+        return Ok(None);
+    };
+    let d = obj
+        .cast::<PyDict>()
+        .map_err(|_| PyTypeError::new_err("navigation: expected a dict or None"))?;
+    let mut c = NavConfig::DEFAULT;
+    for (k, v) in d.iter() {
+        let key: String = k
+            .extract()
+            .map_err(|_| PyTypeError::new_err("navigation: keys must be str"))?;
+        let name = format!("navigation.{key}");
+        match key.as_str() {
+            "resolution" => c.resolution = real_arg(&v, &name)?,
+            "size" => c.size = real_arg(&v, &name)?,
+            "replan_period" => c.replan_period = real_arg(&v, &name)?,
+            "lookahead" => c.lookahead = real_arg(&v, &name)?,
+            "inflation" => {
+                c.inflation = if v.is_none() {
+                    None
+                } else {
+                    Some(real_arg(&v, &name)?)
+                }
+            }
+            _ => {
+                return Err(PyValueError::new_err(format!(
+                    "navigation.{key}: unknown key; allowed keys: inflation, lookahead, \
+                     replan_period, resolution, size"
+                )))
+            }
+        }
+    }
+    c.validate()
+        .map_err(|e| PyValueError::new_err(format!("navigation.{e}")))?;
+    Ok(Some(c))
 }

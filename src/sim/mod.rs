@@ -33,6 +33,7 @@ use crate::controller::{Command, Controller};
 use crate::distance::hypot;
 use crate::error::{finite, non_negative, positive, Error, Result};
 use crate::footprint::Footprint;
+use crate::nav::{NavConfig, Navigator};
 use crate::safety::{Interventions, MotionLimits};
 use crate::scan::LaserScan;
 
@@ -226,6 +227,9 @@ pub struct Simulation {
     current: Vec<f64>,
     /// Smallest clearance to each obstacle so far.
     clearance_min: Vec<f64>,
+    /// The navigation layer, when on: the map, the plan and the carrot the controller steers
+    /// to.
+    navigator: Option<Navigator>,
 }
 
 impl Simulation {
@@ -342,6 +346,7 @@ impl Simulation {
             min_clearance,
             current,
             clearance_min,
+            navigator: None,
         })
     }
 
@@ -373,7 +378,15 @@ impl Simulation {
             mount: None,
         };
         let (s, c) = yaw.sin_cos();
-        let g = [self.episode.goal[0] - x, self.episode.goal[1] - y];
+        // with the navigation layer the controller steers to the carrot on the planned path
+        // (the scan and the pose are valid by construction: a failure keeps the goal)
+        let target = match self.navigator.as_mut() {
+            Some(nav) => nav
+                .goal_for(self.pose, &scan, self.time, self.episode.goal)
+                .unwrap_or(self.episode.goal),
+            None => self.episode.goal,
+        };
+        let g = [target[0] - x, target[1] - y];
         let goal_robot = [c * g[0] + s * g[1], -s * g[0] + c * g[1]];
         // the base's velocity in the robot frame (odometry)
         let v = self.velocity;
@@ -586,6 +599,27 @@ impl Simulation {
     /// The trajectory so far, from the start pose.
     pub fn trajectory(&self) -> &[Sample] {
         &self.trajectory
+    }
+
+    /// Turn the navigation layer on (`Some`: a map from the scans, a path replanned on a
+    /// period, the controller steering to the carrot; `docs/ALGORITHM.md`, "Navigation") or
+    /// off (`None`, the default: the controller steers to the goal). Takes effect from the
+    /// next step; a new map starts empty. Errors: a bad field of `config` (named).
+    pub fn set_navigation(&mut self, config: Option<NavConfig>) -> Result<()> {
+        self.navigator = match config {
+            Some(c) => Some(Navigator::new(
+                &self.footprint,
+                self.controller.params().safe_distance,
+                c,
+            )?),
+            None => None,
+        };
+        Ok(())
+    }
+
+    /// The navigation layer, when on.
+    pub fn navigator(&self) -> Option<&Navigator> {
+        self.navigator.as_ref()
     }
 
     /// The controller.

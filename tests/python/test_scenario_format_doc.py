@@ -140,6 +140,7 @@ FULL: dict[str, Any] = {
     "motion": {"dt": 0.1},
     "sensor": {"blackout": [1.0, 2.0]},
     "safety": {"margin": 0.01},
+    "navigation": {"planner": "grid"},
     "obstacles": [{"name": k, "kind": k, **v} for k, v in OBSTACLES.items()],
     "start": {"position": [0.0, 0.0], "yaw_deg": 0.0},
     "goal": {"position": [2.0, 0.0]},
@@ -185,6 +186,7 @@ TABLES: list[tuple[str, str, Path_, dict[str, Any]]] = [
     ("`[motion]`", "motion", ("motion",), FULL),
     ("`[sensor]`", "sensor", ("sensor",), FULL),
     ("`[safety]`", "safety", ("safety",), FULL),
+    ("`[navigation]`", "navigation", ("navigation",), FULL),
     *(
         ("`[[obstacles]]`", f"obstacles, kind {k}", ("obstacles", i), FULL)
         for i, k in enumerate(OBSTACLES)

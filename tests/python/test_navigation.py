@@ -1,0 +1,144 @@
+"""The navigation layer in scenarios (``[navigation]``, docs/scenario-format.md) and the
+simulator binding (``Simulator(navigation=...)``): a trap the reactive controller alone is
+stuck in is left with the map and the planner, in both modes; the table round-trips; bad input
+names its key (docs/BAD_INPUT.md, F18 and G4); on a sample of BARN worlds the planner reaches
+the goal at least as often, with no collision and at least half the safe distance kept.
+"""
+
+from __future__ import annotations
+
+import copy
+from pathlib import Path
+from typing import Any
+
+import fuzzyavoid as fa
+import pytest
+from fuzzyavoid import bench
+from fuzzyavoid.scenario import NavigationSpec, Scenario, ScenarioError
+
+JACKAL = [{"center": [0.127, 0.0], "radius": 0.25}, {"center": [-0.127, 0.0], "radius": 0.25}]
+
+#: A U-shaped trap open towards the robot, the goal behind its back wall.
+U_TRAP: dict[str, Any] = {
+    "name": "u-trap",
+    "robot": {"circles": JACKAL},
+    "obstacles": [
+        {"kind": "segment", "points": [[3.0, -1.5], [3.0, 1.5]]},
+        {"kind": "segment", "points": [[1.2, 1.5], [3.0, 1.5]]},
+        {"kind": "segment", "points": [[1.2, -1.5], [3.0, -1.5]]},
+    ],
+    "start": {"position": [0.0, 0.0], "yaw_deg": 0.0},
+    "goal": {"position": [6.0, 0.0], "tolerance": 0.3},
+    "run": {"max_time": 60.0},
+}
+
+
+def u_trap(planner: str, mode: str) -> Scenario:
+    d = copy.deepcopy(U_TRAP)
+    d["navigation"] = {"planner": planner}
+    d["controller"] = {"mode": mode}
+    return Scenario.from_dict(d)
+
+
+@pytest.mark.parametrize("mode", ["default", "paper"])
+def test_the_planner_leaves_a_trap_the_controller_alone_is_stuck_in(mode: str) -> None:
+    alone = fa.sim.run(u_trap("none", mode))
+    assert not alone.reached and not alone.collided, alone
+    planned = fa.sim.run(u_trap("grid", mode))
+    assert planned.reached and not planned.collided, planned
+    d_s = u_trap("grid", mode).controller.safe_distance
+    assert planned.min_clearance >= d_s / 2, planned.min_clearance
+
+
+def test_the_table_defaults_and_round_trips() -> None:
+    s = Scenario.from_dict(copy.deepcopy(U_TRAP))
+    assert s.navigation == NavigationSpec()
+    assert s.navigation.planner == "none" and s.simulator_kwargs()["navigation"] is None
+    d = copy.deepcopy(U_TRAP)
+    d["navigation"] = {
+        "planner": "grid",
+        "resolution": 0.1,
+        "size": 20.0,
+        "replan_period": 0.5,
+        "lookahead": 1.5,
+        "inflation": 0.3,
+    }
+    s = Scenario.from_dict(d)
+    assert Scenario.from_toml(s.to_toml()) == s
+    assert s.simulator_kwargs()["navigation"] == {
+        "resolution": 0.1,
+        "size": 20.0,
+        "replan_period": 0.5,
+        "lookahead": 1.5,
+        "inflation": 0.3,
+    }
+
+
+@pytest.mark.parametrize(
+    ("table", "message"),
+    [
+        pytest.param(
+            {"planner": "astar"},
+            'navigation.planner: must be "none" or "grid", got "astar"',
+            id="F18-planner",
+        ),
+        pytest.param(
+            {"resolution": 0.0}, "navigation.resolution: must be >= 0.0001", id="F18-resolution"
+        ),
+        pytest.param({"size": -1.0}, "navigation.size: must be > 0", id="F18-size"),
+        pytest.param(
+            {"size": 500.0},
+            "navigation.size: size / resolution must be at most 4096 cells",
+            id="F18-too-many-cells",
+        ),
+        pytest.param({"lookahead": 0}, "navigation.lookahead: must be > 0", id="F18-lookahead"),
+        pytest.param(
+            {"replan_period": -1}, "navigation.replan_period: must be > 0", id="F18-period"
+        ),
+        pytest.param({"inflation": -0.1}, "navigation.inflation: must be >= 0", id="F18-inflation"),
+        pytest.param({"foo": 1}, "navigation.foo: unknown key", id="F18-unknown-key"),
+    ],
+)
+def test_bad_navigation_keys_are_named(table: dict[str, Any], message: str) -> None:
+    d = copy.deepcopy(U_TRAP)
+    d["navigation"] = table
+    with pytest.raises(ScenarioError) as info:
+        Scenario.from_dict(d)
+    assert str(info.value).startswith(message), str(info.value)
+
+
+@pytest.mark.parametrize(
+    ("navigation", "exc", "message"),
+    [
+        pytest.param({"lookahead": -1.0}, ValueError, "navigation.lookahead: must", id="G4-value"),
+        pytest.param({"foo": 1.0}, ValueError, "navigation.foo: unknown key", id="G4-key"),
+        pytest.param(
+            {"size": "big"}, TypeError, "navigation.size: expected a real number", id="G4-type"
+        ),
+        pytest.param([1, 2], TypeError, "navigation: expected a dict or None", id="G4-not-dict"),
+    ],
+)
+def test_the_binding_names_bad_navigation(navigation: Any, exc: type, message: str) -> None:
+    s = u_trap("none", "default")
+    kw = {**s.simulator_kwargs(), "navigation": navigation}
+    with pytest.raises(exc) as info:
+        fa.Simulator(
+            s.footprint(), s.params(), [o.to_sim() for o in s.obstacles], s.start, s.goal, **kw
+        )
+    assert str(info.value).startswith(message), str(info.value)
+
+
+def test_a_sample_of_barn_worlds_with_the_planner(barn_file: Path) -> None:
+    # every tenth world at 1 m/s: no collision either way, the planner reaches at least as
+    # many goals and keeps d_s / 2
+    worlds = "0:150:10"
+    alone = bench.barn(barn_file, v_max=1.0, worlds=worlds, jobs=2)
+    planned = bench.barn(
+        barn_file, v_max=1.0, worlds=worlds, jobs=2, set={"navigation.planner": "grid"}
+    )
+    assert len(alone) == len(planned) == 15
+    for rows in (alone, planned):
+        assert not any(r["outcome"] == "collided" for r in rows), rows
+    assert all(r["min_clearance"] >= 0.05 for r in planned), planned
+    reached = [sum(r["outcome"] == "reached" for r in rows) for rows in (alone, planned)]
+    assert reached[1] >= reached[0], reached
