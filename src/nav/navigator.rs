@@ -75,13 +75,15 @@ pub struct Navigator {
 
 impl Navigator {
     /// A navigator for `footprint` keeping `safe_distance` \[m\] (the controller's `d_s`).
-    /// Lethal: nearer than half the footprint's narrowest width (the gap it passes with the
-    /// right heading); soft out to its reach plus the inflation. Errors: a bad field of
+    /// Lethal: nearer than half the footprint's narrowest width plus `d_s` (the narrowest gap
+    /// the controller passes, with the right heading and `d_s` each side: a path through a
+    /// narrower one would have the controller dither in front of it); soft out to the
+    /// footprint's reach plus the inflation. Errors: a bad field of
     /// `config`, a non-finite or negative `safe_distance` (named).
     pub fn new(footprint: &Footprint, safe_distance: f64, config: NavConfig) -> Result<Self> {
         config.validate()?;
         non_negative("safe_distance", safe_distance)?;
-        let inscribed = 0.5 * footprint.min_width();
+        let inscribed = 0.5 * footprint.min_width() + safe_distance;
         let band = footprint.reach() + config.inflation.unwrap_or(safe_distance);
         let costs = Costmap::new(CostConfig {
             inscribed,
