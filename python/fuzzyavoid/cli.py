@@ -2,8 +2,8 @@
 
 ::
 
-    fuzzyavoid run SCENARIO [--json [--trajectory]] [--mode paper|default] [--plot FILE.png]
-                   [--gif FILE.gif] [--mf-plot FILE.png [--mf-time T]]
+    fuzzyavoid run SCENARIO [--json [--trajectory]] [--mode paper|default] [--planner none|grid]
+                   [--plot FILE.png] [--gif FILE.gif] [--mf-plot FILE.png [--mf-time T]]
     fuzzyavoid scenarios
     fuzzyavoid demo [--plot FILE.png] [--mode paper|default]
     fuzzyavoid bench barn [...]      # benchmarks, see fuzzyavoid.bench (fuzzyavoid bench --help)
@@ -20,6 +20,7 @@ matplotlib is not installed (``pip install 'fuzzyavoid[plot]'``). Set the enviro
 from __future__ import annotations
 
 import argparse
+import dataclasses
 import json
 import math
 import os
@@ -87,6 +88,13 @@ def _parser() -> argparse.ArgumentParser:
         help="with --json: include the trajectory (rows t, x, y, yaw, vx, vy, omega)",
     )
     _mode_option(r)
+    r.add_argument(
+        "--planner",
+        choices=("none", "grid"),
+        default=None,
+        help="navigation layer, overriding [navigation] planner of the scenario file ('grid': "
+        "a map, a planned path and a carrot for the controller)",
+    )
     r.add_argument("--plot", metavar="FILE.png", help="write a trajectory / yaw / speed plot")
     r.add_argument("--gif", metavar="FILE.gif", help="write an animated GIF of the run")
     r.add_argument(
@@ -246,6 +254,10 @@ def _cmd_run(args: argparse.Namespace, out: TextIO) -> int:
     if args.mf_time is not None and not math.isfinite(args.mf_time):
         raise _Failure(EXIT_BAD_INPUT, f"--mf-time: must be finite, got {args.mf_time}")
     scenario = load(args.scenario)
+    if args.planner is not None:
+        scenario = dataclasses.replace(
+            scenario, navigation=dataclasses.replace(scenario.navigation, planner=args.planner)
+        )
     if args.plot or args.gif or args.mf_plot:
         _plotting(_plot_module()._require_matplotlib)
     result = sim.run(scenario, mode=args.mode)

@@ -8,12 +8,14 @@ the goal at least as often, with no collision and at least half the safe distanc
 from __future__ import annotations
 
 import copy
+import json
 from pathlib import Path
 from typing import Any
 
 import fuzzyavoid as fa
 import pytest
 from fuzzyavoid import bench
+from fuzzyavoid.cli import main
 from fuzzyavoid.scenario import NavigationSpec, Scenario, ScenarioError
 
 JACKAL = [{"center": [0.127, 0.0], "radius": 0.25}, {"center": [-0.127, 0.0], "radius": 0.25}]
@@ -142,3 +144,17 @@ def test_a_sample_of_barn_worlds_with_the_planner(barn_file: Path) -> None:
     assert all(r["min_clearance"] >= 0.05 for r in planned), planned
     reached = [sum(r["outcome"] == "reached" for r in rows) for rows in (alone, planned)]
     assert reached[1] >= reached[0], reached
+
+
+def test_the_command_line_planner_overrides_the_file(
+    tmp_path: Path, capsys: pytest.CaptureFixture[str]
+) -> None:
+    f = tmp_path / "u-trap.toml"
+    f.write_text(Scenario.from_dict(copy.deepcopy(U_TRAP)).to_toml(), encoding="utf-8")
+    reached = {}
+    for planner in ("none", "grid"):
+        assert main(["run", str(f), "--json", "--planner", planner]) == 0
+        reached[planner] = json.loads(capsys.readouterr().out)["reached"]
+    assert reached == {"none": False, "grid": True}
+    assert main(["run", str(f), "--planner", "astar"]) == 2
+    assert "--planner" in capsys.readouterr().err
