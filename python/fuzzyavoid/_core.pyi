@@ -23,10 +23,14 @@ __all__ = [
     "Safety",
     "Governor",
     "Simulator",
+    "NAVIGATION_DEFAULTS",
     "__version__",
 ]
 
 __version__: str
+#: NavConfig::DEFAULT: resolution [m], size [m], replan_period [s], lookahead [m],
+#: inflation [m] (None: the controller's safe_distance).
+NAVIGATION_DEFAULTS: dict[str, float | None]
 
 # private aliases (not in the extension, so stubtest skips them)
 _ArrayLike = npt.ArrayLike

@@ -299,7 +299,7 @@ def _parse_navigation(t: _Table) -> NavigationSpec:
             t.key("size"),
             f"size / resolution must be at most 4096 cells, got {n.size / n.resolution:g}",
         )
-    t.finish(("planner", "resolution", "size", "replan_period", "lookahead", "inflation"))
+    t.finish(tuple(f.name for f in dataclasses.fields(NavigationSpec)))
     return n
 
 

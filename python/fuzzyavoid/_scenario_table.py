@@ -12,7 +12,7 @@ import math
 from collections.abc import Mapping, Sequence
 from typing import Any, Callable
 
-Point = tuple[float, float]
+from ._polygons import Point
 
 
 class ScenarioError(ValueError):
@@ -191,17 +191,18 @@ def _check(
     a ``_deg`` key, else in radians with the degrees beside it."""
     if not ok(value):
         if angle and key.endswith("_deg"):
-            got = _fmt(_degrees(value))
+            got = _fmt(_deg(value))
         elif angle:
-            got = f"{_fmt(value)} rad ({_fmt(_degrees(value))} deg)"
+            got = f"{_fmt(value)} rad ({_fmt(_deg(value))} deg)"
         else:
             got = _fmt(value)
         raise ScenarioError(key, f"must be {rule}, got {got}")
     return value
 
 
-def _degrees(rad: float) -> float:
-    """Radians to degrees, to 12 significant digits (so that 60 deg reads back as 60)."""
+def _deg(rad: float) -> float:
+    """Radians to degrees, rounded to 12 significant digits so that values written in degrees
+    (60 -> 1.0471975511965976 rad) come back exactly."""
     return float(f"{math.degrees(rad):.12g}")
 
 

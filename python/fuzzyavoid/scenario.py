@@ -68,9 +68,9 @@ from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
 
-from ._core import Arm, Footprint, Params, Safety
+from ._core import NAVIGATION_DEFAULTS, Arm, Footprint, Params, Safety
 from ._polygons import _inside_polygon, _segment_distance
-from ._scenario_table import Point, ScenarioError, _dump_toml
+from ._scenario_table import Point, ScenarioError, _deg, _dump_toml
 
 if sys.version_info >= (3, 11):
     import tomllib as _toml
@@ -265,6 +265,10 @@ class SafetySpec:
         )
 
 
+#: The navigation layer's defaults, as the native layer has them.
+_NAV_DEFAULTS: dict[str, Any] = NAVIGATION_DEFAULTS
+
+
 @dataclass(frozen=True)
 class NavigationSpec:
     """The navigation layer (``[navigation]``): ``planner = "grid"`` builds a rolling map from
@@ -275,11 +279,11 @@ class NavigationSpec:
     beyond the footprint (``None``: the controller's ``safe_distance``)."""
 
     planner: str = "none"
-    resolution: float = 0.05
-    size: float = 12.0
-    replan_period: float = 1.0
-    lookahead: float = 1.0
-    inflation: float | None = None
+    resolution: float = _NAV_DEFAULTS["resolution"]
+    size: float = _NAV_DEFAULTS["size"]
+    replan_period: float = _NAV_DEFAULTS["replan_period"]
+    lookahead: float = _NAV_DEFAULTS["lookahead"]
+    inflation: float | None = _NAV_DEFAULTS["inflation"]
 
     def simulator_arg(self) -> dict[str, Any] | None:
         """The ``navigation`` argument of ``fuzzyavoid._core.Simulator``."""
@@ -608,12 +612,6 @@ class Scenario:
         """The scenario as TOML text (see :meth:`to_dict`); loading it gives back the same
         scenario."""
         return _dump_toml(self.to_dict())
-
-
-def _deg(rad: float) -> float:
-    """Radians to degrees, rounded to 12 significant digits so that values written in degrees
-    (60 -> 1.0471975511965976 rad) come back exactly."""
-    return float(f"{math.degrees(rad):.12g}")
 
 
 # --------------------------------------------------------------------------------------------

@@ -88,6 +88,8 @@ pub struct Costmap {
     parent: Vec<u32>,
     closed: Vec<bool>,
     heap: BinaryHeap<Open>,
+    /// Scratch: the found path's points before shortening.
+    raw: Vec<[f64; 2]>,
 }
 
 /// An open node of A*: `f = g + h`, the cell (`u32::MAX`: the goal outside the window).
@@ -138,6 +140,7 @@ impl Costmap {
             parent: Vec::new(),
             closed: Vec::new(),
             heap: BinaryHeap::new(),
+            raw: Vec::new(),
         })
     }
 
@@ -280,11 +283,7 @@ impl Costmap {
     }
 
     fn centre(&self, k: usize) -> [f64; 2] {
-        let (i, j) = (k % self.n, k / self.n);
-        [
-            self.corner[0] + (i as f64 + 0.5) * self.res,
-            self.corner[1] + (j as f64 + 0.5) * self.res,
-        ]
+        cell_centre(self.corner, self.res, self.n, k)
     }
 
     /// A path (world frame \[m\], from `start` to `goal`, corners cut by line of sight) that
@@ -293,8 +292,7 @@ impl Costmap {
     /// reached through its edge; the last point is then the goal itself). A start in a lethal
     /// cell is planned from as it is (the robot must be able to leave it). Errors: a
     /// non-finite `start` or `goal`, a `start` outside the window, no [`Costmap::update`] yet.
-    /// The search itself allocates nothing once warm; the path's points are gathered in two
-    /// small vectors per call.
+    /// No allocation once warm (but for `path` growing).
     pub fn plan(
         &mut self,
         start: [f64; 2],
@@ -364,10 +362,7 @@ impl Costmap {
             if c != LETHAL {
                 return Some(c);
             }
-            let p = [
-                corner[0] + ((m % n) as f64 + 0.5) * res,
-                corner[1] + ((m / n) as f64 + 0.5) * res,
-            ];
+            let p = cell_centre(corner, res, n, m);
             let d2 = (p[0] - start[0]).powi(2) + (p[1] - start[1]).powi(2);
             (d2 <= escape2).then_some(1.0)
         };
@@ -461,35 +456,31 @@ impl Costmap {
             Some(gc) => gc,
             None => outside_parent as usize,
         };
-        let mut cells_back = Vec::new();
+        // the cells' centres, start and goal exact
+        let mut pts = std::mem::take(&mut self.raw);
+        pts.clear();
+        if goal_cell.is_none() {
+            pts.push(goal);
+        }
         loop {
-            cells_back.push(k);
+            pts.push(self.centre(k));
             if k == s {
                 break;
             }
             k = self.parent[k] as usize;
         }
-        cells_back.reverse();
-        self.shortcut(&cells_back, start, goal, goal_cell.is_some(), path);
+        pts.reverse();
+        pts[0] = start;
+        if goal_cell.is_some() {
+            *pts.last_mut().expect("a path has a cell") = goal;
+        }
+        self.shortcut(&pts, path);
+        self.raw = pts;
         Ok(true)
     }
 
-    /// Line-of-sight shortening of a cell path into world points (start and goal exact).
-    fn shortcut(
-        &self,
-        cells: &[usize],
-        start: [f64; 2],
-        goal: [f64; 2],
-        goal_inside: bool,
-        path: &mut Vec<[f64; 2]>,
-    ) {
-        let mut pts: Vec<[f64; 2]> = cells.iter().map(|&k| self.centre(k)).collect();
-        pts[0] = start;
-        if goal_inside {
-            *pts.last_mut().expect("a path has a cell") = goal;
-        } else {
-            pts.push(goal);
-        }
+    /// Line-of-sight shortening of the points of a cell path into `path`.
+    fn shortcut(&self, pts: &[[f64; 2]], path: &mut Vec<[f64; 2]>) {
         // from each kept point, the farthest point in line of sight: the straight segment may
         // cross no cell costlier than the costliest of the stretch it replaces (never a lethal
         // one)
@@ -523,6 +514,15 @@ impl Costmap {
             self.cost_at(p[0], p[1]).is_none_or(|c| c <= limit + 1e-12)
         })
     }
+}
+
+/// The centre \[m\] of cell `k` (row-major, `n` a side) of a window with lower corner `corner`
+/// and cells of `res`.
+fn cell_centre(corner: [f64; 2], res: f64, n: usize, k: usize) -> [f64; 2] {
+    [
+        corner[0] + ((k % n) as f64 + 0.5) * res,
+        corner[1] + ((k / n) as f64 + 0.5) * res,
+    ]
 }
 
 /// The carrot: the point `lookahead` metres \[m\] along `path` beyond the point of the path

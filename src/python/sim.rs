@@ -311,6 +311,15 @@ impl PySimulator {
 
 pub(crate) fn register(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_class::<PySimulator>()?;
+    // the navigation layer's defaults, read by the scenario format (one place for them)
+    let d = NavConfig::DEFAULT;
+    let nav = PyDict::new(m.py());
+    nav.set_item("resolution", d.resolution)?;
+    nav.set_item("size", d.size)?;
+    nav.set_item("replan_period", d.replan_period)?;
+    nav.set_item("lookahead", d.lookahead)?;
+    nav.set_item("inflation", d.inflation)?;
+    m.add("NAVIGATION_DEFAULTS", nav)?;
     Ok(())
 }
 

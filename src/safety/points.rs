@@ -123,9 +123,9 @@ fn sort_points_body(points: &[[f64; 2]], circles: &[Circle], limits: (f64, f64),
             near.extend(block);
             continue;
         }
-        for (p, &mask) in block[..n].iter().zip(&masks) {
-            if p[0] * p[0] + p[1] * p[1] > reach2 {
-                continue;
+        for ((p, &mask), &out) in block[..n].iter().zip(&masks).zip(&far) {
+            if out > 0.0 {
+                continue; // out of reach
             }
             if mask != 0 {
                 close.push((*p, mask));
