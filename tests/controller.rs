@@ -141,6 +141,59 @@ fn errors_name_the_argument() {
     let e = Controller::new(disc(0.3), paper(722)).unwrap_err();
     assert_eq!(e.argument(), "directions");
     assert!(Footprint::from_circles(vec![]).is_err());
+    let ranges = vec![2.0; 360];
+    let scan = fuzzyavoid::LaserScan {
+        ranges: &ranges,
+        angle_min: -std::f64::consts::PI,
+        angle_increment: std::f64::consts::PI / 180.0,
+        range_min: 0.0,
+        range_max: 4.0,
+        mount: None,
+    };
+    for bad in [f64::NAN, -1.0] {
+        let e = c
+            .step_scan_toward(&scan, [1.0, 0.0], bad, None)
+            .unwrap_err();
+        assert_eq!(e.argument(), "distance");
+    }
+}
+
+#[test]
+fn stepping_toward_a_target_at_its_own_distance_is_the_plain_step() {
+    // the way still to go only raises the goal MF's height: at |target| (or below) it is
+    // the plain step, bit for bit; farther, the robot goes faster toward the same target
+    let ranges: Vec<f64> = (0..720)
+        .map(|k| {
+            if (300..340).contains(&k) {
+                1.2
+            } else {
+                f64::INFINITY
+            }
+        })
+        .collect();
+    let scan = fuzzyavoid::LaserScan {
+        ranges: &ranges,
+        angle_min: -std::f64::consts::PI,
+        angle_increment: std::f64::consts::PI / 360.0,
+        range_min: 0.0,
+        range_max: 4.0,
+        mount: None,
+    };
+    for mode in [fuzzyavoid::Mode::Default, fuzzyavoid::Mode::Paper] {
+        let params = Params {
+            mode,
+            ..Params::default()
+        };
+        let target = [0.6, 0.2];
+        let mut a = Controller::new(disc(0.3), params).unwrap();
+        let mut b = Controller::new(disc(0.3), params).unwrap();
+        let mut c = Controller::new(disc(0.3), params).unwrap();
+        let plain = a.step_scan_moving(&scan, target, None).unwrap();
+        let same = b.step_scan_toward(&scan, target, 0.1, None).unwrap();
+        assert_eq!(plain, same);
+        let far = c.step_scan_toward(&scan, target, 5.0, None).unwrap();
+        assert!(far.speed > plain.speed, "{far:?} vs {plain:?}");
+    }
 }
 
 fn arb_points() -> impl Strategy<Value = Vec<[f64; 2]>> {

@@ -447,7 +447,8 @@ class Simulator:
         """Simulated time [s]."""
     @property
     def outcome(self) -> str:
-        """The outcome: "running", "reached", "collided", "stuck" or "timeout"."""
+        """The outcome: "running", "reached", "collided", "stuck", "timeout" or
+        "unreachable"."""
     @property
     def last_command(self) -> Command:
         """The command of the last cycle."""
@@ -455,5 +456,18 @@ class Simulator:
         """Ranges of the last scan [m] (NaN: dropped beam; inf: no return)."""
     def scan_angles(self) -> _FloatArray:
         """Beam angles of the scan in the robot frame [rad]."""
+    @property
+    def navigation_state(self) -> str | None:
+        """ "following", "backing_off", "unreachable" or "stuck"; None with navigation off."""
+    def navigation_path(self) -> _FloatArray | None:
+        """The navigator's path, world frame [m], shape (N, 2); None with navigation off."""
+    @property
+    def navigation_carrot(self) -> tuple[float, float] | None:
+        """The goal handed to the controller in the last cycle, world frame [m]; None with
+        navigation off or before the first cycle."""
+    def navigation_grid(self) -> dict[str, Any] | None:
+        """The navigator's map: ``states`` (int8 (n, n), row = y, column = x; -1 unknown,
+        0 free, 100 occupied), ``origin`` (lower corner [m]) and ``resolution`` [m]; None with
+        navigation off."""
     def memberships(self) -> dict[str, Any]:
         """The membership functions of the last cycle."""

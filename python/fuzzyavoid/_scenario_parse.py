@@ -293,6 +293,7 @@ def _parse_navigation(t: _Table) -> NavigationSpec:
             if t.has("inflation")
             else None
         ),
+        recovery=t.boolean("recovery", d.recovery),
     )
     if n.size / n.resolution > 4096:
         raise ScenarioError(

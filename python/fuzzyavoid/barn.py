@@ -37,7 +37,7 @@ BARN_GRID_DS: tuple[float, ...] = (0.02, 0.05, 0.1, 0.2)
 BARN_WORLDS_RELPATH = Path("barn") / "worlds.json"
 
 #: Outcomes of a row, in the order the summaries list them.
-OUTCOMES: tuple[str, ...] = ("reached", "collided", "stuck", "timeout", "error")
+OUTCOMES: tuple[str, ...] = ("reached", "collided", "stuck", "unreachable", "timeout", "error")
 
 
 class WorldsFileError(Exception):

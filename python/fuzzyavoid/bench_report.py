@@ -17,10 +17,11 @@ def _mean(xs: Sequence[float]) -> float | None:
 
 def summarize(rows: Sequence[Mapping[str, Any]]) -> dict[str, Any]:
     """The summary of a list of rows: ``episodes``; the share of episodes (errors counted in
-    the denominator) that ``reached`` (``success_rate``), ``collided``, timed out and got
-    stuck; ``errors`` (count); ``mean_metric``; ``min_clearance`` [m] (the minimum over the
-    episodes of their min clearance), ``min_clearance_minus_half_ds`` [m] (the minimum of
-    min clearance - safe_distance / 2), ``below_half_ds`` (the number of episodes whose min
+    the denominator) that ``reached`` (``success_rate``), ``collided``, timed out, got
+    stuck and were found unreachable; ``errors`` (count); ``mean_metric``; ``min_clearance``
+    [m] (the minimum over the episodes of their min clearance),
+    ``min_clearance_minus_half_ds`` [m] (the minimum of min clearance - safe_distance / 2),
+    ``below_half_ds`` (the number of episodes whose min
     clearance is below safe_distance / 2); ``mean_time_reached`` [s] (successful episodes).
     Rates and means are None for no episode."""
     n = len(rows)
@@ -39,6 +40,7 @@ def summarize(rows: Sequence[Mapping[str, Any]]) -> dict[str, Any]:
         "collision_rate": rate("collided"),
         "timeout_rate": rate("timeout"),
         "stuck_rate": rate("stuck"),
+        "unreachable_rate": rate("unreachable"),
         "errors": count["error"],
         "mean_metric": _mean([float(r.get("metric") or 0.0) for r in rows]),
         "min_clearance": min((float(r["min_clearance"]) for r in clear), default=None),

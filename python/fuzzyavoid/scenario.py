@@ -276,7 +276,10 @@ class NavigationSpec:
     and hands the controller a carrot ``lookahead`` [m] along it; ``"none"`` (the default in
     both modes for now) steers the controller to the goal. The map's cells are
     ``resolution`` [m] over a ``size`` [m] window; the soft cost reaches ``inflation`` [m]
-    beyond the footprint (``None``: the controller's ``safe_distance``)."""
+    beyond the footprint (``None``: the controller's ``safe_distance``). With ``recovery``
+    the navigator backs off, closes the passage ahead for a while and replans when the robot
+    stops making progress, and ends the episode ``"stuck"`` when that does not help, or
+    ``"unreachable"`` when the map closes the goal off."""
 
     planner: str = "none"
     resolution: float = _NAV_DEFAULTS["resolution"]
@@ -284,6 +287,7 @@ class NavigationSpec:
     replan_period: float = _NAV_DEFAULTS["replan_period"]
     lookahead: float = _NAV_DEFAULTS["lookahead"]
     inflation: float | None = _NAV_DEFAULTS["inflation"]
+    recovery: bool = _NAV_DEFAULTS["recovery"]
 
     def simulator_arg(self) -> dict[str, Any] | None:
         """The ``navigation`` argument of ``fuzzyavoid._core.Simulator``."""
@@ -295,6 +299,7 @@ class NavigationSpec:
             "replan_period": self.replan_period,
             "lookahead": self.lookahead,
             "inflation": self.inflation,
+            "recovery": self.recovery,
         }
 
 
@@ -385,9 +390,10 @@ class Scenario:
 
     ``start`` is ``(x, y, yaw)`` with yaw in radians, ``goal`` ``(x, y)``, both world frame;
     ``tolerance`` is the goal tolerance [m], ``max_time`` the time limit [s]; the episode is
-    stuck when the robot moved less than ``stuck_distance`` [m] in the last ``stuck_window``
-    [s] (by default 0.05 m in 10 s; docs/ALGORITHM.md, "Simulator"). ``source`` names
-    the file or built-in the scenario came from (not part of the scenario's content).
+    stuck when the robot is back within ``stuck_distance`` [m] of where it was
+    ``stuck_window`` [s] ago, never farther than 0.5 m from there in between (by default
+    0.05 m in 10 s; docs/ALGORITHM.md, "Simulator"). ``source`` names the file or built-in
+    the scenario came from (not part of the scenario's content).
     """
 
     name: str
@@ -594,6 +600,7 @@ class Scenario:
                     if self.navigation.inflation is not None
                     else {}
                 ),
+                "recovery": self.navigation.recovery,
             },
             "obstacles": obstacles,
             "start": {

@@ -15,7 +15,8 @@ driven directly::
                           beams=1440, fov=2 * math.pi, range_max=4.0, noise_std=0.0, seed=0,
                           stuck_window=10.0, stuck_distance=0.05)
     sim.run() -> dict        # the keys of Result (trajectory as a (T, 7) array)
-    sim.step() -> str        # one cycle: "running", "reached", "collided", "stuck", "timeout"
+    sim.step() -> str        # one cycle: "running", "reached", "collided", "stuck", "timeout",
+                             # "unreachable"
     sim.pose, sim.time, sim.outcome, sim.last_command, sim.scan(), sim.scan_angles(),
     sim.memberships()        # the last cycle's membership functions
 
@@ -77,6 +78,7 @@ JSON_KEYS: tuple[str, ...] = (
     "cycles",
     "interventions",
     "min_speed_limit",
+    "recoveries",
     "outcome",
     "name",
     "mode",
@@ -118,7 +120,8 @@ class Result:
 
     ``time`` [s], ``path_length`` [m], clearances [m] (distance from the footprint to the
     obstacle; ``clearance`` maps obstacle name -> its minimum over the run), rotations in
-    degrees. ``outcome`` is ``"reached"``, ``"collided"``, ``"stuck"`` or ``"timeout"``.
+    degrees. ``outcome`` is ``"reached"``, ``"collided"``, ``"stuck"``, ``"timeout"`` or
+    ``"unreachable"`` (the navigation layer's map closes the goal off).
     ``trajectory`` is a (T, 7) array with the columns :data:`TRAJECTORY_COLUMNS`.
     """
 
@@ -141,6 +144,8 @@ class Result:
     interventions: dict[str, float] = field(default_factory=dict)
     #: Smallest braking-bound speed limit of the episode [m/s] (inf: never limited).
     min_speed_limit: float = math.inf
+    #: Recoveries of the navigation layer (back off, keep-out, replan); 0 without it.
+    recoveries: int = 0
 
     @classmethod
     def from_sim(cls, d: dict[str, Any], *, name: str, mode: str) -> Result:
@@ -165,6 +170,7 @@ class Result:
             trajectory=traj,
             interventions=dict(d.get("interventions", {})),
             min_speed_limit=float(d.get("min_speed_limit", math.inf)),
+            recoveries=int(d.get("recoveries", 0)),
         )
 
     def column(self, name: str) -> np.ndarray:
@@ -188,6 +194,7 @@ class Result:
             "cycles": self.cycles,
             "interventions": dict(self.interventions),
             "min_speed_limit": _finite(self.min_speed_limit),
+            "recoveries": self.recoveries,
             "outcome": self.outcome,
             "name": self.name,
             "mode": self.mode,

@@ -371,6 +371,34 @@ impl Controller {
         self.secure(cmd, Some(scan), velocity)
     }
 
+    /// [`Controller::step_scan_moving`] toward an intermediate `target` (robot frame \[m\]; a
+    /// navigation layer's carrot) on the way to a goal `distance` \[m\] away along the way
+    /// (clamped to at least `|target|`): the goal MF points at the target, and the target bounds
+    /// the D6 horizon, but the MF's height (eq. 6, `min(1, distance / t_l_th)`) is that of
+    /// the whole way, so the robot does not slow down for a carrot that is near only because
+    /// the way turns. `distance = |target|` is [`Controller::step_scan_moving`]. Errors also
+    /// name a NaN or negative `distance`.
+    pub fn step_scan_toward(
+        &mut self,
+        scan: &LaserScan,
+        target: [f64; 2],
+        distance: f64,
+        velocity: Option<[f64; 3]>,
+    ) -> Result<Command> {
+        scan.validate()?;
+        check_goal(target)?;
+        check_velocity(velocity)?;
+        if distance.is_nan() || distance < 0.0 {
+            return Err(Error::invalid(
+                "distance",
+                format!("must be >= 0 m (may be inf), got {distance}"),
+            ));
+        }
+        self.scan_points(scan);
+        let cmd = self.cycle_toward(target, distance, scan.is_full_circle());
+        self.secure(cmd, Some(scan), velocity)
+    }
+
     /// The safety layer after the fuzzy command (see [`crate::safety`]): braking bound, dynamic
     /// window (default mode), governor, each as [`SafetyConfig`] says.
     fn secure(
@@ -442,11 +470,22 @@ impl Controller {
     }
 
     /// The inference proper on `self.pts` (angular order).
-    #[inline(never)]
     fn cycle(&mut self, goal: [f64; 2], cyclic: bool) -> Command {
+        self.cycle_toward(goal, 0.0, cyclic)
+    }
+
+    /// The inference toward `goal` with the goal MF's height taken at `way` \[m\] when that is
+    /// farther than the goal ([`Controller::step_scan_toward`]).
+    #[inline(never)]
+    fn cycle_toward(&mut self, goal: [f64; 2], way: f64, cyclic: bool) -> Command {
         let p = self.params;
         let dep = p.active_departures();
         let goal_dist = hypot(goal[0], goal[1]);
+        let height_dist = if goal_dist > 0.0 {
+            goal_dist.max(way)
+        } else {
+            0.0
+        };
         let phi_g = if goal_dist > 0.0 {
             goal[1].atan2(goal[0])
         } else {
@@ -481,7 +520,7 @@ impl Controller {
             Some(g) => (g[1].atan2(g[0]), hypot(g[0], g[1])),
             None => (phi_g, goal_dist),
         };
-        let (heading, v_out) = self.translational(goal_dist, phi_t, reach_t);
+        let (heading, v_out) = self.translational(height_dist, phi_t, reach_t);
 
         // ---- turn rate (eq. 21) and the rotation check (D4)
         let mut omega = 0.0;

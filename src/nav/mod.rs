@@ -47,10 +47,12 @@
 mod grid;
 mod navigator;
 mod plan;
+pub mod recovery;
 
 pub use grid::{
     CellState, GridConfig, OccupancyGrid, FREE_LOG_ODDS, MAX_COORDINATE, MAX_SIDE_CELLS,
     MIN_RESOLUTION,
 };
-pub use navigator::{NavConfig, Navigator};
-pub use plan::{carrot, CostConfig, Costmap};
+pub use navigator::{Guidance, NavConfig, NavState, Navigator};
+pub use plan::{carrot, carrot_in_sight, remaining_length, CostConfig, Costmap};
+pub use recovery::Block;

@@ -4,7 +4,13 @@
 //! the controller is the carrot on that path, so the paper's method still does all the local
 //! avoidance.
 
-use super::{carrot, CostConfig, Costmap, GridConfig, OccupancyGrid};
+use super::recovery::{
+    Block, Monitor, BACKOFF_TIME, BLOCK_TIME, MAX_RECOVERIES, UNREACHABLE_PLANS,
+};
+use super::{
+    carrot, carrot_in_sight, remaining_length, CostConfig, Costmap, GridConfig, OccupancyGrid,
+};
+use crate::controller::Controller;
 use crate::error::{finite, non_negative, positive, Result};
 use crate::footprint::Footprint;
 use crate::scan::LaserScan;
@@ -18,20 +24,29 @@ pub struct NavConfig {
     pub size: f64,
     /// Replanning period \[s\] (also replanned at once when the path is blocked).
     pub replan_period: f64,
-    /// Carrot distance along the path \[m\].
+    /// Carrot distance along the path \[m\]. The controller's speed grows with the distance
+    /// to its goal up to `t_l_th` (eq. 6), so a look-ahead of `t_l_th` lets it run at full
+    /// speed where the path is straight; the carrot comes nearer where the path turns round
+    /// an obstacle (it must stay in line of sight), and the robot slows there.
     pub lookahead: f64,
     /// Soft cost band beyond the footprint's reach \[m\]; `None`: the controller's `d_s`.
     pub inflation: Option<f64>,
+    /// Recover when the robot stops making progress: back off, close the passage ahead for a
+    /// while, clear the map near the robot and replan; give up (`stuck`) after
+    /// [`MAX_RECOVERIES`] without progress ([`super::recovery`]).
+    pub recovery: bool,
 }
 
 impl NavConfig {
-    /// The defaults: 5 cm cells, a 12 m window, replanned every 1 s, a carrot 1 m ahead.
+    /// The defaults: 5 cm cells, a 12 m window, replanned every 1 s, a carrot 2 m ahead (the
+    /// default `t_l_th`), recovery on.
     pub const DEFAULT: NavConfig = NavConfig {
         resolution: 0.05,
         size: 12.0,
         replan_period: 1.0,
-        lookahead: 1.0,
+        lookahead: 2.0,
         inflation: None,
+        recovery: true,
     };
 
     /// Checks every field. Errors name the field.
@@ -62,6 +77,36 @@ impl Default for NavConfig {
     }
 }
 
+/// What the navigator is doing.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
+pub enum NavState {
+    /// Following the plan (or heading for the goal when it is within the look-ahead).
+    Following,
+    /// Backing off along the way it came, before replanning ([`super::recovery`]).
+    BackingOff,
+    /// The map closes the goal off (for [`UNREACHABLE_PLANS`] plans running): a final state.
+    Unreachable,
+    /// [`MAX_RECOVERIES`] recoveries brought no progress: a final state.
+    Stuck,
+}
+
+impl NavState {
+    /// `following`, `backing_off`, `unreachable` or `stuck`.
+    pub fn as_str(&self) -> &'static str {
+        match self {
+            NavState::Following => "following",
+            NavState::BackingOff => "backing_off",
+            NavState::Unreachable => "unreachable",
+            NavState::Stuck => "stuck",
+        }
+    }
+
+    /// Whether the navigator has given up (`Unreachable` or `Stuck`).
+    pub fn is_final(&self) -> bool {
+        matches!(self, NavState::Unreachable | NavState::Stuck)
+    }
+}
+
 /// The map, the costs and the current plan of one robot.
 #[derive(Debug, Clone)]
 pub struct Navigator {
@@ -71,6 +116,57 @@ pub struct Navigator {
     path: Vec<[f64; 2]>,
     last_plan: Option<f64>,
     reachable: bool,
+    /// The goal handed to the controller by the last cycle.
+    carrot: Option<[f64; 2]>,
+    state: NavState,
+    monitor: Monitor,
+    blocks: Vec<Block>,
+    /// Back-off target and the time it ends.
+    backoff: Option<([f64; 2], f64)>,
+    /// Plans in a row that found no way (without keep-out discs).
+    failed_plans: u32,
+    /// Recoveries so far.
+    recoveries: u32,
+    /// Radius of the map cleared around the robot in a recovery \[m\].
+    clear_radius: f64,
+    /// The controller's speed law, for the final approach (`None`: the goal is handed over as
+    /// it is).
+    approach: Option<Approach>,
+}
+
+/// The controller's speed law: eq. 6 makes its speed `v_max * min(1, distance / t_l_th)`,
+/// which near the goal decays exponentially (the last metre took 9 s at 0.5 m/s). The
+/// navigator hands over, as the distance still to go, one whose eq. 6 speed is the braking
+/// curve `sqrt(2 * 0.8 a_max * d)` to the goal `d` away along the path (capped at `v_max`):
+/// full speed until the robot must brake, then a stop at the goal.
+#[derive(Debug, Clone, Copy, PartialEq)]
+struct Approach {
+    v_max: f64,
+    a_max: f64,
+    horizon: f64,
+}
+
+/// The share of `a_max` the final approach brakes with (a margin for the one-cycle latency).
+const APPROACH_BRAKING: f64 = 0.8;
+
+impl Approach {
+    /// The distance \[m\] to hand the controller for a goal `d` \[m\] away along the way.
+    fn distance(&self, d: f64) -> f64 {
+        let v = (2.0 * APPROACH_BRAKING * self.a_max * d.max(0.0))
+            .sqrt()
+            .min(self.v_max);
+        self.horizon * v / self.v_max
+    }
+}
+
+/// What the navigator hands the controller for one cycle
+/// ([`Controller::step_scan_toward`]).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Guidance {
+    /// The point to steer to, world frame \[m\]: the carrot, a back-off point or the goal.
+    pub target: [f64; 2],
+    /// How far the robot still has to go \[m\], for the height of the goal MF (eq. 6).
+    pub distance: f64,
 }
 
 impl Navigator {
@@ -98,7 +194,31 @@ impl Navigator {
             path: Vec::new(),
             last_plan: None,
             reachable: true,
+            carrot: None,
+            state: NavState::Following,
+            monitor: Monitor::new(),
+            blocks: Vec::new(),
+            backoff: None,
+            failed_plans: 0,
+            recoveries: 0,
+            clear_radius: band.max(inscribed) + 0.5,
+            approach: None,
         })
+    }
+
+    /// A navigator for `controller`: its footprint and `d_s` as [`Navigator::new`], and its
+    /// speed law (`v_max`, `t_l_th`) and braking (`a_max` of its safety layer's limits) for a
+    /// final approach that does not crawl (see `Approach` in the source; `docs/ALGORITHM.md`,
+    /// "Navigation"). Errors: a bad field of `config` (named).
+    pub fn for_controller(controller: &Controller, config: NavConfig) -> Result<Self> {
+        let p = controller.params();
+        let mut nav = Navigator::new(controller.footprint(), p.safe_distance, config)?;
+        nav.approach = Some(Approach {
+            v_max: p.v_max,
+            a_max: controller.safety().settings.limits.a_max,
+            horizon: p.t_threshold,
+        });
+        Ok(nav)
     }
 
     /// The configuration.
@@ -122,19 +242,54 @@ impl Navigator {
         self.reachable
     }
 
-    /// Forget the map and the plan.
+    /// The goal handed to the controller by the last cycle (world frame \[m\]; `None` before
+    /// the first).
+    pub fn carrot(&self) -> Option<[f64; 2]> {
+        self.carrot
+    }
+
+    /// What the navigator is doing.
+    pub fn state(&self) -> NavState {
+        self.state
+    }
+
+    /// Recoveries so far (each: a back-off, a keep-out disc, the map cleared near the robot,
+    /// a replan).
+    pub fn recoveries(&self) -> u32 {
+        self.recoveries
+    }
+
+    /// The keep-out discs in force.
+    pub fn blocks(&self) -> &[Block] {
+        &self.blocks
+    }
+
+    /// Forget the map, the plan and the recoveries.
     pub fn reset(&mut self) -> Result<()> {
         self.grid = OccupancyGrid::new(self.config.grid())?;
         self.path.clear();
         self.last_plan = None;
         self.reachable = true;
+        self.carrot = None;
+        self.state = NavState::Following;
+        self.monitor = Monitor::new();
+        self.blocks.clear();
+        self.backoff = None;
+        self.failed_plans = 0;
+        self.recoveries = 0;
         Ok(())
     }
 
     /// One cycle: `scan` taken at `pose` (world frame: x, y \[m\], yaw \[rad\]) at `time` \[s\]
-    /// goes into the map; the path to `goal` (world frame) is replanned when due; returns the
-    /// goal for the controller (world frame): the carrot on the path, or `goal` itself when
-    /// it is within the look-ahead, when no path is known, or when the map closes it off.
+    /// goes into the map; the path to `goal` (world frame) is replanned when due; returns what
+    /// to hand the controller ([`Guidance`]): the target (world frame) is the carrot on the
+    /// path (the farthest point up to the look-ahead that the robot sees across no lethal
+    /// cell), a point behind the robot while it backs off, or `goal` itself within the
+    /// look-ahead, when no path is known or once the navigator has given up
+    /// ([`Navigator::state`]); the distance is what remains of the path to the goal (the
+    /// straight distance to the target without a path), shaped, for a navigator made by
+    /// [`Navigator::for_controller`], so that the controller runs the braking curve to the
+    /// goal (the final approach).
     /// Errors: a bad pose, scan or time (as [`OccupancyGrid::insert_scan`]), a non-finite
     /// `goal`.
     pub fn goal_for(
@@ -143,24 +298,160 @@ impl Navigator {
         scan: &LaserScan,
         time: f64,
         goal: [f64; 2],
-    ) -> Result<[f64; 2]> {
+    ) -> Result<Guidance> {
         finite("goal", goal[0])?;
         finite("goal", goal[1])?;
-        self.grid.insert_scan(pose, scan, time)?;
         let here = [pose[0], pose[1]];
+        let d_goal = ((goal[0] - here[0]).powi(2) + (goal[1] - here[1]).powi(2)).sqrt();
+        let to_goal = Guidance {
+            target: goal,
+            distance: d_goal,
+        };
+        if self.state.is_final() {
+            self.grid.insert_scan(pose, scan, time)?;
+            return Ok(self.hand(to_goal));
+        }
+        let mut replan = false;
+        if self.config.recovery
+            && self.monitor.observe(here, time, d_goal)
+            && d_goal > self.config.lookahead
+        {
+            replan |= self.recover(here, time);
+            if self.state.is_final() {
+                self.grid.insert_scan(pose, scan, time)?;
+                return Ok(self.hand(to_goal));
+            }
+        }
+        self.grid.insert_scan(pose, scan, time)?;
         let due = self
             .last_plan
             .is_none_or(|t| time - t >= self.config.replan_period - 1e-9);
-        if due || self.blocked() {
+        if replan || due || self.blocked() {
+            self.replan(here, goal, time)?;
+            if self.state.is_final() {
+                return Ok(self.hand(to_goal));
+            }
+        }
+        if let Some((target, until)) = self.backoff {
+            let d = ((target[0] - here[0]).powi(2) + (target[1] - here[1]).powi(2)).sqrt();
+            if time < until && d > 0.15 {
+                self.state = NavState::BackingOff;
+                return Ok(self.hand(Guidance {
+                    target,
+                    distance: d,
+                }));
+            }
+            self.backoff = None;
+            self.state = NavState::Following;
+            // from where it stopped backing off, a fresh plan
+            self.replan(here, goal, time)?;
+            if self.state.is_final() {
+                return Ok(self.hand(to_goal));
+            }
+        }
+        if !self.reachable {
+            return Ok(self.hand(to_goal));
+        }
+        let approach = |d: f64| self.approach.map_or(d, |a| a.distance(d));
+        let remaining = remaining_length(&self.path, here).max(d_goal);
+        if remaining <= self.config.lookahead {
+            return Ok(self.hand(Guidance {
+                target: goal,
+                distance: approach(d_goal),
+            }));
+        }
+        let target =
+            carrot_in_sight(&self.path, here, self.config.lookahead, &self.costs).unwrap_or(goal);
+        Ok(self.hand(Guidance {
+            target,
+            distance: approach(remaining),
+        }))
+    }
+
+    /// Record `g` as this cycle's guidance and return it.
+    fn hand(&mut self, g: Guidance) -> Guidance {
+        self.carrot = Some(g.target);
+        g
+    }
+
+    /// The costs from the map (with the keep-out discs in force) and a plan from `here` to
+    /// `goal`. No way with discs: the discs are dropped and the plan made again; no way
+    /// without: counted, and [`UNREACHABLE_PLANS`] in a row make the goal unreachable.
+    fn replan(&mut self, here: [f64; 2], goal: [f64; 2], time: f64) -> Result<()> {
+        self.blocks.retain(|b| b.until > time);
+        self.costs.update(&self.grid);
+        for b in &self.blocks {
+            self.costs.block(b.centre, b.radius);
+        }
+        self.reachable = self.costs.plan(here, goal, &mut self.path)?;
+        if !self.reachable && !self.blocks.is_empty() {
+            self.blocks.clear();
             self.costs.update(&self.grid);
             self.reachable = self.costs.plan(here, goal, &mut self.path)?;
-            self.last_plan = Some(time);
         }
-        let d_goal = ((goal[0] - here[0]).powi(2) + (goal[1] - here[1]).powi(2)).sqrt();
-        if d_goal <= self.config.lookahead || !self.reachable {
-            return Ok(goal);
+        self.last_plan = Some(time);
+        if self.reachable {
+            self.failed_plans = 0;
+        } else {
+            self.failed_plans += 1;
+            if self.failed_plans >= UNREACHABLE_PLANS {
+                self.state = NavState::Unreachable;
+            }
         }
-        Ok(carrot(&self.path, here, self.config.lookahead).unwrap_or(goal))
+        Ok(())
+    }
+
+    /// A recovery (the robot has not moved for [`super::recovery::STUCK_TIME`]): give up after
+    /// [`MAX_RECOVERIES`] without progress; else close the tightest place of the path ahead
+    /// with a keep-out disc, clear the map near the robot (the next scans fill in what is
+    /// really there) and back off. Returns whether to replan now.
+    fn recover(&mut self, here: [f64; 2], time: f64) -> bool {
+        self.recoveries += 1;
+        self.monitor.recoveries += 1;
+        if self.monitor.recoveries > MAX_RECOVERIES {
+            self.state = NavState::Stuck;
+            return false;
+        }
+        if let Some(b) = self.tightest_ahead(here, time) {
+            self.blocks.push(b);
+        }
+        // (`here` is finite and the radius positive, so this cannot fail)
+        let _ = self.grid.clear_around(here[0], here[1], self.clear_radius);
+        if let Some(t) = self.monitor.backoff_target(here) {
+            self.backoff = Some((t, time + BACKOFF_TIME));
+            self.state = NavState::BackingOff;
+        }
+        true
+    }
+
+    /// The keep-out disc for the tightest place of the path within two look-aheads of the
+    /// robot (its costliest point, at least a fifth of a metre ahead): a disc twice as wide as
+    /// the lethal-free room left there, so that the passage is closed. `None` without a path.
+    fn tightest_ahead(&self, here: [f64; 2], time: f64) -> Option<Block> {
+        if self.path.is_empty() {
+            return None;
+        }
+        let step = self.config.resolution;
+        let reach = 2.0 * self.config.lookahead;
+        let inscribed = self.costs.config().inscribed;
+        let mut best: Option<([f64; 2], f64)> = None;
+        let mut l = 0.2f64.min(reach);
+        while l <= reach + 1e-9 {
+            let p = carrot(&self.path, here, l)?;
+            let d = self.costs.clearance_at(p[0], p[1]).unwrap_or(f64::INFINITY);
+            if best.is_none_or(|(_, bd)| d < bd) {
+                best = Some((p, d));
+            }
+            l += step;
+        }
+        let (centre, d) = best?;
+        let room = if d.is_finite() { d - inscribed } else { 0.0 };
+        let radius = (2.0 * room.max(0.0) + 2.0 * step).clamp(2.0 * step, 0.6);
+        Some(Block {
+            centre,
+            radius,
+            until: time + BLOCK_TIME,
+        })
     }
 
     /// Whether a cell of the current path (sampled every half cell) is now occupied.

@@ -260,6 +260,41 @@ impl Costmap {
         }
     }
 
+    /// Make every cell whose centre lies within `radius` \[m\] of world point `centre` lethal
+    /// until the next [`Costmap::update`] (a keep-out disc). Parts outside the window are
+    /// ignored; non-finite input does nothing.
+    pub fn block(&mut self, centre: [f64; 2], radius: f64) {
+        if !(centre[0].is_finite() && centre[1].is_finite() && radius.is_finite()) || self.n == 0 {
+            return;
+        }
+        let n = self.n as f64;
+        let span = |c: f64, corner: f64| {
+            let u = (c - corner) / self.res - 0.5;
+            let a = (u - radius / self.res).ceil().clamp(0.0, n);
+            let b = (u + radius / self.res).floor().clamp(-1.0, n - 1.0);
+            (a as i64, b as i64)
+        };
+        let (i0, i1) = span(centre[0], self.corner[0]);
+        let (j0, j1) = span(centre[1], self.corner[1]);
+        let r2 = radius * radius;
+        for j in j0..=j1 {
+            for i in i0..=i1 {
+                let k = j as usize * self.n + i as usize;
+                let p = self.centre(k);
+                if (p[0] - centre[0]).powi(2) + (p[1] - centre[1]).powi(2) <= r2 {
+                    self.cost[k] = LETHAL;
+                }
+            }
+        }
+    }
+
+    /// Distance \[m\] from the cell holding `(x, y)` to the nearest occupied cell (`+inf`
+    /// without one, `None` outside the window), as of the last [`Costmap::update`].
+    pub fn clearance_at(&self, x: f64, y: f64) -> Option<f64> {
+        self.cell_of([x, y])
+            .map(|k| self.dist2[k].sqrt() * self.res)
+    }
+
     /// Cells on a side of the last window.
     pub fn side_cells(&self) -> usize {
         self.n
@@ -503,9 +538,10 @@ impl Costmap {
         }
     }
 
-    /// Whether the segment from `a` to `b` crosses no cell costlier than `limit` (samples every
-    /// quarter cell; outside the window counts as allowed).
-    fn segment_ok(&self, a: [f64; 2], b: [f64; 2], limit: f64) -> bool {
+    /// Whether the segment from `a` to `b` \[m\] crosses no cell costlier than `limit`
+    /// (samples every quarter cell; outside the window counts as allowed; a lethal cell is
+    /// allowed only with `limit = +inf`).
+    pub fn segment_ok(&self, a: [f64; 2], b: [f64; 2], limit: f64) -> bool {
         let len = ((b[0] - a[0]).powi(2) + (b[1] - a[1]).powi(2)).sqrt();
         let steps = ((len / (0.25 * self.res)).ceil() as usize).max(1);
         (0..=steps).all(|t| {
@@ -525,6 +561,34 @@ fn cell_centre(corner: [f64; 2], res: f64, n: usize, k: usize) -> [f64; 2] {
     ]
 }
 
+/// The carrot in line of sight: the point up to `lookahead` metres \[m\] along `path` (as
+/// [`carrot`]) farthest along whose straight segment from `position` crosses no lethal cell of
+/// `costs`. A corner of the path is then not cut through an obstacle's lethal zone: the
+/// controller heads straight for the carrot. Steps back one cell at a time, never nearer
+/// than one cell; from a lethal cell (as after a push) any carrot is in sight. `None` for an
+/// empty path.
+pub fn carrot_in_sight(
+    path: &[[f64; 2]],
+    position: [f64; 2],
+    lookahead: f64,
+    costs: &Costmap,
+) -> Option<[f64; 2]> {
+    let step = costs.res.max(1e-3);
+    let n = (lookahead.max(0.0) / step).ceil().max(1.0) as usize;
+    let limit = match costs.cost_at(position[0], position[1]) {
+        Some(c) if c == LETHAL => LETHAL,
+        _ => 1.0,
+    };
+    let mut k = n;
+    loop {
+        let p = carrot(path, position, (k as f64 * step).min(lookahead))?;
+        if k <= 1 || costs.segment_ok(position, p, limit) {
+            return Some(p);
+        }
+        k -= 1;
+    }
+}
+
 /// The carrot: the point `lookahead` metres \[m\] along `path` beyond the point of the path
 /// nearest `position` (the path's end when it is shorter). `None` for an empty path.
 pub fn carrot(path: &[[f64; 2]], position: [f64; 2], lookahead: f64) -> Option<[f64; 2]> {
@@ -532,7 +596,38 @@ pub fn carrot(path: &[[f64; 2]], position: [f64; 2], lookahead: f64) -> Option<[
     if path.len() == 1 {
         return Some(first);
     }
-    // nearest point on the polyline: segment index and fraction
+    let (mut i, t) = nearest_on(path, position);
+    let seg_len = |i: usize| {
+        let (a, b) = (path[i], path[i + 1]);
+        ((b[0] - a[0]).powi(2) + (b[1] - a[1]).powi(2)).sqrt()
+    };
+    let mut left = lookahead.max(0.0) + t * seg_len(i);
+    loop {
+        let l = seg_len(i);
+        if left <= l || i + 2 == path.len() {
+            let f = if l > 0.0 { (left / l).min(1.0) } else { 1.0 };
+            let (a, b) = (path[i], path[i + 1]);
+            return Some([a[0] + f * (b[0] - a[0]), a[1] + f * (b[1] - a[1])]);
+        }
+        left -= l;
+        i += 1;
+    }
+}
+
+/// The length \[m\] of `path` beyond the point of it nearest `position`: how far the robot
+/// still has to go along it (0 for a path of fewer than two points).
+pub fn remaining_length(path: &[[f64; 2]], position: [f64; 2]) -> f64 {
+    if path.len() < 2 {
+        return 0.0;
+    }
+    let (i, t) = nearest_on(path, position);
+    let len = |w: &[[f64; 2]]| ((w[1][0] - w[0][0]).powi(2) + (w[1][1] - w[0][1]).powi(2)).sqrt();
+    (1.0 - t) * len(&path[i..i + 2]) + path[i + 1..].windows(2).map(len).sum::<f64>()
+}
+
+/// The point of the polyline `path` (at least two points) nearest `position`: its segment and
+/// the fraction along it.
+fn nearest_on(path: &[[f64; 2]], position: [f64; 2]) -> (usize, f64) {
     let mut best = (f64::INFINITY, 0usize, 0.0f64);
     for (i, w) in path.windows(2).enumerate() {
         let (a, b) = (w[0], w[1]);
@@ -549,20 +644,5 @@ pub fn carrot(path: &[[f64; 2]], position: [f64; 2], lookahead: f64) -> Option<[
             best = (e, i, t);
         }
     }
-    let (_, mut i, t) = best;
-    let seg_len = |i: usize| {
-        let (a, b) = (path[i], path[i + 1]);
-        ((b[0] - a[0]).powi(2) + (b[1] - a[1]).powi(2)).sqrt()
-    };
-    let mut left = lookahead.max(0.0) + t * seg_len(i);
-    loop {
-        let l = seg_len(i);
-        if left <= l || i + 2 == path.len() {
-            let f = if l > 0.0 { (left / l).min(1.0) } else { 1.0 };
-            let (a, b) = (path[i], path[i + 1]);
-            return Some([a[0] + f * (b[0] - a[0]), a[1] + f * (b[1] - a[1])]);
-        }
-        left -= l;
-        i += 1;
-    }
+    (best.1, best.2)
 }

@@ -5,16 +5,16 @@ use super::{
     a_footprint_req, a_params_req, a_safety, int_arg, memberships_dict, named_args, pair, real_arg,
     triple, u64_arg, value_error, PyCommand, PyFootprint, PyParams,
 };
-use crate::nav::NavConfig;
+use crate::nav::{CellState, NavConfig};
 use crate::sim::{
     EpisodeConfig, EpisodeResult, LidarConfig, MotionConfig, Obstacle, ObstacleShape, Simulation,
     World,
 };
 use crate::{Controller, Error};
-use numpy::{PyArray1, PyArray2};
+use numpy::{PyArray1, PyArray2, PyArrayMethods};
 use pyo3::exceptions::{PyTypeError, PyValueError};
 use pyo3::prelude::*;
-use pyo3::types::{PyDict, PyList};
+use pyo3::types::{PyBool, PyDict, PyList};
 
 named_args! {
     s_goal_tolerance: real_arg -> f64 = "goal_tolerance";
@@ -141,6 +141,7 @@ fn result_dict<'py>(py: Python<'py>, r: &EpisodeResult) -> PyResult<Bound<'py, P
     d.set_item("cycles", r.cycles)?;
     d.set_item("interventions", interventions_dict(py, &r.interventions)?)?;
     d.set_item("min_speed_limit", r.min_speed_limit)?;
+    d.set_item("recoveries", r.recoveries)?;
     let rows: Vec<Vec<f64>> = r
         .trajectory
         .iter()
@@ -277,7 +278,7 @@ impl PySimulator {
         self.inner.time()
     }
 
-    /// "running", "reached", "collided", "stuck" or "timeout".
+    /// "running", "reached", "collided", "stuck", "timeout" or "unreachable".
     #[getter]
     fn outcome(&self) -> &'static str {
         self.inner.outcome().as_str()
@@ -302,6 +303,62 @@ impl PySimulator {
         PyArray1::from_vec(py, v)
     }
 
+    /// The navigator's current path (world frame \[m\], shape (N, 2)); `None` when the
+    /// navigation layer is off, an empty array before the first plan or when none was found.
+    fn navigation_path<'py>(&self, py: Python<'py>) -> Option<Bound<'py, PyArray2<f64>>> {
+        let nav = self.inner.navigator()?;
+        let path = nav.path();
+        Some(if path.is_empty() {
+            PyArray2::<f64>::zeros(py, [0, 2], false)
+        } else {
+            let rows: Vec<Vec<f64>> = path.iter().map(|p| p.to_vec()).collect();
+            PyArray2::from_vec2(py, &rows).expect("rows have 2 columns")
+        })
+    }
+
+    /// What the navigator is doing: "following", "backing_off", "unreachable" or "stuck";
+    /// `None` when the navigation layer is off.
+    #[getter]
+    fn navigation_state(&self) -> Option<&'static str> {
+        Some(self.inner.navigator()?.state().as_str())
+    }
+
+    /// The goal the navigator handed to the controller in the last cycle (world frame \[m\]);
+    /// `None` when the navigation layer is off or before the first cycle.
+    #[getter]
+    fn navigation_carrot(&self) -> Option<(f64, f64)> {
+        let c = self.inner.navigator()?.carrot()?;
+        Some((c[0], c[1]))
+    }
+
+    /// The navigator's map: a dict with `states` (int8, shape (n, n), row j = y, column i = x:
+    /// -1 unknown, 0 free, 100 occupied, as ROS `nav_msgs/OccupancyGrid`), `origin` (the
+    /// window's lower corner, world frame \[m\]) and `resolution` \[m\]; `None` when the
+    /// navigation layer is off.
+    fn navigation_grid<'py>(&self, py: Python<'py>) -> PyResult<Option<Bound<'py, PyDict>>> {
+        let Some(nav) = self.inner.navigator() else {
+            return Ok(None);
+        };
+        let grid = nav.grid();
+        let mut states = Vec::new();
+        grid.states_into(&mut states);
+        let n = grid.side_cells();
+        let values: Vec<i8> = states
+            .iter()
+            .map(|s| match s {
+                CellState::Unknown => -1,
+                CellState::Free => 0,
+                CellState::Occupied => 100,
+            })
+            .collect();
+        let d = PyDict::new(py);
+        d.set_item("states", PyArray1::from_vec(py, values).reshape([n, n])?)?;
+        let (lo, _) = grid.window();
+        d.set_item("origin", (lo[0], lo[1]))?;
+        d.set_item("resolution", grid.resolution())?;
+        Ok(Some(d))
+    }
+
     /// The membership functions of the last cycle (as `Controller.memberships()`).
     fn memberships<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyDict>> {
         let c = self.inner.controller();
@@ -319,13 +376,14 @@ pub(crate) fn register(m: &Bound<'_, PyModule>) -> PyResult<()> {
     nav.set_item("replan_period", d.replan_period)?;
     nav.set_item("lookahead", d.lookahead)?;
     nav.set_item("inflation", d.inflation)?;
+    nav.set_item("recovery", d.recovery)?;
     m.add("NAVIGATION_DEFAULTS", nav)?;
     Ok(())
 }
 
 /// `navigation`: `None` (off) or a dict of `NavConfig` fields (`resolution`, `size`,
-/// `replan_period`, `lookahead`, `inflation`; each optional, `inflation` may be `None`: the
-/// controller's `d_s`). An unknown key or a wrong type is an error naming it.
+/// `replan_period`, `lookahead`, `inflation`, `recovery`; each optional, `inflation` may be
+/// `None`: the controller's `d_s`). An unknown key or a wrong type is an error naming it.
 fn nav_config(obj: Option<&Bound<'_, PyAny>>) -> PyResult<Option<NavConfig>> {
     let Some(obj) = obj.filter(|o| !o.is_none()) else {
         return Ok(None);
@@ -351,10 +409,16 @@ fn nav_config(obj: Option<&Bound<'_, PyAny>>) -> PyResult<Option<NavConfig>> {
                     Some(real_arg(&v, &name)?)
                 }
             }
+            "recovery" => {
+                c.recovery = v
+                    .cast::<PyBool>()
+                    .map_err(|_| PyTypeError::new_err(format!("{name}: expected a bool")))?
+                    .is_true()
+            }
             _ => {
                 return Err(PyValueError::new_err(format!(
                     "navigation.{key}: unknown key; allowed keys: inflation, lookahead, \
-                     replan_period, resolution, size"
+                     recovery, replan_period, resolution, size"
                 )))
             }
         }

@@ -33,12 +33,16 @@ use crate::controller::{Command, Controller};
 use crate::distance::hypot;
 use crate::error::{finite, non_negative, positive, Error, Result};
 use crate::footprint::Footprint;
-use crate::nav::{NavConfig, Navigator};
+use crate::nav::{NavConfig, NavState, Navigator};
 use crate::safety::{Interventions, MotionLimits};
 use crate::scan::LaserScan;
 
 /// Largest number of control cycles an episode may have (`max_time / dt`).
 pub const MAX_CYCLES: usize = 10_000_000;
+
+/// Stuck: back where it was `stuck_window` ago without having gone farther than this from it
+/// \[m\] in between.
+pub const STUCK_EXCURSION: f64 = 0.5;
 
 /// Collision checks between two cycle poses are spaced at most this far apart \[m\] ...
 const SUBSTEP_DISTANCE: f64 = 0.02;
@@ -51,7 +55,8 @@ const SUBSTEP_ANGLE: f64 = 3.0 * std::f64::consts::PI / 180.0;
 pub type MotionConfig = MotionLimits;
 
 /// The goal and the endings of an episode. Defaults: tolerance 0.1 m, 120 s, stuck when the
-/// robot moved less than 0.05 m in 10 s.
+/// robot is back within 0.05 m of where it was 10 s ago, never farther than 0.5 m from it in
+/// between.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct EpisodeConfig {
     /// Goal position, world frame \[m\].
@@ -62,7 +67,8 @@ pub struct EpisodeConfig {
     pub max_time: f64,
     /// Stuck detection window \[s\], > 0; `+inf` turns stuck detection off.
     pub stuck_window: f64,
-    /// Stuck when the displacement over the window is below this \[m\], >= 0.
+    /// Stuck when the robot is back within this distance of where it was a window ago (and
+    /// never went farther than [`STUCK_EXCURSION`] in between) \[m\], >= 0.
     pub stuck_distance: f64,
 }
 
@@ -118,14 +124,19 @@ pub enum Outcome {
     Reached,
     /// A footprint circle overlapped an obstacle.
     Collided,
-    /// The robot moved less than `stuck_distance` over the last `stuck_window` seconds.
+    /// The robot is back within `stuck_distance` of where it was `stuck_window` seconds ago,
+    /// never farther than [`STUCK_EXCURSION`] from it in between, or
+    /// the navigation layer's recoveries brought no progress
+    /// ([`crate::nav::NavState::Stuck`]).
     Stuck,
     /// The time limit passed.
     Timeout,
+    /// The navigation layer's map closes the goal off ([`crate::nav::NavState::Unreachable`]).
+    Unreachable,
 }
 
 impl Outcome {
-    /// `running`, `reached`, `collided`, `stuck` or `timeout`.
+    /// `running`, `reached`, `collided`, `stuck`, `timeout` or `unreachable`.
     pub fn as_str(&self) -> &'static str {
         match self {
             Outcome::Running => "running",
@@ -133,6 +144,7 @@ impl Outcome {
             Outcome::Collided => "collided",
             Outcome::Stuck => "stuck",
             Outcome::Timeout => "timeout",
+            Outcome::Unreachable => "unreachable",
         }
     }
 }
@@ -194,6 +206,8 @@ pub struct EpisodeResult {
     /// Smallest speed limit of the braking bound over the episode \[m/s\] (`+inf`: never
     /// limited).
     pub min_speed_limit: f64,
+    /// Recoveries of the navigation layer (0 without it).
+    pub recoveries: u32,
     /// The trajectory, from the start pose (t = 0) to the last cycle.
     pub trajectory: Vec<Sample>,
 }
@@ -358,7 +372,7 @@ impl Simulation {
     /// the pose integrates over `dt`; collisions are checked at the new pose and, when the step
     /// moved more than 2 cm or turned more than 3 degrees, at intermediate poses near obstacles
     /// (a contact there ends the cycle at that pose). Endings, by priority: collided, reached,
-    /// stuck, timeout.
+    /// stuck, unreachable (the last two also from the navigation layer), timeout.
     pub fn step(&mut self) -> Outcome {
         if self.outcome != Outcome::Running {
             return self.outcome;
@@ -380,12 +394,11 @@ impl Simulation {
         let (s, c) = yaw.sin_cos();
         // with the navigation layer the controller steers to the carrot on the planned path
         // (the scan and the pose are valid by construction: a failure keeps the goal)
-        let target = match self.navigator.as_mut() {
-            Some(nav) => nav
-                .goal_for(self.pose, &scan, self.time, self.episode.goal)
-                .unwrap_or(self.episode.goal),
-            None => self.episode.goal,
-        };
+        let guidance = self.navigator.as_mut().and_then(|nav| {
+            nav.goal_for(self.pose, &scan, self.time, self.episode.goal)
+                .ok()
+        });
+        let target = guidance.map_or(self.episode.goal, |g| g.target);
         let g = [target[0] - x, target[1] - y];
         let goal_robot = [c * g[0] + s * g[1], -s * g[0] + c * g[1]];
         // the base's velocity in the robot frame (odometry)
@@ -393,10 +406,16 @@ impl Simulation {
         let here = [c * v[0] + s * v[1], -s * v[0] + c * v[1], self.omega];
         // the scan is valid by construction, the goal and the velocity finite, so the step
         // cannot fail
-        let cmd = self
-            .controller
-            .step_scan_moving(&scan, goal_robot, Some(here))
-            .unwrap_or_default();
+        let cmd = match guidance {
+            Some(gd) => {
+                self.controller
+                    .step_scan_toward(&scan, goal_robot, gd.distance, Some(here))
+            }
+            None => self
+                .controller
+                .step_scan_moving(&scan, goal_robot, Some(here)),
+        }
+        .unwrap_or_default();
         self.last_command = cmd;
         self.min_speed_limit = self.min_speed_limit.min(cmd.safety.speed_limit);
 
@@ -484,6 +503,7 @@ impl Simulation {
         });
 
         // endings
+        let nav_state = self.navigator.as_ref().map(Navigator::state);
         let to_goal = hypot(
             self.episode.goal[0] - new_pose[0],
             self.episode.goal[1] - new_pose[1],
@@ -492,8 +512,10 @@ impl Simulation {
             Outcome::Collided
         } else if to_goal <= self.episode.goal_tolerance {
             Outcome::Reached
-        } else if self.is_stuck() {
+        } else if self.is_stuck() || nav_state == Some(NavState::Stuck) {
             Outcome::Stuck
+        } else if nav_state == Some(NavState::Unreachable) {
+            Outcome::Unreachable
         } else if t1 >= self.episode.max_time - 1e-9 * dt {
             Outcome::Timeout
         } else {
@@ -502,8 +524,9 @@ impl Simulation {
         self.outcome
     }
 
-    /// Whether the displacement between now and `stuck_window` ago is below `stuck_distance`
-    /// (only once `stuck_window` seconds have passed).
+    /// Whether the robot is within `stuck_distance` of its position of `stuck_window` ago and
+    /// never went farther than [`STUCK_EXCURSION`] from it in between (only once
+    /// `stuck_window` seconds have passed).
     fn is_stuck(&self) -> bool {
         let w = self.episode.stuck_window;
         let dt = self.motion.dt;
@@ -515,7 +538,14 @@ impl Simulation {
         let Some(then) = self.trajectory.get(back) else {
             return false;
         };
-        hypot(self.pose[0] - then.x, self.pose[1] - then.y) < self.episode.stuck_distance
+        // back within `stuck_distance` of where it was, having stayed near it throughout the
+        // window (dithering in place is stuck; a robot that went away and came back, as a
+        // replanned route may, is not)
+        let d = self.episode.stuck_distance;
+        hypot(self.pose[0] - then.x, self.pose[1] - then.y) < d
+            && self.trajectory[back..]
+                .iter()
+                .all(|p| hypot(p.x - then.x, p.y - then.y) < STUCK_EXCURSION.max(d))
     }
 
     /// Step until the episode ends (`max_time` bounds the loop) and return the result.
@@ -547,6 +577,7 @@ impl Simulation {
             cycles: self.cycles,
             interventions: self.controller.interventions(),
             min_speed_limit: self.min_speed_limit,
+            recoveries: self.navigator.as_ref().map_or(0, Navigator::recoveries),
             trajectory: self.trajectory.clone(),
         }
     }
@@ -607,11 +638,7 @@ impl Simulation {
     /// next step; a new map starts empty. Errors: a bad field of `config` (named).
     pub fn set_navigation(&mut self, config: Option<NavConfig>) -> Result<()> {
         self.navigator = match config {
-            Some(c) => Some(Navigator::new(
-                &self.footprint,
-                self.controller.params().safe_distance,
-                c,
-            )?),
+            Some(c) => Some(Navigator::for_controller(&self.controller, c)?),
             None => None,
         };
         Ok(())

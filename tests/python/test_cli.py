@@ -29,7 +29,7 @@ SPEC_JSON_KEYS = {
     "cycles",
 }
 #: The keys after them: the safety layer's, and the run's outcome, name and mode.
-EXTRA_JSON_KEYS = {"outcome", "name", "mode", "interventions", "min_speed_limit"}
+EXTRA_JSON_KEYS = {"outcome", "name", "mode", "interventions", "min_speed_limit", "recoveries"}
 
 PNG_MAGIC = b"\x89PNG\r\n\x1a\n"
 HAVE_MATPLOTLIB = importlib.util.find_spec("matplotlib") is not None

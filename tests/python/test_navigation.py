@@ -64,6 +64,7 @@ def test_the_table_defaults_and_round_trips() -> None:
         "replan_period": 0.5,
         "lookahead": 1.5,
         "inflation": 0.3,
+        "recovery": False,
     }
     s = Scenario.from_dict(d)
     assert Scenario.from_toml(s.to_toml()) == s
@@ -73,6 +74,7 @@ def test_the_table_defaults_and_round_trips() -> None:
         "replan_period": 0.5,
         "lookahead": 1.5,
         "inflation": 0.3,
+        "recovery": False,
     }
 
 
@@ -99,6 +101,9 @@ def test_the_table_defaults_and_round_trips() -> None:
         ),
         pytest.param({"inflation": -0.1}, "navigation.inflation: must be >= 0", id="F18-inflation"),
         pytest.param({"foo": 1}, "navigation.foo: unknown key", id="F18-unknown-key"),
+        pytest.param(
+            {"recovery": 1}, "navigation.recovery: expected true or false", id="F18-recovery"
+        ),
     ],
 )
 def test_bad_navigation_keys_are_named(table: dict[str, Any], message: str) -> None:

@@ -1,0 +1,347 @@
+//! The navigation layer in the loop: the final approach, an unreachable goal, the carrot kept in
+//! line of sight, and recovery from a passage the controller will not take.
+
+use fuzzyavoid::nav::{carrot, carrot_in_sight, remaining_length, NavConfig, NavState};
+use fuzzyavoid::sim::{
+    EpisodeConfig, EpisodeResult, LidarConfig, MotionConfig, Obstacle, ObstacleShape, Outcome,
+    Simulation, World,
+};
+use fuzzyavoid::{Circle, Controller, Footprint, Params};
+
+fn jackal() -> Footprint {
+    Footprint::from_circles(vec![
+        Circle::new([0.127, 0.0], 0.25).unwrap(),
+        Circle::new([-0.127, 0.0], 0.25).unwrap(),
+    ])
+    .unwrap()
+}
+
+/// The controller's defaults with `d_s` 0.1 m (as in the BARN runs).
+fn jackal_params() -> Params {
+    Params {
+        safe_distance: 0.1,
+        ..Params::default()
+    }
+}
+
+fn wall(name: &str, a: [f64; 2], b: [f64; 2]) -> Obstacle {
+    Obstacle::new(name, ObstacleShape::Segment { a, b }).unwrap()
+}
+
+fn simulation(world: World, start: [f64; 3], episode: EpisodeConfig, params: Params) -> Simulation {
+    let fp = jackal();
+    let ctrl = Controller::new(fp.clone(), params).unwrap();
+    let (lidar, motion) = (LidarConfig::default(), MotionConfig::default());
+    Simulation::new(fp, ctrl, world, start, lidar, motion, episode).unwrap()
+}
+
+fn run(
+    world: World,
+    start: [f64; 3],
+    episode: EpisodeConfig,
+    params: Params,
+    nav: Option<NavConfig>,
+) -> EpisodeResult {
+    let mut s = simulation(world, start, episode, params);
+    s.set_navigation(nav).unwrap();
+    s.run()
+}
+
+/// A closed room of walls from `lo` to `hi` (world frame), with a door of `door` \[m\] in the
+/// middle of its east wall when `door > 0`.
+fn room(lo: [f64; 2], hi: [f64; 2], door: f64) -> World {
+    let mid = 0.5 * (lo[1] + hi[1]);
+    let mut walls = vec![
+        wall("south", lo, [hi[0], lo[1]]),
+        wall("north", hi, [lo[0], hi[1]]),
+        wall("west", [lo[0], hi[1]], lo),
+    ];
+    if door > 0.0 {
+        walls.push(wall("east-a", [hi[0], lo[1]], [hi[0], mid - 0.5 * door]));
+        walls.push(wall("east-b", [hi[0], mid + 0.5 * door], hi));
+    } else {
+        walls.push(wall("east", [hi[0], lo[1]], hi));
+    }
+    World::new(walls).unwrap()
+}
+
+/// The time the robot origin takes from first coming within `d` of `goal` to the end.
+fn time_from(r: &EpisodeResult, goal: [f64; 2], d: f64) -> f64 {
+    let first = r
+        .trajectory
+        .iter()
+        .find(|s| ((s.x - goal[0]).powi(2) + (s.y - goal[1]).powi(2)).sqrt() <= d)
+        .expect("the robot came within d of the goal");
+    r.time - first.t
+}
+
+#[test]
+fn the_last_metre_takes_at_most_three_seconds_at_half_a_metre_per_second() {
+    let goal = [4.0, 0.0];
+    let params = Params {
+        v_max: 0.5,
+        safe_distance: 0.1,
+        ..Params::default()
+    };
+    let episode = EpisodeConfig::new(goal);
+    let with = run(
+        World::new(vec![]).unwrap(),
+        [0.0, 0.0, 0.0],
+        episode,
+        params,
+        Some(NavConfig::DEFAULT),
+    );
+    assert_eq!(with.outcome, Outcome::Reached, "{with:?}");
+    let last = time_from(&with, goal, 1.0);
+    assert!(last <= 3.0, "the last metre took {last:.2} s");
+    // it stops there: no overshoot past the tolerance on the way in
+    let beyond = with.trajectory.iter().map(|s| s.x).fold(f64::MIN, f64::max);
+    assert!(beyond <= goal[0] + 0.1, "overshot to x = {beyond}");
+    // the controller alone crawls (eq. 6: the speed falls with the goal distance)
+    let without = run(
+        World::new(vec![]).unwrap(),
+        [0.0, 0.0, 0.0],
+        episode,
+        params,
+        None,
+    );
+    assert_eq!(without.outcome, Outcome::Reached);
+    let alone = time_from(&without, goal, 1.0);
+    assert!(alone > 2.0 * last, "alone {alone:.2} s, with {last:.2} s");
+}
+
+#[test]
+fn a_robot_penned_in_ends_unreachable_within_ten_seconds() {
+    // the robot in a closed 3 x 3 m pen, the goal outside it (beyond the map's window)
+    let world = room([-1.5, -1.5], [1.5, 1.5], 0.0);
+    let episode = EpisodeConfig {
+        max_time: 60.0,
+        ..EpisodeConfig::new([8.0, 0.0])
+    };
+    let params = jackal_params();
+    let r = run(
+        world.clone(),
+        [0.0, 0.0, 0.0],
+        episode,
+        params,
+        Some(NavConfig::DEFAULT),
+    );
+    assert_eq!(
+        r.outcome,
+        Outcome::Unreachable,
+        "{:?} at {} s",
+        r.outcome,
+        r.time
+    );
+    assert!(r.time <= 10.0, "declared at {} s", r.time);
+    assert!(!r.collided);
+    // without the navigation layer the same episode runs on until stuck or the time limit
+    let alone = run(world, [0.0, 0.0, 0.0], episode, params, None);
+    assert_ne!(alone.outcome, Outcome::Unreachable);
+    assert!(alone.time > 10.0);
+}
+
+#[test]
+fn a_goal_in_a_room_is_reached_through_its_door_or_ends_unreachable_without_one() {
+    // the goal at the centre of a 2 x 2 m room, the robot outside it. With a 1.2 m door on the
+    // far side the navigator goes round to it; closed, the map shows the room closed only
+    // once the robot has gone round it
+    for (door, outcome, by) in [
+        (1.2, Outcome::Reached, 90.0),
+        (0.0, Outcome::Unreachable, 45.0),
+    ] {
+        let episode = EpisodeConfig {
+            goal_tolerance: 0.2,
+            max_time: 90.0,
+            ..EpisodeConfig::new([4.0, 0.0])
+        };
+        let world = room([3.0, -1.0], [5.0, 1.0], door);
+        let r = run(
+            world,
+            [0.0, 0.0, 0.0],
+            episode,
+            jackal_params(),
+            Some(NavConfig::DEFAULT),
+        );
+        assert_eq!(
+            r.outcome, outcome,
+            "door {door}: {:?} at {} s",
+            r.outcome, r.time
+        );
+        assert!(r.time <= by, "door {door}: ended at {} s", r.time);
+        assert!(r.min_clearance >= 0.05, "door {door}: {}", r.min_clearance);
+    }
+}
+
+#[test]
+fn the_navigation_layer_off_in_both_modes_changes_nothing() {
+    // set_navigation(None) is the plain controller, bit for bit
+    for mode in [fuzzyavoid::Mode::Default, fuzzyavoid::Mode::Paper] {
+        let params = Params {
+            mode,
+            ..Params::default()
+        };
+        let world = World::new(vec![wall("w", [2.0, -0.5], [2.0, 0.5])]).unwrap();
+        let episode = EpisodeConfig::new([4.0, 0.3]);
+        let a = run(world.clone(), [0.0, 0.0, 0.0], episode, params, None);
+        let b = simulation(world, [0.0, 0.0, 0.0], episode, params).run();
+        assert_eq!(a.trajectory, b.trajectory);
+        assert_eq!(a.recoveries, 0);
+    }
+}
+
+#[test]
+fn a_pocket_whose_exit_is_too_narrow_ends_unreachable_at_once() {
+    // the robot in a pocket whose only exit (0.66 m) is narrower than the planner's lethal width
+    // (0.7 m): the map closes the goal off from the first scans
+    let world = World::new(vec![
+        wall("back", [2.0, -1.0], [2.0, 1.0]),
+        wall("left", [-1.0, 1.0], [2.0, 1.0]),
+        wall("right", [-1.0, -1.0], [2.0, -1.0]),
+        wall("rear-a", [-1.0, -1.0], [-1.0, -0.33]),
+        wall("rear-b", [-1.0, 0.33], [-1.0, 1.0]),
+    ])
+    .unwrap();
+    let episode = EpisodeConfig {
+        max_time: 100.0,
+        ..EpisodeConfig::new([4.0, 0.0])
+    };
+    let params = jackal_params();
+    let r = run(
+        world,
+        [0.5, 0.0, 0.0],
+        episode,
+        params,
+        Some(NavConfig::DEFAULT),
+    );
+    assert!(!r.collided, "{r:?}");
+    assert_eq!(
+        r.outcome,
+        Outcome::Unreachable,
+        "{:?} at {} s",
+        r.outcome,
+        r.time
+    );
+    assert!(r.time < 5.0, "declared at {} s", r.time);
+}
+
+#[test]
+fn a_robot_that_stops_moving_is_recovered_then_given_up_on() {
+    use fuzzyavoid::nav::recovery::{MAX_RECOVERIES, STUCK_TIME};
+    use fuzzyavoid::nav::Navigator;
+    // a wall with a gap ahead; the "robot" drives 1 m, then no longer moves whatever it is told
+    let world = World::new(vec![
+        wall("a", [3.0, -3.0], [3.0, -0.4]),
+        wall("b", [3.0, 0.4], [3.0, 3.0]),
+    ])
+    .unwrap();
+    let mut nav = Navigator::new(&jackal(), 0.1, NavConfig::DEFAULT).unwrap();
+    let mut lidar = fuzzyavoid::sim::Lidar::new(LidarConfig::default()).unwrap();
+    let goal = [6.0, 0.0];
+    let (mut first, mut blocks, mut backed) = (None, 0, false);
+    for k in 0..800 {
+        let t = k as f64 * 0.1;
+        let pose = [(0.05 * k as f64).min(1.0), 0.0, 0.0];
+        lidar.scan(&world, pose, t);
+        let (a0, inc) = lidar.angles();
+        let scan = fuzzyavoid::LaserScan {
+            ranges: lidar.ranges(),
+            angle_min: a0,
+            angle_increment: inc,
+            range_min: 0.0,
+            range_max: lidar.config().range_max,
+            mount: None,
+        };
+        let g = nav.goal_for(pose, &scan, t, goal).unwrap();
+        if nav.state() == NavState::BackingOff {
+            backed = true;
+            // the back-off point is behind the robot, on the way it came
+            assert!(g.target[0] < pose[0] - 0.3, "{:?}", g.target);
+        }
+        if nav.recoveries() > 0 && first.is_none() {
+            first = Some(t);
+        }
+        blocks = blocks.max(nav.blocks().len());
+        if nav.state().is_final() {
+            break;
+        }
+    }
+    // it stopped at t = 2 s; the first recovery comes STUCK_TIME later
+    let first = first.expect("a recovery");
+    assert!(
+        (first - (2.0 + STUCK_TIME)).abs() <= 0.25,
+        "first recovery at {first} s"
+    );
+    assert!(backed && blocks > 0);
+    assert_eq!(nav.state(), NavState::Stuck);
+    assert_eq!(nav.recoveries(), MAX_RECOVERIES + 1);
+}
+
+#[test]
+fn the_carrot_stays_in_line_of_sight_round_a_corner() {
+    use fuzzyavoid::nav::{CostConfig, Costmap, GridConfig, OccupancyGrid};
+    // a post at (1, 0.45); the path goes right of it then bends up past it
+    let world = World::new(vec![Obstacle::new(
+        "post",
+        ObstacleShape::Circle {
+            center: [1.0, 0.6],
+            radius: 0.1,
+        },
+    )
+    .unwrap()])
+    .unwrap();
+    let mut grid = OccupancyGrid::new(GridConfig {
+        resolution: 0.05,
+        size: 6.0,
+        ..GridConfig::default()
+    })
+    .unwrap();
+    let mut lidar = fuzzyavoid::sim::Lidar::new(LidarConfig::default()).unwrap();
+    for (k, pose) in [[0.0, 0.0, 0.0], [1.6, 0.0, 0.0], [1.6, 1.2, 0.0]]
+        .iter()
+        .enumerate()
+    {
+        lidar.scan(&world, *pose, 0.0);
+        let (a0, inc) = lidar.angles();
+        let scan = fuzzyavoid::LaserScan {
+            ranges: lidar.ranges(),
+            angle_min: a0,
+            angle_increment: inc,
+            range_min: 0.0,
+            range_max: lidar.config().range_max,
+            mount: None,
+        };
+        grid.insert_scan(*pose, &scan, k as f64 * 0.1).unwrap();
+    }
+    let mut costs = Costmap::new(CostConfig {
+        inscribed: 0.35,
+        band: 0.48,
+        weight: 3.0,
+        unknown: 0.1,
+    })
+    .unwrap();
+    costs.update(&grid);
+    // a path that goes under the post and then up beside it
+    let path = vec![[0.0, 0.0], [1.6, 0.0], [1.6, 2.0]];
+    let far = carrot(&path, [0.0, 0.0], 2.0).unwrap();
+    // the plain carrot (1.6, 0.4) is seen across the post's lethal zone
+    assert!(!costs.segment_ok([0.0, 0.0], far, 1.0));
+    let seen = carrot_in_sight(&path, [0.0, 0.0], 2.0, &costs).unwrap();
+    assert!(costs.segment_ok([0.0, 0.0], seen, 1.0), "{seen:?}");
+    assert!(
+        seen[0] > 0.5,
+        "the carrot backs off only as far as it must: {seen:?}"
+    );
+    // and the way still to go is measured along the path
+    assert!((remaining_length(&path, [0.0, 0.0]) - 3.6).abs() < 1e-12);
+    assert!((remaining_length(&path, [1.6, 1.0]) - 1.0).abs() < 1e-12);
+}
+
+#[test]
+fn nav_states_read_well() {
+    assert_eq!(NavState::Following.as_str(), "following");
+    assert_eq!(NavState::BackingOff.as_str(), "backing_off");
+    assert!(NavState::Unreachable.is_final() && NavState::Stuck.is_final());
+    assert!(!NavState::Following.is_final());
+    assert_eq!(Outcome::Unreachable.as_str(), "unreachable");
+}
