@@ -345,3 +345,93 @@ fn nav_states_read_well() {
     assert!(!NavState::Following.is_final());
     assert_eq!(Outcome::Unreachable.as_str(), "unreachable");
 }
+
+#[test]
+fn a_waypoint_route_is_followed_in_order_with_and_without_the_planner() {
+    let post = Obstacle::new(
+        "post",
+        ObstacleShape::Circle {
+            center: [3.0, 0.0],
+            radius: 0.3,
+        },
+    )
+    .unwrap();
+    let world = World::new(vec![post]).unwrap();
+    let route = vec![[2.0, 1.5], [4.0, -1.5]];
+    let goal = [6.0, 0.0];
+    let episode = EpisodeConfig {
+        goal_tolerance: 0.2,
+        max_time: 90.0,
+        ..EpisodeConfig::new(goal)
+    };
+    for nav in [None, Some(NavConfig::DEFAULT)] {
+        let mut s = simulation(world.clone(), [0.0, 0.0, 0.0], episode, jackal_params());
+        s.set_navigation(nav).unwrap();
+        s.set_waypoints(route.clone()).unwrap();
+        let r = s.run();
+        assert_eq!(r.outcome, Outcome::Reached, "nav {}: {r:?}", nav.is_some());
+        assert_eq!(s.waypoints_passed(), 2);
+        // each waypoint was passed within the tolerance, in order
+        let pass = |w: [f64; 2]| {
+            r.trajectory
+                .iter()
+                .position(|p| ((p.x - w[0]).powi(2) + (p.y - w[1]).powi(2)).sqrt() <= 0.2)
+                .expect("passed")
+        };
+        assert!(pass(route[0]) < pass(route[1]));
+        assert!(r.min_clearance >= 0.05, "{}", r.min_clearance);
+    }
+}
+
+#[test]
+fn the_goal_counts_only_after_the_last_waypoint() {
+    // the goal lies on the way to the waypoint: the robot passes it, turns and comes back
+    let episode = EpisodeConfig {
+        goal_tolerance: 0.2,
+        max_time: 60.0,
+        ..EpisodeConfig::new([2.0, 0.0])
+    };
+    let direct = simulation(
+        World::new(vec![]).unwrap(),
+        [0.0; 3],
+        episode,
+        jackal_params(),
+    )
+    .run();
+    let mut s = simulation(
+        World::new(vec![]).unwrap(),
+        [0.0; 3],
+        episode,
+        jackal_params(),
+    );
+    s.set_waypoints(vec![[4.0, 0.0]]).unwrap();
+    let r = s.run();
+    assert_eq!(r.outcome, Outcome::Reached);
+    let far = r.trajectory.iter().map(|p| p.x).fold(f64::MIN, f64::max);
+    assert!(far >= 3.8, "turned back at x = {far}");
+    assert!(r.time > direct.time + 2.0, "{} vs {}", r.time, direct.time);
+}
+
+#[test]
+fn bad_waypoints_are_named() {
+    let world = World::new(vec![Obstacle::new(
+        "post",
+        ObstacleShape::Circle {
+            center: [3.0, 0.0],
+            radius: 0.3,
+        },
+    )
+    .unwrap()])
+    .unwrap();
+    let mut s = simulation(
+        world,
+        [0.0; 3],
+        EpisodeConfig::new([5.0, 0.0]),
+        jackal_params(),
+    );
+    for bad in [vec![[f64::NAN, 0.0]], vec![[1.0, 1.0], [3.0, 0.1]]] {
+        let e = s.set_waypoints(bad).unwrap_err();
+        assert_eq!(e.argument(), "waypoints", "{e}");
+    }
+    assert!(s.waypoints().is_empty());
+}

@@ -428,11 +428,13 @@ class Simulator:
         dropout: float = 0.0,
         blackout: _Pair | None = None,
         safety: Safety | None = None,
-        navigation: dict[str, float | None] | None = None,
+        navigation: dict[str, float | bool | None] | None = None,
+        waypoints: Sequence[_Pair] | None = None,
     ) -> Self:
         """start (x, y [m], yaw [rad]); dropout in [0, 1); blackout (t_start, t_end) [s];
         navigation: None (off) or a dict of resolution [m], size [m], replan_period [s],
-        lookahead [m], inflation [m] (None: the controller's safe_distance)."""
+        lookahead [m], inflation [m] (None: the controller's safe_distance), recovery (bool);
+        waypoints: points [m] to pass in order (within goal_tolerance) before the goal."""
     def run(self) -> dict[str, Any]:
         """Run the episode to its end (GIL released); the result dict (SI units)."""
     def step(self) -> str:
@@ -456,6 +458,9 @@ class Simulator:
         """Ranges of the last scan [m] (NaN: dropped beam; inf: no return)."""
     def scan_angles(self) -> _FloatArray:
         """Beam angles of the scan in the robot frame [rad]."""
+    @property
+    def waypoints_passed(self) -> int:
+        """How many of the waypoints have been passed."""
     @property
     def navigation_state(self) -> str | None:
         """ "following", "backing_off", "unreachable" or "stuck"; None with navigation off."""

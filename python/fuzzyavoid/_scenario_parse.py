@@ -67,6 +67,10 @@ def _parse_scenario(d: Mapping[str, Any], source: str) -> Scenario:
     goal_t = top.table("goal")
     goal = goal_t.point("position", required=True)
     tolerance = _positive(goal_t.key("tolerance"), goal_t.number("tolerance", 0.1))
+    waypoints = tuple(
+        _pair(p, f"{goal_t.key('waypoints')}[{i}]")
+        for i, p in enumerate(goal_t.array("waypoints", []))
+    )
     goal_t.finish()
     run_t = top.table("run")
     max_time = _positive(run_t.key("max_time"), run_t.number("max_time", 120.0))
@@ -89,6 +93,7 @@ def _parse_scenario(d: Mapping[str, Any], source: str) -> Scenario:
         start=start,
         goal=goal,
         tolerance=tolerance,
+        waypoints=waypoints,
         max_time=max_time,
         stuck_window=stuck_window,
         stuck_distance=stuck_distance,
@@ -422,7 +427,8 @@ def _check_native(s: Scenario) -> None:
 
 
 def _check_start_goal(s: Scenario) -> None:
-    """The start footprint must not overlap an obstacle, the goal must not lie inside one."""
+    """The start footprint must not overlap an obstacle, the goal and the waypoints must not
+    lie inside one."""
     x, y, yaw = s.start
     c, si = math.cos(yaw), math.sin(yaw)
     circles = s.footprint().circle_array()
@@ -439,6 +445,9 @@ def _check_start_goal(s: Scenario) -> None:
     for o in s.obstacles:
         if o.distance(s.goal) <= 1e-9:
             raise ScenarioError("goal", f"inside obstacle '{o.name}'")
+        for i, w in enumerate(s.waypoints):
+            if o.distance(w) <= 1e-9:
+                raise ScenarioError(f"goal.waypoints[{i}]", f"inside obstacle '{o.name}'")
 
 
 # --------------------------------------------------------------------------------------------

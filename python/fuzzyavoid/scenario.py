@@ -408,6 +408,8 @@ class Scenario:
     safety: SafetySpec = field(default_factory=SafetySpec)
     navigation: NavigationSpec = field(default_factory=NavigationSpec)
     tolerance: float = 0.1
+    #: Points to pass, in order, before the goal (world frame [m]; ``[goal] waypoints``).
+    waypoints: tuple[Point, ...] = ()
     max_time: float = 120.0
     stuck_window: float = 10.0
     stuck_distance: float = 0.05
@@ -499,6 +501,7 @@ class Scenario:
             "stuck_distance": self.stuck_distance,
             "safety": self.safety.safety(self.motion),
             "navigation": self.navigation.simulator_arg(),
+            "waypoints": [list(w) for w in self.waypoints] or None,
         }
 
     # ---- writing
@@ -607,7 +610,11 @@ class Scenario:
                 "position": [self.start[0], self.start[1]],
                 "yaw_deg": _deg(self.start[2]),
             },
-            "goal": {"position": list(self.goal), "tolerance": self.tolerance},
+            "goal": {
+                "position": list(self.goal),
+                "tolerance": self.tolerance,
+                **({"waypoints": [list(w) for w in self.waypoints]} if self.waypoints else {}),
+            },
             "run": {
                 "max_time": self.max_time,
                 "stuck_window": self.stuck_window,

@@ -105,6 +105,7 @@ _SIM_ARG_KEYS: dict[str, str] = {
     "blackout": "sensor.blackout",
     "safety": "safety",
     "navigation": "navigation",
+    "waypoints": "goal.waypoints",
     "stuck_window": "run.stuck_window",
     "stuck_distance": "run.stuck_distance",
 }

@@ -132,6 +132,8 @@ pub struct Navigator {
     /// The controller's speed law, for the final approach (`None`: the goal is handed over as
     /// it is).
     approach: Option<Approach>,
+    /// The goal of the last cycle (a new one is planned to at once).
+    goal: Option<[f64; 2]>,
 }
 
 /// The controller's speed law: eq. 6 makes its speed `v_max * min(1, distance / t_l_th)`,
@@ -203,6 +205,7 @@ impl Navigator {
             recoveries: 0,
             clear_radius: band.max(inscribed) + 0.5,
             approach: None,
+            goal: None,
         })
     }
 
@@ -277,6 +280,7 @@ impl Navigator {
         self.backoff = None;
         self.failed_plans = 0;
         self.recoveries = 0;
+        self.goal = None;
         Ok(())
     }
 
@@ -307,11 +311,21 @@ impl Navigator {
             target: goal,
             distance: d_goal,
         };
+        let mut replan = false;
+        if self.goal != Some(goal) {
+            // a new goal (the next waypoint, or a new order after giving up): a fresh plan, a
+            // fresh count of plans, recoveries and progress
+            self.state = NavState::Following;
+            self.goal = Some(goal);
+            self.failed_plans = 0;
+            self.backoff = None;
+            self.monitor.new_goal();
+            replan = true;
+        }
         if self.state.is_final() {
             self.grid.insert_scan(pose, scan, time)?;
             return Ok(self.hand(to_goal));
         }
-        let mut replan = false;
         if self.config.recovery
             && self.monitor.observe(here, time, d_goal)
             && d_goal > self.config.lookahead

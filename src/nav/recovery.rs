@@ -97,6 +97,13 @@ impl Monitor {
         }
     }
 
+    /// A new goal: progress and recoveries are counted afresh.
+    pub fn new_goal(&mut self) {
+        self.best = f64::INFINITY;
+        self.anchor = None;
+        self.recoveries = 0;
+    }
+
     /// Where to back off to: the remembered position about `BACKOFF_DISTANCE` back along the
     /// way the robot came (the oldest one when it came a shorter way), `None` without one.
     pub fn backoff_target(&self, here: [f64; 2]) -> Option<[f64; 2]> {

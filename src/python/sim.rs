@@ -172,7 +172,7 @@ impl PySimulator {
                         max_time=120.0, dt=0.1, a_max=0.5, alpha_max=std::f64::consts::PI / 3.0,
                         beams=1440, fov=std::f64::consts::TAU, range_max=4.0, noise_std=0.0,
                         seed=0, stuck_window=10.0, stuck_distance=0.05, dropout=0.0,
-                        blackout=None, safety=None, navigation=None))]
+                        blackout=None, safety=None, navigation=None, waypoints=None))]
     #[allow(clippy::too_many_arguments)]
     fn new(
         #[pyo3(from_py_with = a_footprint_req)] footprint: PyRef<'_, PyFootprint>,
@@ -196,8 +196,18 @@ impl PySimulator {
         blackout: Option<&Bound<'_, PyAny>>,
         #[pyo3(from_py_with = a_safety)] safety: Option<PyRef<'_, PySafety>>,
         navigation: Option<&Bound<'_, PyAny>>,
+        waypoints: Option<&Bound<'_, PyAny>>,
     ) -> PyResult<Self> {
         let navigation = nav_config(navigation)?;
+        let mut route = Vec::new();
+        if let Some(w) = waypoints.filter(|w| !w.is_none()) {
+            let items = w.try_iter().map_err(|_| {
+                PyTypeError::new_err("waypoints: expected a sequence of (x, y) or None")
+            })?;
+            for (i, p) in items.enumerate() {
+                route.push(pair(&p?, &format!("waypoints[{i}]"))?);
+            }
+        }
         let blackout = match blackout {
             Some(b) if !b.is_none() => Some(pair(b, "blackout")?),
             _ => None,
@@ -245,6 +255,7 @@ impl PySimulator {
         let mut inner =
             Simulation::new(fp, ctrl, world, start, lidar, motion, episode).map_err(value_error)?;
         inner.set_navigation(navigation).map_err(value_error)?;
+        inner.set_waypoints(route).map_err(value_error)?;
         Ok(PySimulator { inner })
     }
 
@@ -321,6 +332,12 @@ impl PySimulator {
     #[getter]
     fn navigation_state(&self) -> Option<&'static str> {
         Some(self.inner.navigator()?.state().as_str())
+    }
+
+    /// How many of the waypoints have been passed.
+    #[getter]
+    fn waypoints_passed(&self) -> usize {
+        self.inner.waypoints_passed()
     }
 
     /// The goal the navigator handed to the controller in the last cycle (world frame \[m\]);

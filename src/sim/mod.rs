@@ -33,7 +33,7 @@ use crate::controller::{Command, Controller};
 use crate::distance::hypot;
 use crate::error::{finite, non_negative, positive, Error, Result};
 use crate::footprint::Footprint;
-use crate::nav::{NavConfig, NavState, Navigator};
+use crate::nav::{Guidance, NavConfig, NavState, Navigator};
 use crate::safety::{Interventions, MotionLimits};
 use crate::scan::LaserScan;
 
@@ -244,6 +244,10 @@ pub struct Simulation {
     /// The navigation layer, when on: the map, the plan and the carrot the controller steers
     /// to.
     navigator: Option<Navigator>,
+    /// Points to pass, in order, before the goal (world frame).
+    waypoints: Vec<[f64; 2]>,
+    /// Index of the next waypoint to pass (`waypoints.len()`: all passed, the goal is next).
+    next_waypoint: usize,
 }
 
 impl Simulation {
@@ -361,7 +365,68 @@ impl Simulation {
             current,
             clearance_min,
             navigator: None,
+            waypoints: Vec::new(),
+            next_waypoint: 0,
         })
+    }
+
+    /// Points the robot must pass, in order, before the goal (world frame \[m\]): the
+    /// controller (and the navigation layer, when on) steers to each in turn; one is passed
+    /// when the robot origin comes within the goal tolerance of it, and the goal counts only
+    /// once every waypoint is passed. Replaces earlier waypoints; call it before the first
+    /// step. Errors (`waypoints`): a non-finite point, or one inside an obstacle at time 0.
+    pub fn set_waypoints(&mut self, waypoints: Vec<[f64; 2]>) -> Result<()> {
+        for (i, p) in waypoints.iter().enumerate() {
+            if !(p[0].is_finite() && p[1].is_finite()) {
+                return Err(Error::invalid(
+                    "waypoints",
+                    format!("point {i} must be finite, got ({}, {})", p[0], p[1]),
+                ));
+            }
+            if let Some(k) = self.world.obstacle_at(*p, 0.0) {
+                return Err(Error::invalid(
+                    "waypoints",
+                    format!(
+                        "point {i} ({}, {}) lies inside obstacle {k} ({:?})",
+                        p[0],
+                        p[1],
+                        self.world.obstacles()[k].name
+                    ),
+                ));
+            }
+        }
+        self.waypoints = waypoints;
+        self.next_waypoint = 0;
+        Ok(())
+    }
+
+    /// The waypoints (world frame).
+    pub fn waypoints(&self) -> &[[f64; 2]] {
+        &self.waypoints
+    }
+
+    /// How many waypoints have been passed.
+    pub fn waypoints_passed(&self) -> usize {
+        self.next_waypoint
+    }
+
+    /// Where the robot heads now: the next waypoint, or the goal once all are passed; and the
+    /// straight length of the rest of the route beyond it \[m\].
+    fn current_target(&self) -> ([f64; 2], f64) {
+        let goal = self.episode.goal;
+        let Some(&next) = self.waypoints.get(self.next_waypoint) else {
+            return (goal, 0.0);
+        };
+        let mut rest = 0.0;
+        let mut at = next;
+        for &p in self.waypoints[self.next_waypoint + 1..]
+            .iter()
+            .chain(std::iter::once(&goal))
+        {
+            rest += hypot(p[0] - at[0], p[1] - at[1]);
+            at = p;
+        }
+        (next, rest)
     }
 
     /// One control cycle; returns the outcome after it. Does nothing once the episode ended.
@@ -394,11 +459,24 @@ impl Simulation {
         let (s, c) = yaw.sin_cos();
         // with the navigation layer the controller steers to the carrot on the planned path
         // (the scan and the pose are valid by construction: a failure keeps the goal)
-        let guidance = self.navigator.as_mut().and_then(|nav| {
-            nav.goal_for(self.pose, &scan, self.time, self.episode.goal)
+        let (heading_for, rest) = self.current_target();
+        let guidance = match self.navigator.as_mut() {
+            Some(nav) => nav
+                .goal_for(self.pose, &scan, self.time, heading_for)
                 .ok()
-        });
-        let target = guidance.map_or(self.episode.goal, |g| g.target);
+                .map(|g| Guidance {
+                    distance: g.distance + rest,
+                    ..g
+                }),
+            // a waypoint: the controller steers to it but keeps its speed for the rest of
+            // the route
+            None if rest > 0.0 => Some(Guidance {
+                target: heading_for,
+                distance: hypot(heading_for[0] - x, heading_for[1] - y) + rest,
+            }),
+            None => None,
+        };
+        let target = guidance.map_or(heading_for, |g| g.target);
         let g = [target[0] - x, target[1] - y];
         let goal_robot = [c * g[0] + s * g[1], -s * g[0] + c * g[1]];
         // the base's velocity in the robot frame (odometry)
@@ -502,7 +580,14 @@ impl Simulation {
             omega: self.omega,
         });
 
-        // endings
+        // waypoints passed, endings
+        let tol = self.episode.goal_tolerance;
+        while let Some(w) = self.waypoints.get(self.next_waypoint) {
+            if hypot(w[0] - new_pose[0], w[1] - new_pose[1]) > tol {
+                break;
+            }
+            self.next_waypoint += 1;
+        }
         let nav_state = self.navigator.as_ref().map(Navigator::state);
         let to_goal = hypot(
             self.episode.goal[0] - new_pose[0],
@@ -510,7 +595,7 @@ impl Simulation {
         );
         self.outcome = if hit {
             Outcome::Collided
-        } else if to_goal <= self.episode.goal_tolerance {
+        } else if to_goal <= tol && self.next_waypoint == self.waypoints.len() {
             Outcome::Reached
         } else if self.is_stuck() || nav_state == Some(NavState::Stuck) {
             Outcome::Stuck

@@ -163,3 +163,47 @@ def test_the_command_line_planner_overrides_the_file(
     assert reached == {"none": False, "grid": True}
     assert main(["run", str(f), "--planner", "astar"]) == 2
     assert "--planner" in capsys.readouterr().err
+
+
+def test_a_waypoint_route_runs_round_trips_and_names_bad_points() -> None:
+    d = copy.deepcopy(U_TRAP)
+    d["obstacles"] = [{"kind": "circle", "center": [3.0, 0.0], "radius": 0.3}]
+    d["goal"]["waypoints"] = [[2.0, 1.5], [4.0, -1.5]]
+    d["navigation"] = {"planner": "grid"}
+    s = Scenario.from_dict(d)
+    assert s.waypoints == ((2.0, 1.5), (4.0, -1.5))
+    assert Scenario.from_toml(s.to_toml()) == s
+    sim = fa.sim.make_simulator(s)
+    while sim.step() == "running":
+        pass
+    assert sim.outcome == "reached" and sim.waypoints_passed == 2
+    # without waypoints the same scenario goes straight past the post
+    plain = copy.deepcopy(d)
+    del plain["goal"]["waypoints"]
+    straight = fa.sim.run(Scenario.from_dict(plain))
+    routed = fa.sim.run(s)
+    assert routed.reached and straight.reached
+    assert routed.path_length > straight.path_length + 1.0
+    for points, message in [
+        ([[3.0, 0.1]], "goal.waypoints[0]: inside obstacle"),
+        ([[1.0, 1.0], [float("nan"), 0.0]], "goal.waypoints[1][0]: must be finite"),
+        ([[1.0]], "goal.waypoints[0]"),
+        ("north", "goal.waypoints: expected an array"),
+    ]:
+        bad = copy.deepcopy(d)
+        bad["goal"]["waypoints"] = points
+        with pytest.raises(ScenarioError) as info:
+            Scenario.from_dict(bad)
+        assert str(info.value).startswith(message), str(info.value)
+
+
+def test_the_simulator_names_bad_waypoints() -> None:
+    s = Scenario.from_dict(copy.deepcopy(U_TRAP))
+    fp, params = s.footprint(), s.params()
+    args = (fp, params, [], (0.0, 0.0, 0.0), (5.0, 0.0))
+    with pytest.raises(TypeError, match="waypoints"):
+        fa._core.Simulator(*args, waypoints=3)
+    with pytest.raises((TypeError, ValueError), match=r"waypoints\[0\]"):
+        fa._core.Simulator(*args, waypoints=[(1.0,)])
+    with pytest.raises(ValueError, match="waypoints: point 0 must be finite"):
+        fa._core.Simulator(*args, waypoints=[(float("inf"), 0.0)])
