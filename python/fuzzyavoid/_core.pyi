@@ -22,6 +22,7 @@ __all__ = [
     "Controller",
     "Safety",
     "Governor",
+    "Navigator",
     "Simulator",
     "NAVIGATION_DEFAULTS",
     "__version__",
@@ -400,6 +401,54 @@ class Controller:
         """The direction grid phi_k [rad]."""
     def footprint_tables(self) -> dict[str, Any]:
         """Grid values: w_min, w_max, contour_max, contour, width [m]; phi_star [rad]."""
+
+@final
+class Navigator:
+    """The navigation layer around a controller (map, plan, carrot, recovery), for use
+    without the simulator: scan, pose (odometry) and goal in, command out."""
+
+    def __new__(
+        cls,
+        footprint: Footprint,
+        params: Params | None = None,
+        safety: Safety | None = None,
+        navigation: dict[str, float | bool | None] | None = None,
+    ) -> Self:
+        """navigation: the ``[navigation]`` keys (resolution [m], size [m], replan_period [s],
+        lookahead [m], inflation [m], recovery); None: the defaults."""
+    def step(
+        self,
+        ranges: npt.ArrayLike,
+        angle_min: float,
+        angle_increment: float,
+        pose: _Triple,
+        goal: _Pair,
+        time: float,
+        range_min: float = 0.0,
+        range_max: float = ...,
+        mount: _Triple | None = None,
+        velocity: _Triple | None = None,
+    ) -> Command:
+        """One cycle: the scan [m, rad] taken at ``pose`` (x [m], y [m], yaw [rad], odometry
+        frame) at ``time`` [s]; ``goal`` (x, y) [m] in the odometry frame; ``velocity`` the
+        base's (vx [m/s], vy [m/s], omega [rad/s]) in the robot frame. The command is in the
+        robot frame."""
+    def path(self) -> _FloatArray:
+        """The current path, odometry frame [m], shape (N, 2)."""
+    @property
+    def carrot(self) -> tuple[float, float] | None:
+        """The point steered to in the last cycle, odometry frame [m]."""
+    @property
+    def state(self) -> str:
+        """ "following", "backing_off", "unreachable" or "stuck"."""
+    @property
+    def recoveries(self) -> int:
+        """Recoveries so far."""
+    def grid(self) -> dict[str, Any]:
+        """The map: ``states`` (int8 (n, n); -1 unknown, 0 free, 100 occupied), ``origin``
+        [m], ``resolution`` [m]."""
+    def reset(self) -> None:
+        """Forget the map, the plan, the recoveries and the controller's state."""
 
 @final
 class Simulator:

@@ -10,7 +10,7 @@ use super::recovery::{
 use super::{
     carrot, carrot_in_sight, remaining_length, CostConfig, Costmap, GridConfig, OccupancyGrid,
 };
-use crate::controller::Controller;
+use crate::controller::{Command, Controller};
 use crate::error::{finite, non_negative, positive, Result};
 use crate::footprint::Footprint;
 use crate::scan::LaserScan;
@@ -380,6 +380,29 @@ impl Navigator {
             target,
             distance: approach(remaining),
         }))
+    }
+
+    /// One cycle of navigation and control, for use without the simulator (a ROS node): the
+    /// scan goes into the map and the guidance is found as [`Navigator::goal_for`] does, then
+    /// `controller` (the one this navigator was made for, [`Navigator::for_controller`]) steps
+    /// toward it ([`Controller::step_scan_toward`], the target turned into the robot frame at
+    /// `pose`). `velocity` is the base's odometry `(vx, vy, omega)` in the robot frame
+    /// (`None`: the last command). Errors: as [`Navigator::goal_for`], and a bad `velocity`
+    /// (named).
+    pub fn step(
+        &mut self,
+        controller: &mut Controller,
+        pose: [f64; 3],
+        scan: &LaserScan,
+        time: f64,
+        goal: [f64; 2],
+        velocity: Option<[f64; 3]>,
+    ) -> Result<Command> {
+        let g = self.goal_for(pose, scan, time, goal)?;
+        let (s, c) = pose[2].sin_cos();
+        let d = [g.target[0] - pose[0], g.target[1] - pose[1]];
+        let target = [c * d[0] + s * d[1], -s * d[0] + c * d[1]];
+        controller.step_scan_toward(scan, target, g.distance, velocity)
     }
 
     /// Record `g` as this cycle's guidance and return it.

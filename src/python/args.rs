@@ -3,6 +3,7 @@
 
 use super::*;
 use crate::scan::as_points;
+use crate::scan::LaserScan;
 use crate::Error;
 use numpy::{PyArray1, PyArray2, PyReadonlyArray1, PyReadonlyArray2, PyUntypedArrayMethods};
 use pyo3::exceptions::{PyOverflowError, PyTypeError, PyValueError};
@@ -154,6 +155,7 @@ named_args! {
     a_range_min: real_arg -> f64 = "range_min";
     a_range_max: real_arg -> f64 = "range_max";
     a_arm_angle: real_arg -> f64 = "angle";
+    a_time: real_arg -> f64 = "time";
 }
 
 pub(super) fn opt_real_arg(obj: &Bound<'_, PyAny>, name: &str) -> PyResult<Option<f64>> {
@@ -369,6 +371,28 @@ pub(crate) fn with_ranges<'py, R>(
         .as_slice()
         .map_err(|e| PyValueError::new_err(format!("ranges: {e}")))?;
     f(s)
+}
+
+/// Borrow a 1-D range array as [`with_ranges`] does and hand `body` the `LaserScan` of it with
+/// `fields` = `[angle_min, angle_increment, range_min, range_max]` and `mount`.
+pub(crate) fn with_scan<'py, R>(
+    py: Python<'py>,
+    ranges: &Bound<'py, PyAny>,
+    fields: [f64; 4],
+    mount: Option<[f64; 3]>,
+    body: impl FnOnce(&LaserScan<'_>) -> PyResult<R>,
+) -> PyResult<R> {
+    let [angle_min, angle_increment, range_min, range_max] = fields;
+    with_ranges(py, ranges, |r| {
+        body(&LaserScan {
+            ranges: r,
+            angle_min,
+            angle_increment,
+            range_min,
+            range_max,
+            mount,
+        })
+    })
 }
 
 /// Extract a pair of finite-or-not floats from a tuple, list or array; errors name `name`.

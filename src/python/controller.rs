@@ -2,7 +2,7 @@
 
 use super::*;
 use crate::controller::Memberships;
-use crate::scan::{as_points, LaserScan};
+use crate::scan::as_points;
 use crate::{Command, Controller};
 use numpy::{PyArray1, PyReadonlyArray2, PyUntypedArrayMethods};
 use pyo3::exceptions::PyValueError;
@@ -194,16 +194,9 @@ impl PyController {
         let mount = mount.map(|m| triple(m, "mount")).transpose()?;
         let velocity = opt_velocity(velocity)?;
         let ctrl = &mut self.inner;
-        with_ranges(py, ranges, |r| {
-            let scan = LaserScan {
-                ranges: r,
-                angle_min,
-                angle_increment,
-                range_min,
-                range_max,
-                mount,
-            };
-            ctrl.step_scan_moving(&scan, goal, velocity)
+        let fields = [angle_min, angle_increment, range_min, range_max];
+        with_scan(py, ranges, fields, mount, |scan| {
+            ctrl.step_scan_moving(scan, goal, velocity)
                 .map(PyCommand::from)
                 .map_err(value_error)
         })

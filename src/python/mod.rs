@@ -12,11 +12,12 @@
 //! integer out of range is a `TypeError` / `ValueError` whose message starts with the
 //! argument's name (never a bare `OverflowError`). `docs/BAD_INPUT.md` lists every case.
 //! One file per class: `footprint.rs` (`Arm`, `Footprint`), `params.rs`, `controller.rs`
-//! (`Command`, `Controller`), `safety.rs` (`Safety`, `Governor`), `sim.rs` (`Simulator`).
+//! (`Command`, `Controller`), `safety.rs` (`Safety`, `Governor`), `nav.rs` (`Navigator`), `sim.rs` (`Simulator`).
 
 mod args;
 mod controller;
 mod footprint;
+mod nav;
 mod params;
 mod safety;
 mod sim;
@@ -37,6 +38,7 @@ fn core_module(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_class::<PyCommand>()?;
     m.add_class::<PyController>()?;
     safety::register(m)?;
+    m.add_class::<nav::PyNavigator>()?;
     sim::register(m)?;
     m.add("__version__", env!("CARGO_PKG_VERSION"))?;
     Ok(())

@@ -3,12 +3,11 @@
 
 use super::{
     a_footprint_req, a_range_max, a_range_min, bool_arg, int_arg, named_args, real_arg, triple,
-    value_error, with_points, with_ranges,
+    value_error, with_points, with_scan,
 };
 use crate::safety::{
     Governed, Governor, GovernorConfig, Interventions, MotionLimits, SafetyConfig,
 };
-use crate::scan::LaserScan;
 use pyo3::exceptions::PyValueError;
 use pyo3::prelude::*;
 use pyo3::types::PyDict;
@@ -279,16 +278,9 @@ impl PyGovernor {
         let velocity = velocity.map(|v| triple(v, "velocity")).transpose()?;
         let mount = mount.map(|m| triple(m, "mount")).transpose()?;
         let gov = &mut self.inner;
-        let g = with_ranges(py, ranges, |r| {
-            let scan = LaserScan {
-                ranges: r,
-                angle_min,
-                angle_increment,
-                range_min,
-                range_max,
-                mount,
-            };
-            gov.govern_scan(&scan, command, velocity)
+        let fields = [angle_min, angle_increment, range_min, range_max];
+        let g = with_scan(py, ranges, fields, mount, |scan| {
+            gov.govern_scan(scan, command, velocity)
                 .map_err(value_error)
         })?;
         governed_dict(py, &g)

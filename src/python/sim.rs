@@ -1,20 +1,21 @@
 //! Python binding of the simulator (`fuzzyavoid._core.Simulator`): argument conversion only.
 
+use super::nav::{grid_dict, nav_config, path_array};
 use super::safety::{interventions_dict, PySafety};
 use super::{
     a_footprint_req, a_params_req, a_safety, int_arg, memberships_dict, named_args, pair, real_arg,
     triple, u64_arg, value_error, PyCommand, PyFootprint, PyParams,
 };
-use crate::nav::{CellState, NavConfig};
+use crate::nav::NavConfig;
 use crate::sim::{
     EpisodeConfig, EpisodeResult, LidarConfig, MotionConfig, Obstacle, ObstacleShape, Simulation,
     World,
 };
 use crate::{Controller, Error};
-use numpy::{PyArray1, PyArray2, PyArrayMethods};
+use numpy::{PyArray1, PyArray2};
 use pyo3::exceptions::{PyTypeError, PyValueError};
 use pyo3::prelude::*;
-use pyo3::types::{PyBool, PyDict, PyList};
+use pyo3::types::{PyDict, PyList};
 
 named_args! {
     s_goal_tolerance: real_arg -> f64 = "goal_tolerance";
@@ -317,14 +318,7 @@ impl PySimulator {
     /// The navigator's current path (world frame \[m\], shape (N, 2)); `None` when the
     /// navigation layer is off, an empty array before the first plan or when none was found.
     fn navigation_path<'py>(&self, py: Python<'py>) -> Option<Bound<'py, PyArray2<f64>>> {
-        let nav = self.inner.navigator()?;
-        let path = nav.path();
-        Some(if path.is_empty() {
-            PyArray2::<f64>::zeros(py, [0, 2], false)
-        } else {
-            let rows: Vec<Vec<f64>> = path.iter().map(|p| p.to_vec()).collect();
-            PyArray2::from_vec2(py, &rows).expect("rows have 2 columns")
-        })
+        Some(path_array(py, self.inner.navigator()?))
     }
 
     /// What the navigator is doing: "following", "backing_off", "unreachable" or "stuck";
@@ -353,27 +347,10 @@ impl PySimulator {
     /// window's lower corner, world frame \[m\]) and `resolution` \[m\]; `None` when the
     /// navigation layer is off.
     fn navigation_grid<'py>(&self, py: Python<'py>) -> PyResult<Option<Bound<'py, PyDict>>> {
-        let Some(nav) = self.inner.navigator() else {
-            return Ok(None);
-        };
-        let grid = nav.grid();
-        let mut states = Vec::new();
-        grid.states_into(&mut states);
-        let n = grid.side_cells();
-        let values: Vec<i8> = states
-            .iter()
-            .map(|s| match s {
-                CellState::Unknown => -1,
-                CellState::Free => 0,
-                CellState::Occupied => 100,
-            })
-            .collect();
-        let d = PyDict::new(py);
-        d.set_item("states", PyArray1::from_vec(py, values).reshape([n, n])?)?;
-        let (lo, _) = grid.window();
-        d.set_item("origin", (lo[0], lo[1]))?;
-        d.set_item("resolution", grid.resolution())?;
-        Ok(Some(d))
+        self.inner
+            .navigator()
+            .map(|nav| grid_dict(py, nav))
+            .transpose()
     }
 
     /// The membership functions of the last cycle (as `Controller.memberships()`).
@@ -396,51 +373,4 @@ pub(crate) fn register(m: &Bound<'_, PyModule>) -> PyResult<()> {
     nav.set_item("recovery", d.recovery)?;
     m.add("NAVIGATION_DEFAULTS", nav)?;
     Ok(())
-}
-
-/// `navigation`: `None` (off) or a dict of `NavConfig` fields (`resolution`, `size`,
-/// `replan_period`, `lookahead`, `inflation`, `recovery`; each optional, `inflation` may be
-/// `None`: the controller's `d_s`). An unknown key or a wrong type is an error naming it.
-fn nav_config(obj: Option<&Bound<'_, PyAny>>) -> PyResult<Option<NavConfig>> {
-    let Some(obj) = obj.filter(|o| !o.is_none()) else {
-        return Ok(None);
-    };
-    let d = obj
-        .cast::<PyDict>()
-        .map_err(|_| PyTypeError::new_err("navigation: expected a dict or None"))?;
-    let mut c = NavConfig::DEFAULT;
-    for (k, v) in d.iter() {
-        let key: String = k
-            .extract()
-            .map_err(|_| PyTypeError::new_err("navigation: keys must be str"))?;
-        let name = format!("navigation.{key}");
-        match key.as_str() {
-            "resolution" => c.resolution = real_arg(&v, &name)?,
-            "size" => c.size = real_arg(&v, &name)?,
-            "replan_period" => c.replan_period = real_arg(&v, &name)?,
-            "lookahead" => c.lookahead = real_arg(&v, &name)?,
-            "inflation" => {
-                c.inflation = if v.is_none() {
-                    None
-                } else {
-                    Some(real_arg(&v, &name)?)
-                }
-            }
-            "recovery" => {
-                c.recovery = v
-                    .cast::<PyBool>()
-                    .map_err(|_| PyTypeError::new_err(format!("{name}: expected a bool")))?
-                    .is_true()
-            }
-            _ => {
-                return Err(PyValueError::new_err(format!(
-                    "navigation.{key}: unknown key; allowed keys: inflation, lookahead, \
-                     recovery, replan_period, resolution, size"
-                )))
-            }
-        }
-    }
-    c.validate()
-        .map_err(|e| PyValueError::new_err(format!("navigation.{e}")))?;
-    Ok(Some(c))
 }

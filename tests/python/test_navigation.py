@@ -9,10 +9,12 @@ from __future__ import annotations
 
 import copy
 import json
+import math
 from pathlib import Path
 from typing import Any
 
 import fuzzyavoid as fa
+import numpy as np
 import pytest
 from fuzzyavoid import bench
 from fuzzyavoid.cli import main
@@ -207,3 +209,56 @@ def test_the_simulator_names_bad_waypoints() -> None:
         fa._core.Simulator(*args, waypoints=[(1.0,)])
     with pytest.raises(ValueError, match="waypoints: point 0 must be finite"):
         fa._core.Simulator(*args, waypoints=[(float("inf"), 0.0)])
+
+
+def test_the_navigator_alone_gives_the_simulators_commands() -> None:
+    """``fuzzyavoid.Navigator`` (scan, pose, goal, time and odometry in, command out) fed what
+    the simulator's robot sensed gives, cycle by cycle, the command the simulator's navigation
+    layer gave: the same layer, usable without the simulator (a ROS node)."""
+    s = u_trap("grid", "default")
+    sim = fa.sim.make_simulator(s)
+    nav = fa.Navigator(
+        s.footprint(),
+        s.params(),
+        s.safety.safety(s.motion),
+        navigation=s.navigation.simulator_arg(),
+    )
+    goal = s.goal
+    # the simulator's full-circle lidar: beams from -pi, 2 pi / beams apart
+    inc = 2.0 * math.pi / s.sensor.beams
+    for _ in range(120):
+        pose, t = sim.pose, sim.time
+        velocity = tuple(sim.result()["trajectory"][-1][4:7])
+        if sim.step() != "running":
+            break
+        cmd = nav.step(
+            sim.scan(), -math.pi, inc, pose, goal, t, range_max=s.sensor.range_max,
+            velocity=velocity,
+        )  # fmt: skip
+        want = sim.last_command
+        assert (cmd.vx, cmd.vy, cmd.omega) == (want.vx, want.vy, want.omega), t
+        assert nav.carrot == sim.navigation_carrot
+    assert nav.state == sim.navigation_state
+    assert nav.path().shape == sim.navigation_path().shape
+    g = nav.grid()
+    assert g["states"].dtype == np.int8 and (g["states"] == 100).any()
+    nav.reset()
+    assert nav.carrot is None and nav.path().shape == (0, 2)
+
+
+def test_the_navigator_names_bad_input() -> None:
+    s = u_trap("grid", "default")
+    nav = fa.Navigator(s.footprint(), s.params())
+    ranges = np.full(360, 3.0)
+    inc = 2 * np.pi / 360
+    with pytest.raises(ValueError, match="^pose"):
+        nav.step(ranges, -np.pi, inc, (float("nan"), 0.0, 0.0), (5.0, 0.0), 0.0)
+    with pytest.raises(ValueError, match="^goal"):
+        nav.step(ranges, -np.pi, inc, (0.0, 0.0, 0.0), (float("inf"), 0.0), 0.0)
+    with pytest.raises(TypeError, match="^time"):
+        nav.step(ranges, -np.pi, inc, (0.0, 0.0, 0.0), (5.0, 0.0), "now")
+    nav.step(ranges, -np.pi, inc, (0.0, 0.0, 0.0), (5.0, 0.0), 1.0)
+    with pytest.raises(ValueError, match="^time"):
+        nav.step(ranges, -np.pi, inc, (0.0, 0.0, 0.0), (5.0, 0.0), 0.5)
+    with pytest.raises(ValueError, match="^navigation.lookahead"):
+        fa.Navigator(s.footprint(), s.params(), navigation={"lookahead": -1.0})
