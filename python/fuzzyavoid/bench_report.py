@@ -65,7 +65,8 @@ def summary_line(s: Mapping[str, Any], label: str = "barn") -> str:
     return (
         f"{label}: {s['episodes']} episodes: reached {_pct(s['success_rate'])} %, collided "
         f"{_pct(s['collision_rate'])} %, timeout {_pct(s['timeout_rate'])} %, stuck "
-        f"{_pct(s['stuck_rate'])} %, errors {s['errors']}; mean metric {_m(s['mean_metric'], 4)}; "
+        f"{_pct(s['stuck_rate'])} %, unreachable {_pct(s['unreachable_rate'])} %, errors "
+        f"{s['errors']}; mean metric {_m(s['mean_metric'], 4)}; "
         f"min clearance {_m(s['min_clearance'])} m, {s['below_half_ds']} below ds/2 (min "
         f"clearance - ds/2 {_m(s['min_clearance_minus_half_ds'])} m); mean time (reached) "
         f"{_m(s['mean_time_reached'], 1)} s"
@@ -87,7 +88,7 @@ def grid_markdown(
 ) -> str:
     """Markdown tables of a grid run: one row per (mode, v_max), one column per safe
     distance; cells "collided % / reached % / min clearance [m]", then how close the
-    episodes came relative to ds/2, then timeout % / stuck % / mean metric."""
+    episodes came relative to ds/2, then timeout % / stuck % / unreachable % / mean metric."""
     by_cell: dict[tuple[str, float, float], list[Mapping[str, Any]]] = {}
     for r in rows:
         by_cell.setdefault(_cell_key(r), []).append(r)
@@ -119,7 +120,10 @@ def grid_markdown(
 
     def other_cell(group: list[Mapping[str, Any]], ds: float) -> str:
         s = summarize(group)
-        return f"{_pct(s['timeout_rate'])} / {_pct(s['stuck_rate'])} / {_m(s['mean_metric'], 4)}"
+        return (
+            f"{_pct(s['timeout_rate'])} / {_pct(s['stuck_rate'])} / "
+            f"{_pct(s['unreachable_rate'])} / {_m(s['mean_metric'], 4)}"
+        )
 
     out: list[str] = []
     if title:
@@ -133,7 +137,7 @@ def grid_markdown(
         "",
     ]
     out += table(margin_cell)
-    out += ["", "timeout % / stuck % / mean BARN metric", ""]
+    out += ["", "timeout % / stuck % / unreachable % / mean BARN metric", ""]
     out += table(other_cell)
     overall = summarize(rows)
     errors = overall["errors"]
