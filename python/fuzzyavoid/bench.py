@@ -579,6 +579,21 @@ def _parser(prog: str) -> argparse.ArgumentParser:
         help="override a scenario key, value as TOML (e.g. sensor.noise_std=0.01); repeatable",
     )
     b.add_argument(
+        "--generate",
+        type=int,
+        default=None,
+        metavar="N",
+        help="run N BARN-like worlds generated from --seed instead of the worlds file "
+        "(fuzzyavoid.worldgen)",
+    )
+    b.add_argument(
+        "--seed",
+        type=int,
+        default=None,
+        metavar="S",
+        help="with --generate: the generator's seed (0)",
+    )
+    b.add_argument(
         "--worlds",
         default=None,
         metavar="SEL",
@@ -645,10 +660,24 @@ def _cmd_barn(args: argparse.Namespace, stdout: TextIO, stderr: TextIO) -> int:
     jobs = (os.cpu_count() or 1) if args.jobs is None else args.jobs
     if jobs < 1:
         raise _Failure(f"--jobs: must be >= 1, got {jobs}")
-    try:
-        data = load_worlds(args.worlds_file)
-    except WorldsFileError as e:
-        raise _Failure(str(e)) from None
+    if args.generate is not None:
+        if args.worlds_file is not None:
+            raise _Failure("--generate and --worlds-file exclude each other")
+        from fuzzyavoid.worldgen import generate_worlds
+
+        try:
+            data = generate_worlds(args.generate, 0 if args.seed is None else args.seed)
+        except ValueError as e:
+            name, _, rest = str(e).partition(": ")
+            flag = {"count": "--generate", "seed": "--seed"}.get(name, name)
+            raise _Failure(f"{flag}: {rest}") from None
+    elif args.seed is not None:
+        raise _Failure("--seed needs --generate")
+    else:
+        try:
+            data = load_worlds(args.worlds_file)
+        except WorldsFileError as e:
+            raise _Failure(str(e)) from None
     header = {k: v for k, v in data.items() if k != "worlds"}
     for mode, v, ds in cells[:1]:  # the file's own header (start, goal, cylinder radius)
         try:
@@ -696,7 +725,11 @@ def _cmd_barn(args: argparse.Namespace, stdout: TextIO, stderr: TextIO) -> int:
             out.close()
     if args.grid:
         sel = args.worlds or "all"
-        fname = Path(args.worlds_file or "worlds.json").name
+        fname = (
+            f"generated worlds (seed {args.seed or 0})"
+            if args.generate is not None
+            else Path(args.worlds_file or "worlds.json").name
+        )
         sets = ", ".join(f"{k}={v!r}" for k, v in settings.items()) or "none"
         title = (
             f"BARN: {len(positions)} worlds ({sel}) of {fname}; Jackal footprint (2 circles "
