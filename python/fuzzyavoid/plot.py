@@ -147,6 +147,12 @@ def _draw_obstacle(ax: Axes, o: Obstacle, *, alpha: float = 1.0, color: str | No
         )
 
 
+#: Worlds with more obstacles than this get labels only on the closest ones ...
+MAX_LABELS = 12
+#: ... this many.
+CLOSEST_LABELS = 3
+
+
 def _label_obstacle(
     ax: Axes, o: Obstacle, clearance: float | None, toward: Sequence[float]
 ) -> None:
@@ -210,12 +216,17 @@ def draw_world(
 ) -> None:
     """Draw the obstacles of ``scenario`` (moving ones at time ``t``), the start and the goal
     (with its tolerance) on ``ax``; label each obstacle with its name and, when given, its
-    minimum clearance."""
+    minimum clearance (in a world of more than :data:`MAX_LABELS` obstacles, only the
+    :data:`CLOSEST_LABELS` closest ones, when the clearances are given)."""
     from matplotlib.patches import Circle
 
+    labelled = {o.name for o in scenario.obstacles}
+    if len(scenario.obstacles) > MAX_LABELS:
+        ranked = sorted((clearance or {}).items(), key=lambda kv: kv[1])
+        labelled = {name for name, _ in ranked[:CLOSEST_LABELS]}
     for o in scenario.obstacles:
         _draw_obstacle(ax, o.at(t))
-        if labels:
+        if labels and o.name in labelled:
             c = None if clearance is None else clearance.get(o.name)
             _label_obstacle(ax, o, c, scenario.start)
     gx, gy = scenario.goal
@@ -332,7 +343,12 @@ def plot_trajectory(
     from matplotlib.colors import Normalize
 
     traj = result.trajectory
+    if result.navigation is not None:
+        draw_navigation(ax, result.navigation)
     draw_world(ax, scenario, t=0.0, clearance=result.clearance)
+    for k, w in enumerate(scenario.waypoints):
+        ax.plot([w[0]], [w[1]], marker="D", ms=6, color="#2060c0", zorder=6, ls="none")
+        ax.annotate(str(k + 1), w, xytext=(4, 4), textcoords="offset points", fontsize=7)
     circles = scenario.footprint().circle_array()
     t_end = float(traj[-1, 0]) if traj.size else 0.0
     norm = Normalize(vmin=0.0, vmax=max(t_end, 1e-6))
@@ -370,6 +386,37 @@ def plot_trajectory(
     ax.set_title(title if title is not None else _run_title(result), fontsize=10)
 
 
+def draw_navigation(ax: Axes, nav: dict[str, Any]) -> None:
+    """The navigation layer's map (occupied dark, seen free white, unknown light grey),
+    its last path (dashed green) and the carrots it steered to (small orange dots)."""
+    grid = nav.get("grid")
+    if grid is not None:
+        states = np.asarray(grid["states"])
+        n = states.shape[0]
+        ox, oy = grid["origin"]
+        res = float(grid["resolution"])
+        shade = np.where(states < 0, 0.8, np.where(states >= 50, 0.25, 1.0))
+        ax.imshow(
+            shade,
+            origin="lower",
+            cmap="gray",
+            vmin=0.0,
+            vmax=1.0,
+            extent=(ox, ox + n * res, oy, oy + n * res),
+            interpolation="nearest",
+            alpha=0.55,
+            zorder=0,
+        )
+    carrots = np.asarray(nav.get("carrots", np.zeros((0, 2))))
+    if carrots.size:
+        ax.plot(carrots[:, 0], carrots[:, 1], ".", ms=2, color="#e08020", zorder=2,
+                label="carrot")  # fmt: skip
+    path = np.asarray(nav.get("path", np.zeros((0, 2))))
+    if path.size:
+        ax.plot(path[:, 0], path[:, 1], "--", lw=1.2, color="#20a040", zorder=4,
+                label="last plan")  # fmt: skip
+
+
 def _outcome_text(result: Result) -> str:
     """How the episode ended, for titles."""
     return {
@@ -377,13 +424,14 @@ def _outcome_text(result: Result) -> str:
         "collided": f"COLLIDED at {result.time:.1f} s",
         "stuck": f"stuck at {result.time:.1f} s",
         "timeout": f"time limit at {result.time:.1f} s",
+        "unreachable": f"goal unreachable (map) at {result.time:.1f} s",
     }.get(result.outcome, f"{result.outcome} at {result.time:.1f} s")
 
 
 def _run_title(result: Result) -> str:
     """The title line of a run: outcome, minimum clearance, total rotation."""
     return (
-        f"{result.name} (mode {result.mode}): {_outcome_text(result)}, "
+        f"{result.name} (mode {result.mode}): {_outcome_text(result)},\n"
         f"min clearance {result.min_clearance:.2f} m, "
         f"rotation {result.total_rotation_deg:.0f} deg"
     )

@@ -147,10 +147,22 @@ class Result:
     min_speed_limit: float = math.inf
     #: Recoveries of the navigation layer (back off, keep-out, replan); 0 without it.
     recoveries: int = 0
+    #: With the navigation layer on: ``path`` (the last plan, (N, 2) [m]), ``grid`` (the map
+    #: at the end, as ``Simulator.navigation_grid()``) and ``carrots`` (the point steered to
+    #: in each cycle, (T, 2) [m]); None without it.
+    navigation: dict[str, Any] | None = field(default=None, repr=False)
 
     @classmethod
-    def from_sim(cls, d: dict[str, Any], *, name: str, mode: str) -> Result:
-        """Build from the dict returned by ``Simulator.run()``."""
+    def from_sim(
+        cls,
+        d: dict[str, Any],
+        *,
+        name: str,
+        mode: str,
+        navigation: dict[str, Any] | None = None,
+    ) -> Result:
+        """Build from the dict returned by ``Simulator.run()`` (and the navigation layer's
+        ``path``, ``grid`` and ``carrots`` when it was on)."""
         traj = np.asarray(d.get("trajectory", np.zeros((0, 7))), dtype=float)
         if traj.ndim != 2 or (traj.size and traj.shape[1] != len(TRAJECTORY_COLUMNS)):
             traj = traj.reshape(-1, len(TRAJECTORY_COLUMNS))
@@ -172,6 +184,7 @@ class Result:
             interventions=dict(d.get("interventions", {})),
             min_speed_limit=float(d.get("min_speed_limit", math.inf)),
             recoveries=int(d.get("recoveries", 0)),
+            navigation=navigation,
         )
 
     def column(self, name: str) -> np.ndarray:
@@ -253,7 +266,15 @@ def run(scenario: Scenario, *, mode: str | None = None) -> Result:
     overrides the controller mode of the scenario."""
     s = scenario.with_mode(mode)
     sim = make_simulator(s)
-    return Result.from_sim(sim.run(), name=s.name, mode=s.controller.mode)
+    d = sim.run()
+    nav = None
+    if s.navigation.planner != "none":
+        nav = {
+            "path": sim.navigation_path(),
+            "grid": sim.navigation_grid(),
+            "carrots": np.asarray(d.get("carrots", np.zeros((0, 2))), dtype=float),
+        }
+    return Result.from_sim(d, name=s.name, mode=s.controller.mode, navigation=nav)
 
 
 @dataclass(frozen=True, eq=False)

@@ -143,6 +143,13 @@ fn result_dict<'py>(py: Python<'py>, r: &EpisodeResult) -> PyResult<Bound<'py, P
     d.set_item("interventions", interventions_dict(py, &r.interventions)?)?;
     d.set_item("min_speed_limit", r.min_speed_limit)?;
     d.set_item("recoveries", r.recoveries)?;
+    let carrots = if r.carrots.is_empty() {
+        PyArray2::<f64>::zeros(py, [0, 2], false)
+    } else {
+        let rows: Vec<Vec<f64>> = r.carrots.iter().map(|c| c.to_vec()).collect();
+        PyArray2::from_vec2(py, &rows).expect("rows have 2 columns")
+    };
+    d.set_item("carrots", carrots)?;
     let rows: Vec<Vec<f64>> = r
         .trajectory
         .iter()

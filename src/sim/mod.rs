@@ -208,6 +208,9 @@ pub struct EpisodeResult {
     pub min_speed_limit: f64,
     /// Recoveries of the navigation layer (0 without it).
     pub recoveries: u32,
+    /// The point the controller was steered to in each cycle (world frame; the navigation
+    /// layer's carrot, a waypoint or the goal), when the navigation layer is on; else empty.
+    pub carrots: Vec<[f64; 2]>,
     /// The trajectory, from the start pose (t = 0) to the last cycle.
     pub trajectory: Vec<Sample>,
 }
@@ -248,6 +251,8 @@ pub struct Simulation {
     waypoints: Vec<[f64; 2]>,
     /// Index of the next waypoint to pass (`waypoints.len()`: all passed, the goal is next).
     next_waypoint: usize,
+    /// The target of each cycle, when the navigation layer is on.
+    carrots: Vec<[f64; 2]>,
 }
 
 impl Simulation {
@@ -367,6 +372,7 @@ impl Simulation {
             navigator: None,
             waypoints: Vec::new(),
             next_waypoint: 0,
+            carrots: Vec::new(),
         })
     }
 
@@ -477,6 +483,9 @@ impl Simulation {
             None => None,
         };
         let target = guidance.map_or(heading_for, |g| g.target);
+        if self.navigator.is_some() {
+            self.carrots.push(target);
+        }
         let g = [target[0] - x, target[1] - y];
         let goal_robot = [c * g[0] + s * g[1], -s * g[0] + c * g[1]];
         // the base's velocity in the robot frame (odometry)
@@ -663,6 +672,7 @@ impl Simulation {
             interventions: self.controller.interventions(),
             min_speed_limit: self.min_speed_limit,
             recoveries: self.navigator.as_ref().map_or(0, Navigator::recoveries),
+            carrots: self.carrots.clone(),
             trajectory: self.trajectory.clone(),
         }
     }

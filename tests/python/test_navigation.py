@@ -8,6 +8,7 @@ the goal at least as often, with no collision and at least half the safe distanc
 from __future__ import annotations
 
 import copy
+import importlib.util
 import json
 import math
 from pathlib import Path
@@ -262,3 +263,36 @@ def test_the_navigator_names_bad_input() -> None:
         nav.step(ranges, -np.pi, inc, (0.0, 0.0, 0.0), (5.0, 0.0), 0.5)
     with pytest.raises(ValueError, match="^navigation.lookahead"):
         fa.Navigator(s.footprint(), s.params(), navigation={"lookahead": -1.0})
+
+
+@pytest.mark.skipif(
+    importlib.util.find_spec("matplotlib") is None,
+    reason="matplotlib is not installed (pip install 'fuzzyavoid[plot]'); plots cannot be tested",
+)
+def test_the_episode_plot_shows_the_map_the_plan_and_the_carrots(tmp_path: Path) -> None:
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+    from fuzzyavoid import plot
+
+    s = u_trap("grid", "default")
+    r = fa.sim.run(s)
+    assert r.navigation is not None
+    assert r.navigation["carrots"].shape == (r.cycles, 2)
+    assert r.navigation["path"].ndim == 2 and r.navigation["grid"]["states"].ndim == 2
+    fig, ax = plt.subplots()
+    plot.plot_trajectory(ax, s, r)
+    assert len(ax.get_images()) == 1  # the map
+    labels = {line.get_label() for line in ax.get_lines()}
+    assert {"carrot", "last plan"} <= labels
+    plt.close(fig)
+    out = plot.plot_run(s, r, tmp_path / "nav.png")
+    assert out.read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
+    # without the navigation layer: no map drawn
+    plain = fa.sim.run(u_trap("none", "default"))
+    assert plain.navigation is None
+    fig, ax = plt.subplots()
+    plot.plot_trajectory(ax, s, plain)
+    assert not ax.get_images()
+    plt.close(fig)
