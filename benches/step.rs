@@ -222,6 +222,34 @@ fn nav(c: &mut Criterion) {
     g.bench_function("costmap/plan/240", |b| {
         b.iter(|| costs.plan(black_box(start), black_box(CORRIDOR_GOAL), &mut path))
     });
+    costs.plan(start, CORRIDOR_GOAL, &mut path).unwrap();
+    g.bench_function("carrot_in_sight/240", |b| {
+        b.iter(|| fuzzyavoid::nav::carrot_in_sight(black_box(&path), start, 2.0, &costs))
+    });
+    // the navigator's cycle: the scan into the map and the carrot (no replan: the next plan is
+    // due a second later), and a cycle that also rebuilds the costs and replans
+    let fp = arm_robot(45.0, 45.0);
+    let ctrl = Controller::new(fp, params(Mode::Default, 720)).unwrap();
+    let config = fuzzyavoid::nav::NavConfig {
+        recovery: false,
+        ..fuzzyavoid::nav::NavConfig::DEFAULT
+    };
+    let mut nav = fuzzyavoid::nav::Navigator::for_controller(&ctrl, config).unwrap();
+    nav.goal_for(CORRIDOR_POSE, &scan, 0.0, CORRIDOR_GOAL)
+        .unwrap();
+    let mut t = 0.0;
+    g.bench_function("navigator/cycle/1440", |b| {
+        b.iter(|| {
+            t += 1e-9;
+            nav.goal_for(CORRIDOR_POSE, black_box(&scan), t, CORRIDOR_GOAL)
+        })
+    });
+    g.bench_function("navigator/replan/1440", |b| {
+        b.iter(|| {
+            t += 1.0;
+            nav.goal_for(CORRIDOR_POSE, black_box(&scan), t, CORRIDOR_GOAL)
+        })
+    });
     g.finish();
 }
 
