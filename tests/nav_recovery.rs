@@ -435,3 +435,31 @@ fn bad_waypoints_are_named() {
     }
     assert!(s.waypoints().is_empty());
 }
+
+#[test]
+fn a_window_smaller_than_the_footprint_is_refused() {
+    use fuzzyavoid::nav::Navigator;
+    let small = NavConfig {
+        size: 0.6,
+        ..NavConfig::DEFAULT
+    };
+    let e = Navigator::new(&jackal(), 0.1, small).unwrap_err();
+    assert_eq!(e.argument(), "size", "{e}");
+    let mut s = simulation(
+        World::new(vec![]).unwrap(),
+        [0.0; 3],
+        EpisodeConfig::new([2.0, 0.0]),
+        jackal_params(),
+    );
+    assert_eq!(
+        s.set_navigation(Some(small)).unwrap_err().argument(),
+        "size"
+    );
+    assert!(s.navigator().is_none());
+    // just large enough: 2 (reach + d_s) + 2 cells
+    let fits = NavConfig {
+        size: 2.0 * (jackal().reach() + 0.1) + 0.1 + 1e-9,
+        ..NavConfig::DEFAULT
+    };
+    assert!(Navigator::new(&jackal(), 0.1, fits).is_ok());
+}

@@ -10,7 +10,7 @@ from collections.abc import Mapping
 from pathlib import Path
 from typing import Any
 
-from ._core import Controller
+from ._core import Controller, Navigator
 from ._polygons import (
     _polygon_area,
     _self_intersection,
@@ -424,6 +424,14 @@ def _check_native(s: Scenario) -> None:
     except (ValueError, TypeError) as e:
         key, reason = native_error_key(str(e), "controller")
         raise ScenarioError(key, reason) from None
+    nav = s.navigation.simulator_arg()
+    if nav is not None:
+        try:
+            Navigator(fp, s.params(), navigation=nav)
+        except (ValueError, TypeError) as e:
+            head, _, reason = str(e).partition(": ")
+            key = head if head.startswith("navigation.") else f"navigation.{head}"
+            raise ScenarioError(key, reason) from None
 
 
 def _check_start_goal(s: Scenario) -> None:

@@ -11,7 +11,7 @@ use super::{
     carrot, carrot_in_sight, remaining_length, CostConfig, Costmap, GridConfig, OccupancyGrid,
 };
 use crate::controller::{Command, Controller};
-use crate::error::{finite, non_negative, positive, Result};
+use crate::error::{finite, non_negative, positive, Error, Result};
 use crate::footprint::Footprint;
 use crate::scan::LaserScan;
 
@@ -177,10 +177,23 @@ impl Navigator {
     /// the controller passes, with the right heading and `d_s` each side: a path through a
     /// narrower one would have the controller dither in front of it); soft out to the
     /// footprint's reach plus the inflation. Errors: a bad field of
-    /// `config`, a non-finite or negative `safe_distance` (named).
+    /// `config`, a non-finite or negative `safe_distance` (named), a window (`size`) smaller
+    /// than the footprint's reach plus `d_s` on each side, plus a cell.
     pub fn new(footprint: &Footprint, safe_distance: f64, config: NavConfig) -> Result<Self> {
         config.validate()?;
         non_negative("safe_distance", safe_distance)?;
+        // the window must hold the footprint with its soft band round it, and room to move
+        let least = 2.0 * (footprint.reach() + safe_distance) + 2.0 * config.resolution;
+        if config.size < least {
+            return Err(Error::invalid(
+                "size",
+                format!(
+                    "the map's window ({} m) must hold the footprint with d_s round it: at \
+                     least {least:.3} m",
+                    config.size
+                ),
+            ));
+        }
         let inscribed = 0.5 * footprint.min_width() + safe_distance;
         let band = footprint.reach() + config.inflation.unwrap_or(safe_distance);
         let costs = Costmap::new(CostConfig {

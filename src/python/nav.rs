@@ -39,7 +39,8 @@ impl PyNavigator {
         let s = safety.map(|s| s.inner).unwrap_or_default();
         let controller =
             Controller::with_safety(footprint.inner.clone(), p, s).map_err(value_error)?;
-        let nav = Navigator::for_controller(&controller, config).map_err(value_error)?;
+        let nav = Navigator::for_controller(&controller, config)
+            .map_err(|e| PyValueError::new_err(format!("navigation.{e}")))?;
         Ok(PyNavigator { controller, nav })
     }
 

@@ -262,7 +262,9 @@ impl PySimulator {
         };
         let mut inner =
             Simulation::new(fp, ctrl, world, start, lidar, motion, episode).map_err(value_error)?;
-        inner.set_navigation(navigation).map_err(value_error)?;
+        inner
+            .set_navigation(navigation)
+            .map_err(|e| PyValueError::new_err(format!("navigation.{e}")))?;
         inner.set_waypoints(route).map_err(value_error)?;
         Ok(PySimulator { inner })
     }

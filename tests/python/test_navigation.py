@@ -105,6 +105,11 @@ def test_the_table_defaults_and_round_trips() -> None:
         pytest.param({"inflation": -0.1}, "navigation.inflation: must be >= 0", id="F18-inflation"),
         pytest.param({"foo": 1}, "navigation.foo: unknown key", id="F18-unknown-key"),
         pytest.param(
+            {"planner": "grid", "size": 0.6},
+            "navigation.size: the map's window (0.6 m) must hold the footprint",
+            id="F18-window-smaller-than-the-footprint",
+        ),
+        pytest.param(
             {"recovery": 1}, "navigation.recovery: expected true or false", id="F18-recovery"
         ),
     ],
