@@ -386,6 +386,11 @@ def plot_trajectory(
     ax.set_title(title if title is not None else _run_title(result), fontsize=10)
 
 
+def _no_points() -> np.ndarray:
+    """An empty (0, 2) array of points."""
+    return np.zeros((0, 2))
+
+
 def draw_navigation(ax: Axes, nav: dict[str, Any]) -> None:
     """The navigation layer's map (occupied dark, seen free white, unknown light grey),
     its last path (dashed green) and the carrots it steered to (small orange dots)."""
@@ -407,11 +412,11 @@ def draw_navigation(ax: Axes, nav: dict[str, Any]) -> None:
             alpha=0.55,
             zorder=0,
         )
-    carrots = np.asarray(nav.get("carrots", np.zeros((0, 2))))
+    carrots = np.asarray(nav.get("carrots", _no_points()))
     if carrots.size:
         ax.plot(carrots[:, 0], carrots[:, 1], ".", ms=2, color="#e08020", zorder=2,
                 label="carrot")  # fmt: skip
-    path = np.asarray(nav.get("path", np.zeros((0, 2))))
+    path = np.asarray(nav.get("path", _no_points()))
     if path.size:
         ax.plot(path[:, 0], path[:, 1], "--", lw=1.2, color="#20a040", zorder=4,
                 label="last plan")  # fmt: skip
@@ -631,7 +636,9 @@ def save_gif(
     dpi: int = 80,
 ) -> Path:
     """Write an animated GIF of the run (one frame per cycle, thinned to at most
-    ``max_frames``; played at ``fps`` frames per second) with matplotlib's PillowWriter."""
+    ``max_frames``; played at ``fps`` frames per second) with matplotlib's PillowWriter. With
+    the navigation layer on, the map at the end is the background and each frame shows the
+    carrot the controller was steering to."""
     _require_matplotlib()
     try:
         from matplotlib.animation import PillowWriter
@@ -651,7 +658,12 @@ def save_gif(
     ax = fig.add_subplot()
     static = [o for o in scenario.obstacles if not o.moving]
     moving = [o for o in scenario.obstacles if o.moving]
+    nav = result.navigation
+    carrots = _no_points() if nav is None else np.asarray(nav.get("carrots", _no_points()))
+    if nav is not None:
+        draw_navigation(ax, {"grid": nav.get("grid")})
     draw_world(ax, dataclasses.replace(scenario, obstacles=tuple(static)), labels=True)
+    (carrot,) = ax.plot([], [], "o", ms=5, color="#e08020", zorder=7)
     ax.set_xlim(x0, x1)
     ax.set_ylim(y0, y1)
     ax.grid(True, lw=0.3, alpha=0.5)
@@ -668,6 +680,10 @@ def save_gif(
             dynamic = []
             t = float(traj[i, 0])
             trail.set_data(traj[: i + 1, 1], traj[: i + 1, 2])
+            if len(carrots):
+                # the carrot of the cycle that starts at this sample
+                k = min(i, len(carrots) - 1)
+                carrot.set_data([carrots[k, 0]], [carrots[k, 1]])
             dynamic += draw_robot(ax, circles, traj[i, 1:4], color=_PATH, lw=1.5)
             for o in moving:
                 before = len(ax.patches)

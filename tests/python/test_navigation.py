@@ -294,6 +294,8 @@ def test_the_episode_plot_shows_the_map_the_plan_and_the_carrots(tmp_path: Path)
     plt.close(fig)
     out = plot.plot_run(s, r, tmp_path / "nav.png")
     assert out.read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
+    gif = plot.save_gif(s, r, tmp_path / "nav.gif", max_frames=4)
+    assert gif.read_bytes()[:6] in (b"GIF89a", b"GIF87a")
     # without the navigation layer: no map drawn
     plain = fa.sim.run(u_trap("none", "default"))
     assert plain.navigation is None
