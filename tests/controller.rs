@@ -142,20 +142,22 @@ fn errors_name_the_argument() {
     assert_eq!(e.argument(), "directions");
     assert!(Footprint::from_circles(vec![]).is_err());
     let ranges = vec![2.0; 360];
-    let scan = fuzzyavoid::LaserScan {
-        ranges: &ranges,
-        angle_min: -std::f64::consts::PI,
-        angle_increment: std::f64::consts::PI / 180.0,
-        range_min: 0.0,
-        range_max: 4.0,
-        mount: None,
-    };
+    let scan = full_scan(&ranges);
     for bad in [f64::NAN, -1.0] {
         let e = c
             .step_scan_toward(&scan, [1.0, 0.0], bad, None)
             .unwrap_err();
         assert_eq!(e.argument(), "distance");
     }
+}
+
+/// A full-circle scan of `ranges` from -pi, 4 m range.
+fn full_scan(ranges: &[f64]) -> fuzzyavoid::LaserScan<'_> {
+    let n = ranges.len() as f64;
+    let mut scan =
+        fuzzyavoid::LaserScan::new(ranges, -std::f64::consts::PI, std::f64::consts::TAU / n);
+    scan.range_max = 4.0;
+    scan
 }
 
 #[test]
@@ -171,14 +173,7 @@ fn stepping_toward_a_target_at_its_own_distance_is_the_plain_step() {
             }
         })
         .collect();
-    let scan = fuzzyavoid::LaserScan {
-        ranges: &ranges,
-        angle_min: -std::f64::consts::PI,
-        angle_increment: std::f64::consts::PI / 360.0,
-        range_min: 0.0,
-        range_max: 4.0,
-        mount: None,
-    };
+    let scan = full_scan(&ranges);
     for mode in [fuzzyavoid::Mode::Default, fuzzyavoid::Mode::Paper] {
         let params = Params {
             mode,

@@ -8,6 +8,10 @@ use fuzzyavoid::sim::{
 };
 use fuzzyavoid::{Circle, Controller, Footprint, Params};
 
+#[path = "common/grids.rs"]
+mod grids;
+use grids::{new_lidar, observe, scan_of};
+
 fn jackal() -> Footprint {
     Footprint::from_circles(vec![
         Circle::new([0.127, 0.0], 0.25).unwrap(),
@@ -22,6 +26,11 @@ fn jackal_params() -> Params {
         safe_distance: 0.1,
         ..Params::default()
     }
+}
+
+/// A circular post named "post".
+fn post(center: [f64; 2], radius: f64) -> Obstacle {
+    Obstacle::new("post", ObstacleShape::Circle { center, radius }).unwrap()
 }
 
 fn wall(name: &str, a: [f64; 2], b: [f64; 2]) -> Obstacle {
@@ -236,23 +245,16 @@ fn a_robot_that_stops_moving_is_recovered_then_given_up_on() {
     ])
     .unwrap();
     let mut nav = Navigator::new(&jackal(), 0.1, NavConfig::DEFAULT).unwrap();
-    let mut lidar = fuzzyavoid::sim::Lidar::new(LidarConfig::default()).unwrap();
+    let mut lidar = new_lidar(LidarConfig::default().range_max);
     let goal = [6.0, 0.0];
     let (mut first, mut blocks, mut backed) = (None, 0, false);
     for k in 0..800 {
         let t = k as f64 * 0.1;
         let pose = [(0.05 * k as f64).min(1.0), 0.0, 0.0];
-        lidar.scan(&world, pose, t);
-        let (a0, inc) = lidar.angles();
-        let scan = fuzzyavoid::LaserScan {
-            ranges: lidar.ranges(),
-            angle_min: a0,
-            angle_increment: inc,
-            range_min: 0.0,
-            range_max: lidar.config().range_max,
-            mount: None,
-        };
-        let g = nav.goal_for(pose, &scan, t, goal).unwrap();
+        let ranges = lidar.scan(&world, pose, t).to_vec();
+        let g = nav
+            .goal_for(pose, &scan_of(&lidar, &ranges), t, goal)
+            .unwrap();
         if nav.state() == NavState::BackingOff {
             backed = true;
             // the back-off point is behind the robot, on the way it came
@@ -280,38 +282,20 @@ fn a_robot_that_stops_moving_is_recovered_then_given_up_on() {
 #[test]
 fn the_carrot_stays_in_line_of_sight_round_a_corner() {
     use fuzzyavoid::nav::{CostConfig, Costmap, GridConfig, OccupancyGrid};
-    // a post at (1, 0.45); the path goes right of it then bends up past it
-    let world = World::new(vec![Obstacle::new(
-        "post",
-        ObstacleShape::Circle {
-            center: [1.0, 0.6],
-            radius: 0.1,
-        },
-    )
-    .unwrap()])
-    .unwrap();
+    // a post at (1, 0.6); the path goes under it, then bends up past it
+    let world = World::new(vec![post([1.0, 0.6], 0.1)]).unwrap();
     let mut grid = OccupancyGrid::new(GridConfig {
         resolution: 0.05,
         size: 6.0,
         ..GridConfig::default()
     })
     .unwrap();
-    let mut lidar = fuzzyavoid::sim::Lidar::new(LidarConfig::default()).unwrap();
+    let mut lidar = new_lidar(LidarConfig::default().range_max);
     for (k, pose) in [[0.0, 0.0, 0.0], [1.6, 0.0, 0.0], [1.6, 1.2, 0.0]]
-        .iter()
+        .into_iter()
         .enumerate()
     {
-        lidar.scan(&world, *pose, 0.0);
-        let (a0, inc) = lidar.angles();
-        let scan = fuzzyavoid::LaserScan {
-            ranges: lidar.ranges(),
-            angle_min: a0,
-            angle_increment: inc,
-            range_min: 0.0,
-            range_max: lidar.config().range_max,
-            mount: None,
-        };
-        grid.insert_scan(*pose, &scan, k as f64 * 0.1).unwrap();
+        observe(&mut grid, &mut lidar, &world, pose, k as f64 * 0.1);
     }
     let mut costs = Costmap::new(CostConfig {
         inscribed: 0.35,
@@ -348,14 +332,7 @@ fn nav_states_read_well() {
 
 #[test]
 fn a_waypoint_route_is_followed_in_order_with_and_without_the_planner() {
-    let post = Obstacle::new(
-        "post",
-        ObstacleShape::Circle {
-            center: [3.0, 0.0],
-            radius: 0.3,
-        },
-    )
-    .unwrap();
+    let post = post([3.0, 0.0], 0.3);
     let world = World::new(vec![post]).unwrap();
     let route = vec![[2.0, 1.5], [4.0, -1.5]];
     let goal = [6.0, 0.0];
@@ -414,15 +391,7 @@ fn the_goal_counts_only_after_the_last_waypoint() {
 
 #[test]
 fn bad_waypoints_are_named() {
-    let world = World::new(vec![Obstacle::new(
-        "post",
-        ObstacleShape::Circle {
-            center: [3.0, 0.0],
-            radius: 0.3,
-        },
-    )
-    .unwrap()])
-    .unwrap();
+    let world = World::new(vec![post([3.0, 0.0], 0.3)]).unwrap();
     let mut s = simulation(
         world,
         [0.0; 3],

@@ -335,21 +335,18 @@ impl Navigator {
             self.monitor.new_goal();
             replan = true;
         }
-        if self.state.is_final() {
-            self.grid.insert_scan(pose, scan, time)?;
-            return Ok(self.hand(to_goal));
-        }
-        if self.config.recovery
+        // (a recovery clears the map near the robot before this scan goes in)
+        if !self.state.is_final()
+            && self.config.recovery
             && self.monitor.observe(here, time, d_goal)
             && d_goal > self.config.lookahead
         {
             replan |= self.recover(here, time);
-            if self.state.is_final() {
-                self.grid.insert_scan(pose, scan, time)?;
-                return Ok(self.hand(to_goal));
-            }
         }
         self.grid.insert_scan(pose, scan, time)?;
+        if self.state.is_final() {
+            return Ok(self.hand(to_goal));
+        }
         let due = self
             .last_plan
             .is_none_or(|t| time - t >= self.config.replan_period - 1e-9);

@@ -579,9 +579,14 @@ pub fn carrot_in_sight(
         Some(c) if c == LETHAL => LETHAL,
         _ => 1.0,
     };
+    let first = *path.first()?;
+    if path.len() == 1 {
+        return Some(first);
+    }
+    let nearest = nearest_on(path, position);
     let mut k = n;
     loop {
-        let p = carrot(path, position, (k as f64 * step).min(lookahead))?;
+        let p = point_along(path, nearest, (k as f64 * step).min(lookahead));
         if k <= 1 || costs.segment_ok(position, p, limit) {
             return Some(p);
         }
@@ -596,7 +601,12 @@ pub fn carrot(path: &[[f64; 2]], position: [f64; 2], lookahead: f64) -> Option<[
     if path.len() == 1 {
         return Some(first);
     }
-    let (mut i, t) = nearest_on(path, position);
+    Some(point_along(path, nearest_on(path, position), lookahead))
+}
+
+/// The point `lookahead` metres \[m\] along `path` (at least two points) beyond the point at
+/// fraction `t` of segment `i` (the path's end when it is shorter).
+fn point_along(path: &[[f64; 2]], (mut i, t): (usize, f64), lookahead: f64) -> [f64; 2] {
     let seg_len = |i: usize| {
         let (a, b) = (path[i], path[i + 1]);
         ((b[0] - a[0]).powi(2) + (b[1] - a[1]).powi(2)).sqrt()
@@ -607,7 +617,7 @@ pub fn carrot(path: &[[f64; 2]], position: [f64; 2], lookahead: f64) -> Option<[
         if left <= l || i + 2 == path.len() {
             let f = if l > 0.0 { (left / l).min(1.0) } else { 1.0 };
             let (a, b) = (path[i], path[i + 1]);
-            return Some([a[0] + f * (b[0] - a[0]), a[1] + f * (b[1] - a[1])]);
+            return [a[0] + f * (b[0] - a[0]), a[1] + f * (b[1] - a[1])];
         }
         left -= l;
         i += 1;

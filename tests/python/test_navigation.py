@@ -71,14 +71,9 @@ def test_the_table_defaults_and_round_trips() -> None:
     }
     s = Scenario.from_dict(d)
     assert Scenario.from_toml(s.to_toml()) == s
-    assert s.simulator_kwargs()["navigation"] == {
-        "resolution": 0.1,
-        "size": 20.0,
-        "replan_period": 0.5,
-        "lookahead": 1.5,
-        "inflation": 0.3,
-        "recovery": False,
-    }
+    # the simulator gets every key of the table but the planner's name
+    expected = {k: v for k, v in d["navigation"].items() if k != "planner"}
+    assert s.simulator_kwargs()["navigation"] == expected
 
 
 @pytest.mark.parametrize(

@@ -9,13 +9,14 @@ from __future__ import annotations
 
 import dataclasses
 import math
-from typing import Any, Callable
+from typing import Any
 
 import fuzzyavoid as fa
 import numpy as np
 import pytest
 from fuzzyavoid.scenario import SafetySpec, Scenario, ScenarioError, SensorSpec
 from fuzzyavoid.sim import make_simulator
+from helpers import raises
 from hypothesis import example, given, note, settings
 from hypothesis import strategies as st
 
@@ -31,15 +32,6 @@ pose = [0.0, 0.0, 0.0]
 [goal]
 position = [3.0, 0.0]
 """
-
-
-def raises(exc: type[BaseException], arg: str, fn: Callable[[], Any]) -> BaseException:
-    """``fn()`` raises exactly ``exc`` with a message that starts with ``arg``."""
-    with pytest.raises(exc) as info:
-        fn()
-    assert type(info.value) is exc, f"{type(info.value).__name__}: {info.value}"
-    assert str(info.value).startswith(arg), str(info.value)
-    return info.value
 
 
 # --------------------------------------------------------------------------------------------
