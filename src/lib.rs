@@ -22,6 +22,29 @@
 //! assert!(cmd.speed > 0.0 && cmd.speed <= 0.5);
 //! # Ok::<(), fuzzyavoid::Error>(())
 //! ```
+//!
+//! A whole run is a scenario file (`docs/scenario-format.md`), read by [`scenario::Scenario`]:
+//! it builds the footprint, the controller with its safety layer, and the simulated episode.
+//!
+//! ```
+//! use fuzzyavoid::scenario::Scenario;
+//! let s = Scenario::from_toml(r#"
+//!     obstacles = [{ kind = "segment", points = [[-1.0, 1.2], [9.0, 1.2]] }]
+//!     [controller]
+//!     v_max = 0.8
+//!     [start]
+//!     pose = [0.0, 0.0, 0.0]
+//!     [goal]
+//!     position = [6.0, 0.0]
+//! "#)?;
+//! let fp = s.footprint()?;                 // the paper's robot: body and two arms
+//! assert_eq!(fp.circles().len(), 3);
+//! let mut ctrl = s.controller(None)?;       // its parameters, in the file's mode
+//! let wall: Vec<[f64; 2]> = (0..40).map(|i| [-1.0 + 0.1 * i as f64, 1.2]).collect();
+//! let cmd = ctrl.step(&wall, s.episode.goal)?;
+//! assert!(cmd.speed > 0.0 && cmd.speed <= 0.8);
+//! # Ok::<(), Box<dyn std::error::Error>>(())
+//! ```
 
 // Index loops over several parallel grid arrays read better than zipped iterators here.
 #![allow(clippy::needless_range_loop)]
@@ -39,6 +62,7 @@ pub mod params;
 pub mod rotational;
 pub mod safety;
 pub mod scan;
+pub mod scenario;
 pub mod sim;
 pub mod simd;
 pub mod translational;

@@ -25,6 +25,10 @@ __all__ = [
     "Navigator",
     "Simulator",
     "NAVIGATION_DEFAULTS",
+    "SCENARIO_TOP_KEYS",
+    "SCENARIO_KIND_KEYS",
+    "SCENARIO_DEPARTURES",
+    "parse_scenario",
     "__version__",
 ]
 
@@ -32,6 +36,17 @@ __version__: str
 #: NavConfig::DEFAULT: resolution [m], size [m], replan_period [s], lookahead [m],
 #: inflation [m] (None: the controller's safe_distance).
 NAVIGATION_DEFAULTS: dict[str, float | None]
+#: The scenario format's top-level keys, in the parser's order.
+SCENARIO_TOP_KEYS: tuple[str, ...]
+#: Obstacle kind -> the keys it takes besides ``name`` and ``kind``.
+SCENARIO_KIND_KEYS: dict[str, tuple[str, ...]]
+#: The ``[controller.departures]`` switches, in the order of the crate's ``Departures``.
+SCENARIO_DEPARTURES: tuple[str, ...]
+
+def parse_scenario(data: dict[str, Any], source: str = "<dict>") -> dict[str, Any]:
+    """Parse and check a TOML-shaped scenario dict with the crate's parser; the checked
+    scenario as plain values (SI units, radians). ``ValueError((key, problem))`` on the first
+    problem (``fuzzyavoid.Scenario.from_dict`` turns it into a ``ScenarioError``)."""
 
 # private aliases (not in the extension, so stubtest skips them)
 _ArrayLike = npt.ArrayLike

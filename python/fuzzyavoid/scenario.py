@@ -68,9 +68,18 @@ from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
 
-from ._core import NAVIGATION_DEFAULTS, Arm, Footprint, Params, Safety
-from ._polygons import _inside_polygon, _segment_distance
-from ._scenario_table import Point, ScenarioError, _deg, _dump_toml
+from ._core import (
+    SCENARIO_DEPARTURES,
+    SCENARIO_KIND_KEYS,
+    SCENARIO_TOP_KEYS,
+    Arm,
+    Footprint,
+    Params,
+    Safety,
+    parse_scenario,
+)
+from ._polygons import Point, _inside_polygon, _segment_distance
+from ._scenario_table import ScenarioError, _deg, _dump_toml
 
 if sys.version_info >= (3, 11):
     import tomllib as _toml
@@ -96,11 +105,19 @@ __all__ = [
 ]
 
 #: The default mode's departure switches (docs/ALGORITHM.md), as ``Params`` keywords.
-DEPARTURES: tuple[str, ...] = tuple(Params().departures)
+DEPARTURES: tuple[str, ...] = tuple(SCENARIO_DEPARTURES)
+
+#: Every default of the format, from the native parser (the one place they are written): the
+#: view of the minimal scenario.
+_D: dict[str, Any] = parse_scenario(
+    {"obstacles": [], "start": {"pose": [0.0, 0.0, 0.0]}, "goal": {"position": [1.0, 0.0]}},
+    "<defaults>",
+)
+_ARM: dict[str, Any] = _D["robot"]["arms"][0]
 
 
 #: Obstacle kinds a scenario may use.
-OBSTACLE_KINDS: tuple[str, ...] = ("circle", "box", "polygon", "segment", "polyline")
+OBSTACLE_KINDS: tuple[str, ...] = tuple(SCENARIO_KIND_KEYS)
 
 _SCENARIO_PACKAGE = "fuzzyavoid"
 _SCENARIO_DIR = "scenarios"
@@ -118,9 +135,9 @@ class ArmSpec:
 
     side: str
     axis: Point
-    length: float = 0.25
-    radius: float = 0.25
-    angle: float = math.radians(45.0)
+    length: float = _ARM["length"]
+    radius: float = _ARM["radius"]
+    angle: float = _ARM["angle"]
 
     def arm(self) -> Arm:
         """The native :class:`fuzzyavoid.Arm`."""
@@ -137,10 +154,7 @@ class CircleSpec:
 
 def _paper_arms() -> tuple[ArmSpec, ...]:
     """The paper's two arms (Table 1) at 45 deg (Table 3)."""
-    return (
-        ArmSpec("left", (0.0, 0.25)),
-        ArmSpec("right", (0.0, -0.25)),
-    )
+    return tuple(ArmSpec(**a) for a in _D["robot"]["arms"])
 
 
 @dataclass(frozen=True)
@@ -150,8 +164,8 @@ class RobotSpec:
     The default is the paper's proposed robot (Table 3): body 0.35 m, arms at 45 deg.
     """
 
-    body_radius: float = 0.35
-    body_center: Point = (0.0, 0.0)
+    body_radius: float = _D["robot"]["body_radius"]
+    body_center: Point = _D["robot"]["body_center"]
     arms: tuple[ArmSpec, ...] = field(default_factory=_paper_arms)
     circles: tuple[CircleSpec, ...] | None = None
 
@@ -168,16 +182,16 @@ class RobotSpec:
 class ControllerSpec:
     """Controller parameters (the ``Params`` keywords); SI units, ``omega_max`` in rad/s."""
 
-    safe_distance: float = 0.2
-    t_threshold: float = 2.0
-    r_threshold: float = 2.0
-    t_eta: float = 0.2
-    r_eta: float = 0.2
-    v_max: float = 0.5
-    omega_max: float = math.radians(60.0)
-    rotation: bool = True
-    directions: int = 720
-    mode: str = "default"
+    safe_distance: float = _D["controller"]["safe_distance"]
+    t_threshold: float = _D["controller"]["t_threshold"]
+    r_threshold: float = _D["controller"]["r_threshold"]
+    t_eta: float = _D["controller"]["t_eta"]
+    r_eta: float = _D["controller"]["r_eta"]
+    v_max: float = _D["controller"]["v_max"]
+    omega_max: float = _D["controller"]["omega_max"]
+    rotation: bool = _D["controller"]["rotation"]
+    directions: int = _D["controller"]["directions"]
+    mode: str = _D["controller"]["mode"]
     #: Default-mode departure switches set in ``[controller.departures]`` (name, on), e.g.
     #: ``(("travel_distance", False),)``; the ones not given keep the mode's choice.
     departures: tuple[tuple[str, bool], ...] = ()
@@ -204,9 +218,9 @@ class MotionSpec:
     """Kinematic limits of the simulated robot: ``a_max`` [m/s^2] (norm of the translational
     acceleration), ``alpha_max`` [rad/s^2], control cycle ``dt`` [s]."""
 
-    a_max: float = 0.5
-    alpha_max: float = math.radians(60.0)
-    dt: float = 0.1
+    a_max: float = _D["motion"]["a_max"]
+    alpha_max: float = _D["motion"]["alpha_max"]
+    dt: float = _D["motion"]["dt"]
 
 
 @dataclass(frozen=True)
@@ -214,19 +228,15 @@ class SensorSpec:
     """The simulated lidar: ``beams`` spread over ``fov`` [rad] centred on the robot's front,
     ``range_max`` [m], Gaussian range noise ``noise_std`` [m] drawn from ``seed``."""
 
-    beams: int = 1440
-    fov: float = 2.0 * math.pi
-    range_max: float = 4.0
-    noise_std: float = 0.0
-    seed: int = 0
+    beams: int = _D["sensor"]["beams"]
+    fov: float = _D["sensor"]["fov"]
+    range_max: float = _D["sensor"]["range_max"]
+    noise_std: float = _D["sensor"]["noise_std"]
+    seed: int = _D["sensor"]["seed"]
     #: Fraction of beams dropped at random per scan, in [0, 1); a dropped beam reads NaN.
-    dropout: float = 0.0
+    dropout: float = _D["sensor"]["dropout"]
     #: ``(t_start, t_end)`` [s]: every beam reads NaN in that window; None: no blackout.
     blackout: tuple[float, float] | None = None
-
-
-#: The safety layer's defaults, as the extension defines them (one place for them).
-_SAFETY_DEFAULTS: dict[str, Any] = Safety().as_dict()
 
 
 @dataclass(frozen=True)
@@ -238,14 +248,14 @@ class SafetySpec:
     for ``blind_time`` [s] within ``blind_half_angle`` [rad] of the motion. The motion limits
     are those of ``[motion]``."""
 
-    governor: bool = _SAFETY_DEFAULTS["governor"]
-    window: bool = _SAFETY_DEFAULTS["window"]
-    braking: bool = _SAFETY_DEFAULTS["braking"]
-    margin: float = _SAFETY_DEFAULTS["margin"]
-    latency: float = _SAFETY_DEFAULTS["latency"]
-    sectors: int = _SAFETY_DEFAULTS["sectors"]
-    blind_time: float = _SAFETY_DEFAULTS["blind_time"]
-    blind_half_angle: float = _SAFETY_DEFAULTS["blind_half_angle"]
+    governor: bool = _D["safety"]["governor"]
+    window: bool = _D["safety"]["window"]
+    braking: bool = _D["safety"]["braking"]
+    margin: float = _D["safety"]["margin"]
+    latency: float = _D["safety"]["latency"]
+    sectors: int = _D["safety"]["sectors"]
+    blind_time: float = _D["safety"]["blind_time"]
+    blind_half_angle: float = _D["safety"]["blind_half_angle"]
 
     def safety(self, motion: MotionSpec | None = None) -> Safety:
         """The native :class:`fuzzyavoid.Safety` (with the limits of ``motion``)."""
@@ -265,10 +275,6 @@ class SafetySpec:
         )
 
 
-#: The navigation layer's defaults, as the native layer has them.
-_NAV_DEFAULTS: dict[str, Any] = NAVIGATION_DEFAULTS
-
-
 @dataclass(frozen=True)
 class NavigationSpec:
     """The navigation layer (``[navigation]``): ``planner = "grid"`` builds a rolling map from
@@ -281,13 +287,13 @@ class NavigationSpec:
     stops making progress, and ends the episode ``"stuck"`` when that does not help, or
     ``"unreachable"`` when the map closes the goal off."""
 
-    planner: str = "none"
-    resolution: float = _NAV_DEFAULTS["resolution"]
-    size: float = _NAV_DEFAULTS["size"]
-    replan_period: float = _NAV_DEFAULTS["replan_period"]
-    lookahead: float = _NAV_DEFAULTS["lookahead"]
-    inflation: float | None = _NAV_DEFAULTS["inflation"]
-    recovery: bool = _NAV_DEFAULTS["recovery"]
+    planner: str = _D["navigation"]["planner"]
+    resolution: float = _D["navigation"]["resolution"]
+    size: float = _D["navigation"]["size"]
+    replan_period: float = _D["navigation"]["replan_period"]
+    lookahead: float = _D["navigation"]["lookahead"]
+    inflation: float | None = _D["navigation"]["inflation"]
+    recovery: bool = _D["navigation"]["recovery"]
 
     def simulator_arg(self) -> dict[str, Any] | None:
         """The ``navigation`` argument of ``fuzzyavoid._core.Simulator``."""
@@ -407,12 +413,12 @@ class Scenario:
     sensor: SensorSpec = field(default_factory=SensorSpec)
     safety: SafetySpec = field(default_factory=SafetySpec)
     navigation: NavigationSpec = field(default_factory=NavigationSpec)
-    tolerance: float = 0.1
+    tolerance: float = _D["tolerance"]
     #: Points to pass, in order, before the goal (world frame [m]; ``[goal] waypoints``).
     waypoints: tuple[Point, ...] = ()
-    max_time: float = 120.0
-    stuck_window: float = 10.0
-    stuck_distance: float = 0.05
+    max_time: float = _D["max_time"]
+    stuck_window: float = _D["stuck_window"]
+    stuck_distance: float = _D["stuck_distance"]
     source: str = field(default="", compare=False)
 
     # ---- construction
@@ -456,7 +462,7 @@ class Scenario:
 
         Raises :class:`ScenarioError` naming the key path and the problem.
         """
-        from ._scenario_parse import _parse_scenario  # the parser builds this class
+        from ._scenario_parse import _parse_scenario  # the native parser, viewed as this class
 
         try:
             return _parse_scenario(d, source)
@@ -669,31 +675,12 @@ def load(spec: str | Path) -> Scenario:
 
 
 # --------------------------------------------------------------------------------------------
-# Keys of the format (the parser is fuzzyavoid._scenario_parse)
+# Keys of the format (the native parser's own lists)
 
-_TOP_KEYS = (
-    "name",
-    "description",
-    "robot",
-    "controller",
-    "motion",
-    "sensor",
-    "safety",
-    "navigation",
-    "obstacles",
-    "start",
-    "goal",
-    "run",
-)
+_TOP_KEYS: tuple[str, ...] = tuple(SCENARIO_TOP_KEYS)
 
 
-_KIND_KEYS: dict[str, tuple[str, ...]] = {
-    "circle": ("center", "radius", "velocity"),
-    "box": ("center", "size", "angle", "angle_deg"),
-    "polygon": ("points",),
-    "polyline": ("points",),
-    "segment": ("points",),
-}
+_KIND_KEYS: dict[str, tuple[str, ...]] = dict(SCENARIO_KIND_KEYS)
 
 
 _NATIVE_ARG_SECTION = {

@@ -12,7 +12,8 @@
 //! integer out of range is a `TypeError` / `ValueError` whose message starts with the
 //! argument's name (never a bare `OverflowError`). `docs/BAD_INPUT.md` lists every case.
 //! One file per class: `footprint.rs` (`Arm`, `Footprint`), `params.rs`, `controller.rs`
-//! (`Command`, `Controller`), `safety.rs` (`Safety`, `Governor`), `nav.rs` (`Navigator`), `sim.rs` (`Simulator`).
+//! (`Command`, `Controller`), `safety.rs` (`Safety`, `Governor`), `nav.rs` (`Navigator`), `sim.rs` (`Simulator`),
+//! `scenario.rs` (`parse_scenario`).
 
 mod args;
 mod controller;
@@ -20,6 +21,7 @@ mod footprint;
 mod nav;
 mod params;
 mod safety;
+mod scenario;
 mod sim;
 
 use args::*;
@@ -40,6 +42,7 @@ fn core_module(m: &Bound<'_, PyModule>) -> PyResult<()> {
     safety::register(m)?;
     m.add_class::<nav::PyNavigator>()?;
     sim::register(m)?;
+    scenario::register(m)?;
     m.add("__version__", env!("CARGO_PKG_VERSION"))?;
     Ok(())
 }

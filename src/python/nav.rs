@@ -196,3 +196,15 @@ pub(super) fn nav_config(obj: Option<&Bound<'_, PyAny>>) -> PyResult<Option<NavC
         .map_err(|e| PyValueError::new_err(format!("navigation.{e}")))?;
     Ok(Some(c))
 }
+
+/// The navigation settings as a dict (the keys of `[navigation]` but `planner`).
+pub(super) fn nav_dict<'py>(py: Python<'py>, c: &NavConfig) -> PyResult<Bound<'py, PyDict>> {
+    let nav = PyDict::new(py);
+    nav.set_item("resolution", c.resolution)?;
+    nav.set_item("size", c.size)?;
+    nav.set_item("replan_period", c.replan_period)?;
+    nav.set_item("lookahead", c.lookahead)?;
+    nav.set_item("inflation", c.inflation)?;
+    nav.set_item("recovery", c.recovery)?;
+    Ok(nav)
+}

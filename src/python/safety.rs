@@ -137,21 +137,7 @@ impl PySafety {
 
     /// The settings as a dict.
     fn as_dict<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyDict>> {
-        let s = &self.inner;
-        let g = &s.settings;
-        let d = PyDict::new(py);
-        d.set_item("governor", s.governor)?;
-        d.set_item("window", s.window)?;
-        d.set_item("braking", s.braking)?;
-        d.set_item("margin", g.margin)?;
-        d.set_item("a_max", g.limits.a_max)?;
-        d.set_item("alpha_max", g.limits.alpha_max)?;
-        d.set_item("dt", g.limits.dt)?;
-        d.set_item("latency", g.latency)?;
-        d.set_item("sectors", g.sectors)?;
-        d.set_item("blind_time", g.blind_time)?;
-        d.set_item("blind_half_angle", g.blind_half_angle)?;
-        Ok(d)
+        safety_dict(py, &self.inner)
     }
 
     fn __repr__(&self) -> String {
@@ -302,4 +288,22 @@ pub(crate) fn register(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_class::<PySafety>()?;
     m.add_class::<PyGovernor>()?;
     Ok(())
+}
+
+/// The safety settings as a dict: the switches, the governor's settings, the base's limits.
+pub(super) fn safety_dict<'py>(py: Python<'py>, s: &SafetyConfig) -> PyResult<Bound<'py, PyDict>> {
+    let g = &s.settings;
+    let d = PyDict::new(py);
+    d.set_item("governor", s.governor)?;
+    d.set_item("window", s.window)?;
+    d.set_item("braking", s.braking)?;
+    d.set_item("margin", g.margin)?;
+    d.set_item("a_max", g.limits.a_max)?;
+    d.set_item("alpha_max", g.limits.alpha_max)?;
+    d.set_item("dt", g.limits.dt)?;
+    d.set_item("latency", g.latency)?;
+    d.set_item("sectors", g.sectors)?;
+    d.set_item("blind_time", g.blind_time)?;
+    d.set_item("blind_half_angle", g.blind_half_angle)?;
+    Ok(d)
 }

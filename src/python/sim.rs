@@ -1,6 +1,6 @@
 //! Python binding of the simulator (`fuzzyavoid._core.Simulator`): argument conversion only.
 
-use super::nav::{grid_dict, nav_config, path_array};
+use super::nav::{grid_dict, nav_config, nav_dict, path_array};
 use super::safety::{interventions_dict, PySafety};
 use super::{
     a_footprint_req, a_params_req, a_safety, int_arg, memberships_dict, named_args, pair, real_arg,
@@ -372,14 +372,9 @@ impl PySimulator {
 pub(crate) fn register(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_class::<PySimulator>()?;
     // the navigation layer's defaults, read by the scenario format (one place for them)
-    let d = NavConfig::DEFAULT;
-    let nav = PyDict::new(m.py());
-    nav.set_item("resolution", d.resolution)?;
-    nav.set_item("size", d.size)?;
-    nav.set_item("replan_period", d.replan_period)?;
-    nav.set_item("lookahead", d.lookahead)?;
-    nav.set_item("inflation", d.inflation)?;
-    nav.set_item("recovery", d.recovery)?;
-    m.add("NAVIGATION_DEFAULTS", nav)?;
+    m.add(
+        "NAVIGATION_DEFAULTS",
+        nav_dict(m.py(), &NavConfig::DEFAULT)?,
+    )?;
     Ok(())
 }

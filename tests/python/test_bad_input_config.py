@@ -362,12 +362,12 @@ SCENARIO_ROWS = [
     (
         "F11-seed-too-big",
         BASE + START + GOAL_T + "[sensor]\nseed = 18446744073709551616\n",
-        "sensor.seed: must be in 0..2**64-1",
+        "sensor.seed: must be in 0..2**63-1",
     ),
     (
         "F11-seed-negative",
         BASE + START + GOAL_T + "[sensor]\nseed = -1\n",
-        "sensor.seed: must be in 0..2**64-1",
+        "sensor.seed: must be in 0..2**63-1",
     ),
     (
         "F12-too-many-cycles",

@@ -212,6 +212,42 @@ def test_defaults_are_the_papers_values() -> None:
     assert fp.max_width() == pytest.approx(1.35, abs=0.005)
 
 
+def test_the_view_takes_the_native_parsers_defaults() -> None:
+    # the Python dataclasses hold no second copy of a default: a minimal file, parsed natively,
+    # gives exactly the dataclasses' defaults, and those are the native objects' own defaults
+    s = Scenario.from_toml(MINIMAL)
+    assert (s.controller, s.motion, s.sensor) == (ControllerSpec(), MotionSpec(), SensorSpec())
+    fields = ("safe_distance", "t_threshold", "r_threshold", "t_eta", "r_eta", "v_max")
+    fields += ("omega_max", "rotation", "directions", "mode", "departures")
+    assert [getattr(s.params(), f) for f in fields] == [getattr(fa.Params(), f) for f in fields]
+    native = fa.Safety().as_dict()
+    assert {k: native[k] for k in ("margin", "sectors", "blind_time")} == {
+        "margin": s.safety.margin,
+        "sectors": s.safety.sectors,
+        "blind_time": s.safety.blind_time,
+    }
+
+
+@pytest.mark.parametrize(
+    "extra,expected",
+    [
+        ({"robot": {"body_radius": None}}, "robot.body_radius: a NoneType cannot be a TOML value"),
+        (
+            {"sensor": {"seed": 2**64}},
+            "sensor.seed: must be in 0..2**63-1, got 18446744073709551616",
+        ),
+        ({"run": {"max_time": 2**70}}, "run.max_time: must be a TOML integer"),
+        ({"robot": {1: 2}}, "robot: table keys must be strings"),
+    ],
+)
+def test_dict_values_toml_cannot_hold_are_named(extra: dict, expected: str) -> None:
+    d = {"obstacles": [], "start": {"pose": [0, 0, 0]}, "goal": {"position": [2, 0]}, **extra}
+    with pytest.raises(ScenarioError) as info:
+        Scenario.from_dict(d, source="d")
+    assert str(info.value).startswith(expected), str(info.value)
+    assert info.value.source == "d"
+
+
 def test_round_trip_of_defaults() -> None:
     s = Scenario.from_toml(MINIMAL, source="minimal.toml")
     again = Scenario.from_dict(s.to_dict(), source="again")

@@ -129,8 +129,8 @@ OBSTACLES: dict[str, dict[str, Any]] = {
     "circle": {"center": [3.0, 3.0], "radius": 0.3, "velocity": [0.0, 0.1]},
     "box": {"center": [3.0, -3.0], "size": [0.4, 0.6], "angle_deg": 10.0},
     "polygon": {"points": [[5.0, 5.0], [6.0, 5.0], [6.0, 6.0]]},
-    "polyline": {"points": [[-3.0, 3.0], [-2.0, 3.0], [-2.0, 4.0]]},
     "segment": {"points": [[-3.0, -3.0], [-2.0, -3.0]]},
+    "polyline": {"points": [[-3.0, 3.0], [-2.0, 3.0], [-2.0, 4.0]]},
 }
 FULL: dict[str, Any] = {
     "name": "full",

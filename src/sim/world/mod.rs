@@ -631,6 +631,11 @@ impl World {
         })
     }
 
+    /// Distance \[m\] from the point `p` to obstacle `i` at time `t` (0 inside a solid one).
+    pub(crate) fn point_distance(&self, i: usize, p: [f64; 2], t: f64) -> f64 {
+        self.bodies[i].distance(p, t)
+    }
+
     /// Number of obstacles (bodies) — the length of [`World::distances`]' output.
     pub(crate) fn body_count(&self) -> usize {
         self.bodies.len()

@@ -77,9 +77,8 @@ pub(super) fn polygon_loop(points: &[[f64; 2]]) -> Result<Vec<[f64; 2]>> {
     }
     let (lo, hi) = extent(&pts);
     let size = (hi[0] - lo[0]).max(hi[1] - lo[1]);
-    if area2.abs() <= 1e-12 * size * size.max(scale) || area2.abs() < 1e-300 {
-        return Err(Error::invalid("points", "the polygon has zero area"));
-    }
+    // a crossing is named first (a bow-tie has zero area too), then no area, then a fold
+    let mut fold = None;
     for i in 0..n {
         let (a, b) = (pts[i], pts[(i + 1) % n]);
         for j in i + 1..n {
@@ -95,18 +94,24 @@ pub(super) fn polygon_loop(points: &[[f64; 2]]) -> Result<Vec<[f64; 2]>> {
                 let lu = hypot(u[0], u[1]);
                 let lv = hypot(v[0], v[1]);
                 if cross(u, v).abs() <= 1e-12 * lu * lv && u[0] * v[0] + u[1] * v[1] < 0.0 {
-                    return Err(Error::invalid(
-                        "points",
-                        format!("polygon edges {i} and {j} fold back onto each other"),
-                    ));
+                    fold = fold.or(Some((i, j)));
                 }
             } else if segments_touch(a, b, c, d) {
                 return Err(Error::invalid(
                     "points",
-                    format!("polygon edges {i} and {j} cross: the polygon must be simple"),
+                    format!("the polygon is not simple: edges {i} and {j} cross"),
                 ));
             }
         }
+    }
+    if area2.abs() <= 1e-12 * size * size.max(scale) || area2.abs() < 1e-300 {
+        return Err(Error::invalid("points", "the polygon has zero area"));
+    }
+    if let Some((i, j)) = fold {
+        return Err(Error::invalid(
+            "points",
+            format!("polygon edges {i} and {j} fold back onto each other"),
+        ));
     }
     if area2 < 0.0 {
         pts.reverse();

@@ -1,0 +1,174 @@
+//! `[[obstacles]]`: each table to a named, checked [`Obstacle`] of the simulator's world.
+
+use super::table::{as_string, err, pair, positive, type_name, Res, Table};
+use super::ScenarioError;
+use crate::sim::{Obstacle, ObstacleShape};
+use toml::Value;
+
+/// The obstacle kinds of `[[obstacles]]`, and the keys each takes besides `name` and `kind`.
+pub const KINDS: [(&str, &[&str]); 5] = [
+    ("circle", &["center", "radius", "velocity"]),
+    ("box", &["center", "size", "angle", "angle_deg"]),
+    ("polygon", &["points"]),
+    ("segment", &["points"]),
+    ("polyline", &["points"]),
+];
+
+/// `[[obstacles]]`; an unnamed obstacle is `"<kind> <n>"`, n counting that kind's obstacles.
+pub(super) fn obstacles(items: &[Value]) -> Res<Vec<Obstacle>> {
+    let parsed = items
+        .iter()
+        .enumerate()
+        .map(|(i, item)| obstacle(Table::new(item, format!("obstacles[{i}]"))?))
+        .collect::<Res<Vec<_>>>()?;
+    let mut taken: Vec<String> = parsed
+        .iter()
+        .filter(|o| !o.name.is_empty())
+        .map(|o| o.name.clone())
+        .collect();
+    let mut counts: Vec<(&'static str, usize)> = Vec::new();
+    let mut out: Vec<Obstacle> = Vec::with_capacity(parsed.len());
+    for (i, mut o) in parsed.into_iter().enumerate() {
+        if o.name.is_empty() {
+            let kind = o.shape.kind();
+            let slot = match counts.iter().position(|(k, _)| *k == kind) {
+                Some(p) => p,
+                None => {
+                    counts.push((kind, 0));
+                    counts.len() - 1
+                }
+            };
+            let name = loop {
+                counts[slot].1 += 1;
+                let candidate = format!("{kind} {}", counts[slot].1);
+                if !taken.contains(&candidate) {
+                    break candidate;
+                }
+            };
+            taken.push(name.clone());
+            o.name = name;
+        }
+        if let Some(j) = out.iter().position(|p| p.name == o.name) {
+            return Err(err(
+                format!("obstacles[{i}].name"),
+                format!("duplicate name \"{}\" (also obstacles[{j}])", o.name),
+            ));
+        }
+        out.push(o);
+    }
+    Ok(out)
+}
+
+/// One obstacle table.
+fn obstacle(mut t: Table) -> Res<Obstacle> {
+    let name = t.string("name", "")?;
+    let kind = as_string(t.required("kind")?, &t.key("kind"))?;
+    let Some((kind, keys)) = KINDS.iter().find(|(k, _)| *k == kind) else {
+        let all: Vec<&str> = KINDS.iter().map(|(k, _)| *k).collect();
+        return Err(err(
+            t.key("kind"),
+            format!("unknown kind \"{kind}\" ({})", all.join(", ")),
+        ));
+    };
+    let mut allowed = vec!["name", "kind"];
+    allowed.extend_from_slice(keys);
+    t.finish_with(&allowed, &format!(" for kind \"{kind}\""))?;
+    let native = |t: &Table, e: crate::Error| {
+        let crate::Error::InvalidArgument { name, reason } = e;
+        let key = if name == "a" || name == "b" {
+            "points"
+        } else {
+            &name
+        };
+        ScenarioError::new(t.key(key), reason)
+    };
+    let (shape, velocity) = match *kind {
+        "circle" => {
+            let center = t.point_req("center")?;
+            let radius = positive(&t.key("radius"), t.number_req("radius")?)?;
+            let velocity = match t.raw("velocity") {
+                Some(v) => pair(v, &t.key("velocity"))?,
+                None => [0.0, 0.0],
+            };
+            (ObstacleShape::Circle { center, radius }, velocity)
+        }
+        "box" => {
+            let center = t.point_req("center")?;
+            let size = t.point_req("size")?;
+            for (j, s) in size.iter().enumerate() {
+                positive(&format!("{}[{j}]", t.key("size")), *s)?;
+            }
+            let angle = t.angle("angle", 0.0)?;
+            (
+                ObstacleShape::Box {
+                    center,
+                    size,
+                    angle,
+                },
+                [0.0, 0.0],
+            )
+        }
+        _ => {
+            let key = t.key("points");
+            let raw = match t.required("points")? {
+                Value::Array(a) => a,
+                other => {
+                    return Err(err(
+                        key,
+                        format!("expected an array, got {}", type_name(other)),
+                    ))
+                }
+            };
+            let pts = raw
+                .iter()
+                .enumerate()
+                .map(|(j, p)| pair(p, &format!("{key}[{j}]")))
+                .collect::<Res<Vec<_>>>()?;
+            let need = if *kind == "polygon" { 3 } else { 2 };
+            if *kind == "segment" && pts.len() != 2 {
+                return Err(err(
+                    key,
+                    format!("a segment needs exactly 2 points, got {}", pts.len()),
+                ));
+            }
+            if pts.len() < need {
+                return Err(err(
+                    key,
+                    format!("a {kind} needs at least {need} points, got {}", pts.len()),
+                ));
+            }
+            // consecutive repeats are dropped, and a polygon's closing point
+            let mut p: Vec<[f64; 2]> = Vec::with_capacity(pts.len());
+            for q in pts {
+                if p.last() != Some(&q) {
+                    p.push(q);
+                }
+            }
+            if *kind == "polygon" && p.len() > 1 && p.first() == p.last() {
+                p.pop();
+            }
+            if p.len() < need {
+                return Err(err(
+                    key,
+                    format!(
+                        "a {kind} needs at least {need} distinct points, got {}",
+                        p.len()
+                    ),
+                ));
+            }
+            let shape = match *kind {
+                "polygon" => ObstacleShape::Polygon { points: p },
+                "segment" => ObstacleShape::Segment { a: p[0], b: p[1] },
+                _ => ObstacleShape::Polyline { points: p },
+            };
+            (shape, [0.0, 0.0])
+        }
+    };
+    let o = Obstacle {
+        name,
+        shape,
+        velocity,
+    };
+    o.validate().map_err(|e| native(&t, e))?;
+    Ok(o)
+}
