@@ -4,7 +4,7 @@
 //! All buffers live in the [`Controller`]; once warm (after a step with at least as many
 //! points), a step allocates nothing.
 
-use crate::angle::{atan2_fast_points, ATAN2_FAST_ERROR};
+use crate::angle::{atan2_fast_points, wrap, ATAN2_FAST_ERROR};
 use crate::distance::{self, hypot};
 use crate::error::{finite, Error, Result};
 use crate::footprint::{Circle, Footprint, FootprintTables};
@@ -31,6 +31,9 @@ const GATE_TOLERANCE: f64 = 0.03;
 const TURN_SETTLE: f64 = 0.7;
 /// D10: extra distance \[m\] kept before a deferred turn starts.
 const LEAD_MARGIN: f64 = 0.1;
+/// Guided by a path ([`Controller::step_scan_facing`]): a movable gap steers the translation
+/// (D5) only when it lies within this of the direction the path goes on \[rad\] (20 deg).
+const SUBGOAL_AGREEMENT: f64 = 20.0 * PI / 180.0;
 
 /// D5: a gap at most this much \[m\] wider than the robot needs is led through on its line.
 const TIGHT_SLACK: f64 = 0.3;
@@ -385,8 +388,22 @@ impl Controller {
         distance: f64,
         velocity: Option<[f64; 3]>,
     ) -> Result<Command> {
+        self.step_scan_facing(scan, target, target, distance, velocity)
+    }
+
+    /// As [`Controller::step_scan_toward`], with the rotational part (eq. 10-21) facing
+    /// `facing` (robot frame \[m\]) instead of the target.
+    pub fn step_scan_facing(
+        &mut self,
+        scan: &LaserScan,
+        target: [f64; 2],
+        facing: [f64; 2],
+        distance: f64,
+        velocity: Option<[f64; 3]>,
+    ) -> Result<Command> {
         scan.validate()?;
         check_goal(target)?;
+        check_goal(facing)?;
         check_velocity(velocity)?;
         if distance.is_nan() || distance < 0.0 {
             return Err(Error::invalid(
@@ -395,7 +412,7 @@ impl Controller {
             ));
         }
         self.scan_points(scan);
-        let cmd = self.cycle_toward(target, distance, scan.is_full_circle());
+        let cmd = self.cycle_toward(target, facing, distance, scan.is_full_circle());
         self.secure(cmd, Some(scan), velocity)
     }
 
@@ -471,13 +488,19 @@ impl Controller {
 
     /// The inference proper on `self.pts` (angular order).
     fn cycle(&mut self, goal: [f64; 2], cyclic: bool) -> Command {
-        self.cycle_toward(goal, 0.0, cyclic)
+        self.cycle_toward(goal, goal, 0.0, cyclic)
     }
 
     /// The inference toward `goal` with the goal MF's height taken at `way` \[m\] when that is
     /// farther than the goal ([`Controller::step_scan_toward`]).
     #[inline(never)]
-    fn cycle_toward(&mut self, goal: [f64; 2], way: f64, cyclic: bool) -> Command {
+    fn cycle_toward(
+        &mut self,
+        goal: [f64; 2],
+        facing: [f64; 2],
+        way: f64,
+        cyclic: bool,
+    ) -> Command {
         let p = self.params;
         let dep = p.active_departures();
         let goal_dist = hypot(goal[0], goal[1]);
@@ -499,11 +522,16 @@ impl Controller {
         self.close_gaps();
 
         // ---- rotational inference first (eq. 10-20): its gaps may steer the translation (D5)
-        let (open, mut turn, mut subgoal) = self.rotational(goal, phi_g);
+        let phi_f = if facing == goal || hypot(facing[0], facing[1]) == 0.0 {
+            phi_g
+        } else {
+            facing[1].atan2(facing[0])
+        };
+        let (open, mut turn, mut subgoal) = self.rotational(facing, phi_f);
         let mut deferred = false;
         if dep.just_in_time && !open && p.rotation {
             // D10: turn only once the goal-facing footprint is within the distance the turn needs
-            let (gs, gc) = phi_g.sin_cos();
+            let (gs, gc) = phi_f.sin_cos();
             let block = first_contact(&self.rotated, &self.near_tv, p.safe_distance, gc, gs);
             let lead = p.v_max * (turn.abs() / p.omega_max + TURN_SETTLE) + LEAD_MARGIN;
             if block > lead {
@@ -515,6 +543,13 @@ impl Controller {
 
         // ---- translational (eq. 3-9)
         let subgoal = subgoal.filter(|_| dep.gap_subgoal);
+        // guided by a path (facing != goal): a gap steers the translation only where the path
+        // goes, not to a passage the planner did not choose
+        let subgoal = if facing != goal {
+            subgoal.filter(|g| wrap(g[1].atan2(g[0]) - phi_f).abs() <= SUBGOAL_AGREEMENT)
+        } else {
+            subgoal
+        };
         self.mf.waypoint = subgoal;
         let (phi_t, reach_t) = match subgoal {
             Some(g) => (g[1].atan2(g[0]), hypot(g[0], g[1])),

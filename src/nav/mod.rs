@@ -54,5 +54,7 @@ pub use grid::{
     MIN_RESOLUTION,
 };
 pub use navigator::{Guidance, NavConfig, NavState, Navigator};
-pub use plan::{carrot, carrot_in_sight, remaining_length, CostConfig, Costmap};
+pub use plan::{
+    carrot, carrot_in_sight, facing_point, remaining_length, CostConfig, Costmap, HeldHeading,
+};
 pub use recovery::Block;

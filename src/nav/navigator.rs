@@ -8,11 +8,12 @@ use super::recovery::{
     Block, Monitor, BACKOFF_TIME, BLOCK_TIME, MAX_RECOVERIES, UNREACHABLE_PLANS,
 };
 use super::{
-    carrot, carrot_in_sight, remaining_length, CostConfig, Costmap, GridConfig, OccupancyGrid,
+    carrot, carrot_in_sight, facing_point, remaining_length, CostConfig, Costmap, GridConfig,
+    HeldHeading, OccupancyGrid,
 };
 use crate::controller::{Command, Controller};
 use crate::error::{finite, non_negative, positive, Error, Result};
-use crate::footprint::Footprint;
+use crate::footprint::{Circle, Footprint};
 use crate::scan::LaserScan;
 
 /// Settings of the navigation layer (`[navigation]` in a scenario).
@@ -132,6 +133,8 @@ pub struct Navigator {
     /// The controller's speed law, for the final approach (`None`: the goal is handed over as
     /// it is).
     approach: Option<Approach>,
+    /// A robot that does not turn: its footprint and `d_s`, for costs exact at its heading.
+    held: Option<(Vec<Circle>, f64)>,
     /// The goal of the last cycle (a new one is planned to at once).
     goal: Option<[f64; 2]>,
 }
@@ -151,6 +154,10 @@ struct Approach {
 /// The share of `a_max` the final approach brakes with (a margin for the one-cycle latency).
 const APPROACH_BRAKING: f64 = 0.8;
 
+/// [`Guidance::ahead`]: the path is followed beyond the carrot while its bearing from the robot
+/// stays within this of the carrot's \[rad\] (20 deg).
+const FACING_TURN: f64 = 20.0 * std::f64::consts::PI / 180.0;
+
 impl Approach {
     /// The distance \[m\] to hand the controller for a goal `d` \[m\] away along the way.
     fn distance(&self, d: f64) -> f64 {
@@ -169,6 +176,9 @@ pub struct Guidance {
     pub target: [f64; 2],
     /// How far the robot still has to go \[m\], for the height of the goal MF (eq. 6).
     pub distance: f64,
+    /// Where the path goes, world frame \[m\]: the point a look-ahead along it (whether in
+    /// sight or not; the target when there is no path), for the rotational part.
+    pub ahead: [f64; 2],
 }
 
 impl Navigator {
@@ -217,7 +227,9 @@ impl Navigator {
             failed_plans: 0,
             recoveries: 0,
             clear_radius: band.max(inscribed) + 0.5,
+
             approach: None,
+            held: None,
             goal: None,
         })
     }
@@ -234,6 +246,10 @@ impl Navigator {
             a_max: controller.safety().settings.limits.a_max,
             horizon: p.t_threshold,
         });
+        if !p.rotation {
+            // it keeps its heading: a gap it could pass only turned is closed to it
+            nav.held = Some((controller.footprint().circles().to_vec(), p.safe_distance));
+        }
         Ok(nav)
     }
 
@@ -323,6 +339,7 @@ impl Navigator {
         let to_goal = Guidance {
             target: goal,
             distance: d_goal,
+            ahead: goal,
         };
         let mut replan = false;
         if self.goal != Some(goal) {
@@ -351,7 +368,7 @@ impl Navigator {
             .last_plan
             .is_none_or(|t| time - t >= self.config.replan_period - 1e-9);
         if replan || due || self.blocked() {
-            self.replan(here, goal, time)?;
+            self.replan(here, pose[2], goal, time)?;
             if self.state.is_final() {
                 return Ok(self.hand(to_goal));
             }
@@ -363,12 +380,13 @@ impl Navigator {
                 return Ok(self.hand(Guidance {
                     target,
                     distance: d,
+                    ahead: target,
                 }));
             }
             self.backoff = None;
             self.state = NavState::Following;
             // from where it stopped backing off, a fresh plan
-            self.replan(here, goal, time)?;
+            self.replan(here, pose[2], goal, time)?;
             if self.state.is_final() {
                 return Ok(self.hand(to_goal));
             }
@@ -382,13 +400,16 @@ impl Navigator {
             return Ok(self.hand(Guidance {
                 target: goal,
                 distance: approach(d_goal),
+                ahead: goal,
             }));
         }
         let target =
             carrot_in_sight(&self.path, here, self.config.lookahead, &self.costs).unwrap_or(goal);
+        let ahead = facing_point(&self.path, here, target, self.config.lookahead, FACING_TURN);
         Ok(self.hand(Guidance {
             target,
             distance: approach(remaining),
+            ahead,
         }))
     }
 
@@ -410,9 +431,11 @@ impl Navigator {
     ) -> Result<Command> {
         let g = self.goal_for(pose, scan, time, goal)?;
         let (s, c) = pose[2].sin_cos();
-        let d = [g.target[0] - pose[0], g.target[1] - pose[1]];
-        let target = [c * d[0] + s * d[1], -s * d[0] + c * d[1]];
-        controller.step_scan_toward(scan, target, g.distance, velocity)
+        let local = |p: [f64; 2]| {
+            let d = [p[0] - pose[0], p[1] - pose[1]];
+            [c * d[0] + s * d[1], -s * d[0] + c * d[1]]
+        };
+        controller.step_scan_facing(scan, local(g.target), local(g.ahead), g.distance, velocity)
     }
 
     /// Record `g` as this cycle's guidance and return it.
@@ -424,8 +447,15 @@ impl Navigator {
     /// The costs from the map (with the keep-out discs in force) and a plan from `here` to
     /// `goal`. No way with discs: the discs are dropped and the plan made again; no way
     /// without: counted, and [`UNREACHABLE_PLANS`] in a row make the goal unreachable.
-    fn replan(&mut self, here: [f64; 2], goal: [f64; 2], time: f64) -> Result<()> {
+    fn replan(&mut self, here: [f64; 2], yaw: f64, goal: [f64; 2], time: f64) -> Result<()> {
         self.blocks.retain(|b| b.until > time);
+        if let Some((circles, safe_distance)) = &self.held {
+            self.costs.set_held_heading(Some(HeldHeading {
+                circles: circles.clone(),
+                yaw,
+                safe_distance: *safe_distance,
+            }));
+        }
         self.costs.update(&self.grid);
         for b in &self.blocks {
             self.costs.block(b.centre, b.radius);

@@ -18,6 +18,7 @@
 
 use super::{CellState, OccupancyGrid};
 use crate::error::{finite, positive, Error, Result};
+use crate::footprint::Circle;
 use std::cmp::Ordering;
 use std::collections::BinaryHeap;
 
@@ -64,6 +65,18 @@ impl CostConfig {
     }
 }
 
+/// A robot that does not turn (`[controller] rotation = false`): the costs are made exact for
+/// its footprint held at `yaw` ([`Costmap::set_held_heading`]).
+#[derive(Debug, Clone, PartialEq)]
+pub struct HeldHeading {
+    /// The footprint's circles, robot frame.
+    pub circles: Vec<Circle>,
+    /// The heading it keeps \[rad\].
+    pub yaw: f64,
+    /// `d_s` \[m\].
+    pub safe_distance: f64,
+}
+
 /// A step's cost of a lethal cell (never entered).
 const LETHAL: f64 = f64::INFINITY;
 
@@ -77,6 +90,8 @@ pub struct Costmap {
     corner: [f64; 2],
     /// Per cell (row-major, local): 0..=1, or `LETHAL`.
     cost: Vec<f64>,
+    /// The footprint of a robot that does not turn, when set.
+    held: Option<HeldHeading>,
     // scratch
     states: Vec<CellState>,
     dist2: Vec<f64>,
@@ -130,6 +145,7 @@ impl Costmap {
             res: 1.0,
             corner: [0.0; 2],
             cost: Vec::new(),
+            held: None,
             states: Vec::new(),
             dist2: Vec::new(),
             column: Vec::new(),
@@ -147,6 +163,14 @@ impl Costmap {
     /// The configuration.
     pub fn config(&self) -> &CostConfig {
         &self.config
+    }
+
+    /// For a robot that does not turn: from the next [`Costmap::update`] on, a cell is also
+    /// lethal where the footprint, held at its heading, would come within `d_s` of an occupied
+    /// cell (the inscribed rule assumes the robot can turn its narrow side to a gap). `None`:
+    /// the inscribed rule alone.
+    pub fn set_held_heading(&mut self, held: Option<HeldHeading>) {
+        self.held = held;
     }
 
     /// Recompute the costs from `grid`'s present window. No allocation once warm.
@@ -185,6 +209,51 @@ impl Costmap {
             };
             self.cost.push(c);
         }
+        if let Some(h) = &self.held {
+            self.hold(h.clone());
+        }
+    }
+
+    /// The lethal cells of a footprint held at one heading: each circle's centre, at a cell's
+    /// centre plus the rotated offset, must keep its radius plus `d_s` from every occupied
+    /// cell (looked up in the distance transform; a centre outside the window counts as free).
+    fn hold(&mut self, h: HeldHeading) {
+        let (n, res) = (self.n, self.res);
+        let (s, c) = h.yaw.sin_cos();
+        let offsets: Vec<([f64; 2], f64)> = h
+            .circles
+            .iter()
+            .map(|ci| {
+                let o = [
+                    c * ci.center[0] - s * ci.center[1],
+                    s * ci.center[0] + c * ci.center[1],
+                ];
+                let r = (ci.radius + h.safe_distance) / res;
+                ([o[0] / res, o[1] / res], r * r)
+            })
+            .collect();
+        // cells farther than the footprint's reach plus d_s from everything cannot be lethal
+        let reach = offsets
+            .iter()
+            .map(|(o, r2)| o[0].hypot(o[1]) + r2.sqrt())
+            .fold(0.0, f64::max);
+        for k in 0..n * n {
+            if self.cost[k] == LETHAL || self.dist2[k] >= reach * reach {
+                continue;
+            }
+            let (i, j) = ((k % n) as f64, (k / n) as f64);
+            let hit = offsets.iter().any(|(o, r2)| {
+                let (qi, qj) = ((i + o[0]).round(), (j + o[1]).round());
+                if qi < 0.0 || qj < 0.0 || qi >= n as f64 || qj >= n as f64 {
+                    return false;
+                }
+                self.dist2[qj as usize * n + qi as usize] < *r2
+            });
+            if hit {
+                self.cost[k] = LETHAL;
+            }
+        }
+        self.held = Some(h);
     }
 
     /// The 2-D squared Euclidean distance transform of `dist2` in place: along each column,
@@ -592,6 +661,45 @@ pub fn carrot_in_sight(
         }
         k -= 1;
     }
+}
+
+/// Where the path goes on from `target` (a point of `path` seen from `position`, the carrot):
+/// the farthest point up to `lookahead` \[m\] along `path` reached by following it from
+/// `target` while its bearing from `position` stays within `max_turn` \[rad\] of the
+/// target's; the rotational part faces it, so that a straight passage just beyond the carrot is
+/// turned for before the robot is in it. `target` itself when the path bends at once.
+pub fn facing_point(
+    path: &[[f64; 2]],
+    position: [f64; 2],
+    target: [f64; 2],
+    lookahead: f64,
+    max_turn: f64,
+) -> [f64; 2] {
+    if path.len() < 2 {
+        return target;
+    }
+    let bearing = |p: [f64; 2]| (p[1] - position[1]).atan2(p[0] - position[0]);
+    let dist = |p: [f64; 2]| ((p[0] - position[0]).powi(2) + (p[1] - position[1]).powi(2)).sqrt();
+    let (b0, d0) = (bearing(target), dist(target));
+    let nearest = nearest_on(path, position);
+    let step = 0.05;
+    let n = (lookahead.max(0.0) / step).ceil() as usize;
+    let mut best = target;
+    let mut started = false;
+    for k in 1..=n {
+        let p = point_along(path, nearest, (k as f64 * step).min(lookahead));
+        if !started {
+            started = dist(p) >= d0 - 1e-9;
+            if !started {
+                continue;
+            }
+        }
+        if crate::angle::wrap(bearing(p) - b0).abs() > max_turn {
+            break;
+        }
+        best = p;
+    }
+    best
 }
 
 /// The carrot: the point `lookahead` metres \[m\] along `path` beyond the point of the path

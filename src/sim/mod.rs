@@ -316,6 +316,7 @@ impl Simulation {
             None if rest > 0.0 => Some(Guidance {
                 target: heading_for,
                 distance: hypot(heading_for[0] - x, heading_for[1] - y) + rest,
+                ahead: heading_for,
             }),
             None => None,
         };
@@ -332,8 +333,11 @@ impl Simulation {
         // cannot fail
         let cmd = match guidance {
             Some(gd) => {
+                // the rotational part faces where the path goes on (`Guidance::ahead`)
+                let a = [gd.ahead[0] - x, gd.ahead[1] - y];
+                let facing = [c * a[0] + s * a[1], -s * a[0] + c * a[1]];
                 self.controller
-                    .step_scan_toward(&scan, goal_robot, gd.distance, Some(here))
+                    .step_scan_facing(&scan, goal_robot, facing, gd.distance, Some(here))
             }
             None => self
                 .controller
