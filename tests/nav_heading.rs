@@ -5,7 +5,7 @@
 use fuzzyavoid::nav::{facing_point, CostConfig, Costmap, HeldHeading, OccupancyGrid};
 use fuzzyavoid::scenario::{Planner, Scenario};
 use fuzzyavoid::sim::{Obstacle, ObstacleShape, Outcome, World};
-use fuzzyavoid::{Circle, Footprint, Mode};
+use fuzzyavoid::{Circle, Controller, Footprint, LaserScan, Mode, Params};
 use std::path::Path;
 
 #[path = "common/grids.rs"]
@@ -26,7 +26,7 @@ fn the_arm_robot_turns_through_a_gap_narrower_than_its_span_on_the_planned_path(
     // lethal radius is half the narrowest width plus d_s), and the rotational part, facing
     // where the path goes on, turns in time.
     let mut s = builtin("paper-4.2");
-    s.planner = Planner::Grid;
+    s.planner = Some(Planner::Grid);
     let fp = s.footprint().unwrap();
     assert!(fp.min_width() + 2.0 * 0.2 < 1.30 && 1.30 < fp.max_width() + 2.0 * 0.2);
     let r = s.simulation(Some(Mode::Default)).unwrap().run();
@@ -42,7 +42,7 @@ fn the_arm_robot_turns_through_a_gap_narrower_than_its_span_on_the_planned_path(
     // through the gap, not round the outside of the walls (which takes twice as long)
     let t_off = {
         let mut off = builtin("paper-4.2");
-        off.planner = Planner::None;
+        off.planner = Some(Planner::None);
         off.simulation(Some(Mode::Default)).unwrap().run().time
     };
     assert!(
@@ -137,7 +137,7 @@ fn the_conventional_robot_detours_where_the_paper_says_it_cannot_pass() {
     // paper 4.1 A3: arms forward, no rotation, posts 1.30 m apart < w_R + 2 d_s = 1.40 m: the
     // plan goes round the posts instead of between them (it ended stuck between them before)
     let mut s = builtin("paper-4.1-A3");
-    s.planner = Planner::Grid;
+    s.planner = Some(Planner::Grid);
     assert!(!s.params.rotation);
     let r = s.simulation(Some(Mode::Default)).unwrap().run();
     assert_eq!(
@@ -174,4 +174,44 @@ fn the_facing_point_follows_a_straight_path_beyond_the_carrot_and_stops_at_a_ben
         (f[0] - 1.0).abs() < 1e-9 && f[1] <= 5f64.to_radians().tan() + 1e-9,
         "{f:?}"
     );
+}
+
+#[test]
+fn facing_the_target_is_the_plain_step_and_a_bad_facing_is_named() {
+    let s = builtin("paper-4.2");
+    let fp = s.footprint().unwrap();
+    // a wall on the left and a post ahead, 720 beams
+    let n = 720;
+    let ranges: Vec<f64> = (0..n)
+        .map(|k| {
+            let a = -std::f64::consts::PI + k as f64 * std::f64::consts::TAU / n as f64;
+            if (0.3..1.2).contains(&a) {
+                1.2 / a.sin()
+            } else if a.abs() < 0.2 {
+                1.5
+            } else {
+                f64::INFINITY
+            }
+        })
+        .collect();
+    let mut scan = LaserScan::new(
+        &ranges,
+        -std::f64::consts::PI,
+        std::f64::consts::TAU / n as f64,
+    );
+    scan.range_max = 4.0;
+    let target = [2.0, -0.3];
+    let mut a = Controller::new(fp.clone(), Params::default()).unwrap();
+    let mut b = Controller::new(fp.clone(), Params::default()).unwrap();
+    for _ in 0..3 {
+        let ca = a.step_scan_toward(&scan, target, 5.0, None).unwrap();
+        let cb = b
+            .step_scan_facing(&scan, target, target, 5.0, None)
+            .unwrap();
+        assert_eq!(ca, cb);
+    }
+    let e = b
+        .step_scan_facing(&scan, target, [f64::NAN, 0.0], 5.0, None)
+        .unwrap_err();
+    assert_eq!(e.argument(), "facing");
 }

@@ -1,7 +1,7 @@
 //! The scenario files of the project read by the Rust parser: every built-in scenario and
 //! every complete example of `docs/scenario-format.md`, and a built-in run from Rust alone.
 
-use fuzzyavoid::scenario::{Planner, Scenario};
+use fuzzyavoid::scenario::Scenario;
 use fuzzyavoid::sim::Outcome;
 use fuzzyavoid::Mode;
 use std::path::{Path, PathBuf};
@@ -61,7 +61,7 @@ fn every_complete_example_of_the_format_page_parses() {
 fn a_builtin_runs_from_rust_as_from_python() {
     // the paper's corridor in the default mode: the checks of the Python acceptance test
     let s = Scenario::from_file(root().join("python/fuzzyavoid/scenarios/paper-4.2.toml")).unwrap();
-    assert_eq!(s.planner, Planner::None);
+    assert_eq!(s.planner, None);
     let r = s.simulation(Some(Mode::Default)).unwrap().run();
     assert_eq!(r.outcome, Outcome::Reached);
     assert!(

@@ -93,7 +93,8 @@ def _parser() -> argparse.ArgumentParser:
         choices=("none", "grid"),
         default=None,
         help="navigation layer, overriding [navigation] planner of the scenario file ('grid': "
-        "a map, a planned path and a carrot for the controller)",
+        "a map, a planned path and a carrot for the controller; without either, 'grid' in the "
+        "default mode and 'none' in the paper mode)",
     )
     r.add_argument("--plot", metavar="FILE.png", help="write a trajectory / yaw / speed plot")
     r.add_argument("--gif", metavar="FILE.gif", help="write an animated GIF of the run")

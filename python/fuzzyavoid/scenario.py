@@ -279,15 +279,16 @@ class SafetySpec:
 class NavigationSpec:
     """The navigation layer (``[navigation]``): ``planner = "grid"`` builds a rolling map from
     the scans, plans a path on it every ``replan_period`` [s] (and when the path is blocked)
-    and hands the controller a carrot ``lookahead`` [m] along it; ``"none"`` (the default in
-    both modes for now) steers the controller to the goal. The map's cells are
+    and hands the controller a carrot ``lookahead`` [m] along it; ``"none"`` steers the
+    controller to the goal; ``None`` (not given) is the mode's choice: ``"grid"`` in the
+    default mode, ``"none"`` in the paper mode (:meth:`planner_in`). The map's cells are
     ``resolution`` [m] over a ``size`` [m] window; the soft cost reaches ``inflation`` [m]
     beyond the footprint (``None``: the controller's ``safe_distance``). With ``recovery``
     the navigator backs off, closes the passage ahead for a while and replans when the robot
     stops making progress, and ends the episode ``"stuck"`` when that does not help, or
     ``"unreachable"`` when the map closes the goal off."""
 
-    planner: str = _D["navigation"]["planner"]
+    planner: str | None = _D["navigation"]["planner"]
     resolution: float = _D["navigation"]["resolution"]
     size: float = _D["navigation"]["size"]
     replan_period: float = _D["navigation"]["replan_period"]
@@ -295,9 +296,15 @@ class NavigationSpec:
     inflation: float | None = _D["navigation"]["inflation"]
     recovery: bool = _D["navigation"]["recovery"]
 
-    def simulator_arg(self) -> dict[str, Any] | None:
-        """The ``navigation`` argument of ``fuzzyavoid._core.Simulator``."""
-        if self.planner == "none":
+    def planner_in(self, mode: str) -> str:
+        """The planner that runs in ``mode``: the one given, else the mode's."""
+        if self.planner is not None:
+            return self.planner
+        return "grid" if mode == "default" else "none"
+
+    def simulator_arg(self, mode: str = "default") -> dict[str, Any] | None:
+        """The ``navigation`` argument of ``fuzzyavoid._core.Simulator`` in ``mode``."""
+        if self.planner_in(mode) == "none":
             return None
         return {
             "resolution": self.resolution,
@@ -506,7 +513,7 @@ class Scenario:
             "stuck_window": self.stuck_window,
             "stuck_distance": self.stuck_distance,
             "safety": self.safety.safety(self.motion),
-            "navigation": self.navigation.simulator_arg(),
+            "navigation": self.navigation.simulator_arg(self.controller.mode),
             "waypoints": [list(w) for w in self.waypoints] or None,
         }
 
@@ -599,7 +606,11 @@ class Scenario:
                 "blind_half_angle_deg": _deg(self.safety.blind_half_angle),
             },
             "navigation": {
-                "planner": self.navigation.planner,
+                **(
+                    {"planner": self.navigation.planner}
+                    if self.navigation.planner is not None
+                    else {}
+                ),
                 "resolution": self.navigation.resolution,
                 "size": self.navigation.size,
                 "replan_period": self.navigation.replan_period,

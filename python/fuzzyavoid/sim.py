@@ -268,7 +268,7 @@ def run(scenario: Scenario, *, mode: str | None = None) -> Result:
     sim = make_simulator(s)
     d = sim.run()
     nav = None
-    if s.navigation.planner != "none":
+    if s.navigation.planner_in(s.controller.mode) != "none":
         nav = {
             "path": sim.navigation_path(),
             "grid": sim.navigation_grid(),

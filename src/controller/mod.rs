@@ -391,8 +391,12 @@ impl Controller {
         self.step_scan_facing(scan, target, target, distance, velocity)
     }
 
-    /// As [`Controller::step_scan_toward`], with the rotational part (eq. 10-21) facing
-    /// `facing` (robot frame \[m\]) instead of the target.
+    /// As [`Controller::step_scan_toward`], with the rotational part (eq. 10-21: the gate, the
+    /// gap grades, the goal-facing turn, D10) facing `facing` (robot frame \[m\]: where a
+    /// path goes on beyond the target, [`crate::nav::Guidance::ahead`]) instead of the target,
+    /// and a gap subgoal (D5) kept only within 20 deg of that direction (`docs/ALGORITHM.md`,
+    /// "Navigation"). `facing == target` is [`Controller::step_scan_toward`], bit for bit.
+    /// Errors: as [`Controller::step_scan_toward`], and a non-finite `facing` (named).
     pub fn step_scan_facing(
         &mut self,
         scan: &LaserScan,
@@ -403,7 +407,12 @@ impl Controller {
     ) -> Result<Command> {
         scan.validate()?;
         check_goal(target)?;
-        check_goal(facing)?;
+        if !(facing[0].is_finite() && facing[1].is_finite()) {
+            return Err(Error::invalid(
+                "facing",
+                format!("must be finite, got ({}, {})", facing[0], facing[1]),
+            ));
+        }
         check_velocity(velocity)?;
         if distance.is_nan() || distance < 0.0 {
             return Err(Error::invalid(
@@ -492,7 +501,8 @@ impl Controller {
     }
 
     /// The inference toward `goal` with the goal MF's height taken at `way` \[m\] when that is
-    /// farther than the goal ([`Controller::step_scan_toward`]).
+    /// farther than the goal, the rotational part facing `facing`
+    /// ([`Controller::step_scan_facing`]).
     #[inline(never)]
     fn cycle_toward(
         &mut self,

@@ -5,7 +5,7 @@
 //! avoidance.
 
 use super::recovery::{
-    Block, Monitor, BACKOFF_TIME, BLOCK_TIME, MAX_RECOVERIES, UNREACHABLE_PLANS,
+    Block, Monitor, BACKOFF_TIME, BLOCK_TIME, MAX_RECOVERIES, NO_PROGRESS_TIME, UNREACHABLE_PLANS,
 };
 use super::{
     carrot, carrot_in_sight, facing_point, remaining_length, CostConfig, Costmap, GridConfig,
@@ -169,7 +169,7 @@ impl Approach {
 }
 
 /// What the navigator hands the controller for one cycle
-/// ([`Controller::step_scan_toward`]).
+/// ([`Controller::step_scan_facing`]).
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Guidance {
     /// The point to steer to, world frame \[m\]: the carrot, a back-off point or the goal.
@@ -360,6 +360,12 @@ impl Navigator {
         {
             replan |= self.recover(here, time);
         }
+        if !self.state.is_final()
+            && self.config.recovery
+            && self.monitor.without_progress(time) > NO_PROGRESS_TIME
+        {
+            self.state = NavState::Stuck;
+        }
         self.grid.insert_scan(pose, scan, time)?;
         if self.state.is_final() {
             return Ok(self.hand(to_goal));
@@ -416,8 +422,8 @@ impl Navigator {
     /// One cycle of navigation and control, for use without the simulator (a ROS node): the
     /// scan goes into the map and the guidance is found as [`Navigator::goal_for`] does, then
     /// `controller` (the one this navigator was made for, [`Navigator::for_controller`]) steps
-    /// toward it ([`Controller::step_scan_toward`], the target turned into the robot frame at
-    /// `pose`). `velocity` is the base's odometry `(vx, vy, omega)` in the robot frame
+    /// toward it ([`Controller::step_scan_facing`], the target and [`Guidance::ahead`] turned
+    /// into the robot frame at `pose`). `velocity` is the base's odometry `(vx, vy, omega)` in the robot frame
     /// (`None`: the last command). Errors: as [`Navigator::goal_for`], and a bad `velocity`
     /// (named).
     pub fn step(

@@ -18,6 +18,10 @@ pub const STUCK_TIME: f64 = 4.0;
 pub const PROGRESS: f64 = 0.5;
 /// Recoveries without progress before the navigator gives up (`stuck`).
 pub const MAX_RECOVERIES: u32 = 8;
+/// Time without progress (the goal [`PROGRESS`] nearer than ever) before the navigator gives up
+/// (`stuck`) \[s\]: a robot that moves but gets no nearer (a plan that flips between two ways
+/// as the map forgets what it saw) ends here instead of running out the clock.
+pub const NO_PROGRESS_TIME: f64 = 45.0;
 /// How long a keep-out disc stays \[s\].
 pub const BLOCK_TIME: f64 = 30.0;
 /// Back-off: the robot is sent this far back along the way it came \[m\] ...
@@ -49,8 +53,9 @@ pub struct Block {
 pub(crate) struct Monitor {
     /// Where the robot was when it last moved more than `STUCK_RADIUS`, and when.
     anchor: Option<([f64; 2], f64)>,
-    /// The nearest the robot has been to the goal \[m\].
+    /// The nearest the robot has been to the goal \[m\], and when it came that near \[s\].
     best: f64,
+    best_time: f64,
     /// Recoveries since the last progress.
     pub recoveries: u32,
     /// Positions the robot passed, newest last, `HISTORY_STEP` apart.
@@ -65,11 +70,22 @@ impl Monitor {
         }
     }
 
+    /// Seconds since the goal last came [`PROGRESS`] nearer than ever (0 before the first
+    /// observation).
+    pub fn without_progress(&self, time: f64) -> f64 {
+        if self.best.is_finite() {
+            time - self.best_time
+        } else {
+            0.0
+        }
+    }
+
     /// Record the robot at `here` at `time`, `d_goal` from the goal; true when it has not
     /// moved for `STUCK_TIME` (the anchor then starts again).
     pub fn observe(&mut self, here: [f64; 2], time: f64, d_goal: f64) -> bool {
         if d_goal < self.best - PROGRESS || !self.best.is_finite() {
             self.best = d_goal;
+            self.best_time = time;
             self.recoveries = 0;
         }
         if self

@@ -158,7 +158,7 @@ fn view<'py>(py: Python<'py>, s: &Scenario) -> PyResult<Bound<'py, PyDict>> {
     }
     d.set_item("safety", saf)?;
     let nav = nav_dict(py, &s.navigation)?;
-    nav.set_item("planner", s.planner.as_str())?;
+    nav.set_item("planner", s.planner.map(|p| p.as_str()))?;
     d.set_item("navigation", nav)?;
     let obstacles = PyList::empty(py);
     for o in &s.obstacles {

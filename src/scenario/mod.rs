@@ -167,10 +167,9 @@ impl Default for Robot {
 }
 
 /// The navigation layer's planner (`[navigation] planner`).
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum Planner {
     /// The controller steers to the goal.
-    #[default]
     None,
     /// A rolling map, a planned path and a carrot on it.
     Grid,
@@ -182,6 +181,15 @@ impl Planner {
         match self {
             Planner::None => "none",
             Planner::Grid => "grid",
+        }
+    }
+
+    /// The planner of a file that names none: the grid in the default mode, none in the paper
+    /// mode (the paper's method steers to the goal; `docs/ALGORITHM.md`, "Navigation").
+    pub fn for_mode(mode: Mode) -> Planner {
+        match mode {
+            Mode::Default => Planner::Grid,
+            Mode::Paper => Planner::None,
         }
     }
 }
@@ -207,8 +215,9 @@ pub struct Scenario {
     pub sensor: LidarConfig,
     /// The safety layer (`[safety]`); its limits are `motion`.
     pub safety: SafetyConfig,
-    /// The navigation planner (`[navigation] planner`).
-    pub planner: Planner,
+    /// The navigation planner (`[navigation] planner`); `None`: the mode's
+    /// ([`Planner::for_mode`], see [`Scenario::planner_in`]).
+    pub planner: Option<Planner>,
     /// The navigation layer's settings (used when `planner` is [`Planner::Grid`]).
     pub navigation: NavConfig,
     /// The world, each obstacle named (`"<kind> <n>"` when the file names none).
@@ -263,6 +272,12 @@ impl Scenario {
         parse::scenario(table, source).map_err(|e| e.with_source(source))
     }
 
+    /// The planner that runs in `mode` (`None`: the file's mode): the file's, else the mode's.
+    pub fn planner_in(&self, mode: Option<Mode>) -> Planner {
+        self.planner
+            .unwrap_or_else(|| Planner::for_mode(mode.unwrap_or(self.params.mode)))
+    }
+
     /// The controller's parameters; `mode` overrides the file's mode.
     pub fn params(&self, mode: Option<Mode>) -> Params {
         Params {
@@ -293,8 +308,9 @@ impl Scenario {
         Ok(c)
     }
 
-    /// The simulated episode: controller, world, lidar, base, endings, waypoints and (with
-    /// `planner = "grid"`) the navigation layer; `mode` overrides the file's mode.
+    /// The simulated episode: controller, world, lidar, base, endings, waypoints and (with the
+    /// grid planner, [`Scenario::planner_in`]) the navigation layer; `mode` overrides the
+    /// file's mode.
     pub fn simulation(&self, mode: Option<Mode>) -> Result<Simulation, ScenarioError> {
         let mut sim = Simulation::new(
             self.footprint()?,
@@ -306,7 +322,7 @@ impl Scenario {
             self.episode,
         )
         .map_err(|e| ScenarioError::native(e, "scenario"))?;
-        if self.planner == Planner::Grid {
+        if self.planner_in(mode) == Planner::Grid {
             sim.set_navigation(Some(self.navigation))
                 .map_err(|e| ScenarioError::native(e, "navigation"))?;
         }

@@ -3,7 +3,9 @@
 //! footprint, the start and the goal against the obstacles).
 
 use super::obstacles::obstacles;
-use super::table::{check, err, fmt_f, fmt_g, non_negative, pair, positive, type_name, Res, Table};
+use super::table::{
+    as_string, check, err, fmt_f, fmt_g, non_negative, pair, positive, type_name, Res, Table,
+};
 use super::{Planner, Robot, Scenario, ScenarioError};
 use crate::controller::Controller;
 use crate::footprint::{Arm, Circle, Side};
@@ -427,17 +429,20 @@ fn safety(mut t: Table) -> Res<SafetyConfig> {
 }
 
 /// `[navigation]`.
-fn navigation(mut t: Table) -> Res<(Planner, NavConfig)> {
+fn navigation(mut t: Table) -> Res<(Option<Planner>, NavConfig)> {
     let d = NavConfig::DEFAULT;
-    let planner = match t.string("planner", Planner::default().as_str())?.as_str() {
-        "none" => Planner::None,
-        "grid" => Planner::Grid,
-        other => {
-            return Err(err(
-                t.key("planner"),
-                format!("must be \"none\" or \"grid\", got \"{other}\""),
-            ))
-        }
+    let planner = match t.raw("planner") {
+        None => None,
+        Some(v) => match as_string(v, &t.key("planner"))?.as_str() {
+            "none" => Some(Planner::None),
+            "grid" => Some(Planner::Grid),
+            other => {
+                return Err(err(
+                    t.key("planner"),
+                    format!("must be \"none\" or \"grid\", got \"{other}\""),
+                ))
+            }
+        },
     };
     let r = t.number("resolution", d.resolution)?;
     let resolution = check(&t.key("resolution"), r, r >= 1e-4, ">= 0.0001", false)?;
@@ -544,7 +549,9 @@ fn check_native(s: &Scenario) -> Res<()> {
         .settings
         .validate()
         .map_err(|e| ScenarioError::native(e, "safety"))?;
-    if s.planner == Planner::Grid {
+    // the navigator of either mode, when it may run (a file that names no planner gets the
+    // grid in the default mode, also under a mode given at run time)
+    if s.planner != Some(Planner::None) {
         Navigator::new(&fp, s.params.safe_distance, s.navigation)
             .map_err(|e| ScenarioError::native(e, "navigation"))?;
     }

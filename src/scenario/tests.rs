@@ -28,7 +28,21 @@ fn minimal_file_gets_every_default_of_the_crate() {
     let mut safety = SafetyConfig::default();
     safety.settings.safe_distance = Params::default().safe_distance;
     assert_eq!(s.safety, safety);
-    assert_eq!(s.planner, Planner::None);
+    assert_eq!(s.planner, None);
+    assert_eq!(
+        s.planner_in(None),
+        Planner::Grid,
+        "the default mode's planner"
+    );
+    assert_eq!(
+        s.planner_in(Some(Mode::Paper)),
+        Planner::None,
+        "the paper's: none"
+    );
+    let paper = parse(&format!("{MINIMAL}[controller]\nmode = \"paper\"\n")).unwrap();
+    assert_eq!(paper.planner_in(None), Planner::None);
+    assert!(paper.simulation(None).unwrap().navigator().is_none());
+    assert!(s.simulation(None).unwrap().navigator().is_some());
     assert_eq!(s.navigation, NavConfig::DEFAULT);
     assert_eq!(s.episode, EpisodeConfig::new([2.0, 0.0]));
     assert_eq!(s.start, [0.0, 0.0, 0.0]);
@@ -90,7 +104,15 @@ fn keys_reach_the_crate_types_in_si_units() {
     assert!((s.sensor.fov - 1.5 * std::f64::consts::PI).abs() < 1e-12);
     assert_eq!((s.sensor.blackout, s.sensor.seed), (Some([1.0, 2.0]), 7));
     assert_eq!(s.safety.settings.sectors, 72);
-    assert_eq!((s.planner, s.navigation.lookahead), (Planner::Grid, 1.5));
+    assert_eq!(
+        (s.planner, s.navigation.lookahead),
+        (Some(Planner::Grid), 1.5)
+    );
+    assert_eq!(
+        s.planner_in(Some(Mode::Paper)),
+        Planner::Grid,
+        "named: in either mode"
+    );
     assert!((s.start[2] - std::f64::consts::FRAC_PI_2).abs() < 1e-15);
     assert_eq!(s.waypoints, vec![[2.0, -1.5]]);
     assert_eq!(s.episode.max_time, 30.0);

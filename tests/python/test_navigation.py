@@ -58,7 +58,11 @@ def test_the_planner_leaves_a_trap_the_controller_alone_is_stuck_in(mode: str) -
 def test_the_table_defaults_and_round_trips() -> None:
     s = Scenario.from_dict(copy.deepcopy(U_TRAP))
     assert s.navigation == NavigationSpec()
-    assert s.navigation.planner == "none" and s.simulator_kwargs()["navigation"] is None
+    # no planner named: the mode's, the grid in the default mode and none in the paper's
+    assert s.navigation.planner is None and s.simulator_kwargs()["navigation"] is not None
+    assert s.navigation.planner_in("default") == "grid"
+    assert s.navigation.planner_in("paper") == "none"
+    assert s.with_mode("paper").simulator_kwargs()["navigation"] is None
     d = copy.deepcopy(U_TRAP)
     d["navigation"] = {
         "planner": "grid",

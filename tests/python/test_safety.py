@@ -671,7 +671,9 @@ def test_a_blackout_at_full_speed_stops_the_robot_and_it_goes_on_after() -> None
     # and after the blackout: on to the goal, without touching anything
     assert not r.collided and r.min_clearance > 0.0
     assert r.reached and r.outcome == "reached" and r.time > 7.0, (r.outcome, r.time)
-    assert r.time == pytest.approx(17.9, abs=1.0)
+    # it lost about the blackout's 3 s against the same run without it
+    free = fa.run(dataclasses.replace(s, sensor=dataclasses.replace(s.sensor, blackout=None)))
+    assert free.reached and free.time < r.time <= free.time + 3.0 + 1.0, (free.time, r.time)
     assert r.interventions["cycles"] == r.cycles
     assert r.interventions["blind"] >= 1 and r.interventions["stopped"] >= 1
     assert 0.0 < r.min_speed_limit < math.inf

@@ -56,13 +56,15 @@ def _describe(r: Result) -> str:
 @pytest.mark.parametrize("mode", MODES)
 @pytest.mark.parametrize("name", ["paper-4.2-conventional", "paper-exp-5-conventional"])
 def test_conventional_robot_stops_without_collision(name: str, mode: str) -> None:
-    r = run(load_builtin(name), mode=mode)
+    # the reactive layer alone (the default mode's planner is tested in test_acceptance.py)
+    s = load_builtin(name)
+    s = dataclasses.replace(s, navigation=dataclasses.replace(s.navigation, planner="none"))
+    r = run(s, mode=mode)
     print(_describe(r))
     assert not r.collided, _describe(r)
     assert not r.reached, _describe(r)
     # it stops in front of obstacle 2 (the 1.30 m gap), not somewhere else
-    scenario = load_builtin(name)
-    ob2 = next(o for o in scenario.obstacles if o.name == "obstacle 2")
+    ob2 = next(o for o in s.obstacles if o.name == "obstacle 2")
     x_face = min(p[0] for p in ob2.vertices())
     assert r.trajectory[-1, 1] < x_face, _describe(r)
     assert r.clearance["obstacle 1"] > 0.0

@@ -33,7 +33,7 @@ from fuzzyavoid.sim import Result, run
 BASE_SEED = 2
 COUNT = 50
 SEEDS = [scenario_seed(BASE_SEED, i) for i in range(COUNT)]
-ENDED = ("reached", "stuck", "timeout")
+ENDED = ("reached", "stuck", "timeout", "unreachable")
 
 
 def describe(seed: int, config: str, r: Result) -> str:
@@ -210,10 +210,12 @@ ADVERSARIAL = {
 def test_adversarial_episodes_end_by_max_time(name: str, mode: str) -> None:
     s = ADVERSARIAL[name]
     r = run(s, mode=mode)
-    assert r.outcome in ("stuck", "timeout"), (name, mode, r.outcome)
+    # the default mode's navigation layer may prove the goal unreachable, and end early
+    assert r.outcome in ("stuck", "timeout", "unreachable"), (name, mode, r.outcome)
     assert r.time <= s.max_time + 1e-9 and r.cycles <= round(s.max_time / s.motion.dt)
     assert not r.collided and r.min_clearance > 0.0, (name, mode, r.min_clearance)
     # with stuck detection off, the time limit still ends it
     forever = dataclasses.replace(s, stuck_window=math.inf, max_time=15.0)
     r = run(forever, mode=mode)
-    assert r.outcome == "timeout" and r.time == pytest.approx(15.0)
+    if r.outcome != "unreachable":  # (the navigation layer may still end it earlier)
+        assert r.outcome == "timeout" and r.time == pytest.approx(15.0), r.outcome
