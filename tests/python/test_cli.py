@@ -16,7 +16,7 @@ from fuzzyavoid.sim import JSON_KEYS
 
 #: The ``--json`` keys of the episode summary (docs/ALGORITHM.md, "Scenario files and the command
 #: line").
-SPEC_JSON_KEYS = {
+BASE_JSON_KEYS = {
     "reached",
     "collided",
     "stuck",
@@ -67,7 +67,7 @@ def test_run_json_has_exactly_the_spec_keys() -> None:
     lines = proc.stdout.strip().splitlines()
     assert len(lines) == 1  # one JSON object on one line
     d = json.loads(lines[0])
-    assert set(d) == SPEC_JSON_KEYS | EXTRA_JSON_KEYS
+    assert set(d) == BASE_JSON_KEYS | EXTRA_JSON_KEYS
     assert set(d) == set(JSON_KEYS)
     for key in ("reached", "collided", "stuck"):
         assert isinstance(d[key], bool)
