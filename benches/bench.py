@@ -245,8 +245,11 @@ def main() -> None:
 
     print(f"Controller.set_footprint (N = 720)   {us(median_ns(swap, rep))}")
     sc = load_builtin("paper-4.2")
-    for mode in ("paper", "default"):
-        kw = sc.simulator_kwargs()
+    # the controller in the loop (no navigation layer), then the default mode's navigation
+    for mode, nav in (("paper", False), ("default", False), ("default", True)):
+        kw = sc.with_mode(mode).simulator_kwargs()
+        if not nav:
+            kw["navigation"] = None
         kw.update(max_time=1e4, stuck_window=float("inf"))
         sim = _core.Simulator(
             sc.footprint(),
@@ -257,7 +260,8 @@ def main() -> None:
             **kw,
         )
         t = median_ns(sim.step, 100, warmup=1)
-        print(f"Simulator.step, 1440 beams ({mode:7s}) {us(t)}")
+        label = f"{mode}, navigation" if nav else mode
+        print(f"Simulator.step, 1440 beams ({label:7s}) {us(t)}")
     # NumPy baseline of the paper mode, same scene, same run
     base = Baseline(circles=np.asarray(fp.circle_array()))
     ref = base.step(pts, goal)

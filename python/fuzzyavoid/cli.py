@@ -128,7 +128,11 @@ def _parser() -> argparse.ArgumentParser:
         formatter_class=argparse.RawDescriptionHelpFormatter,
     )
     d.add_argument(
-        "--plot", metavar="FILE.png", default=DEMO_PLOT, help=f"plot file (default {DEMO_PLOT})"
+        "--plot",
+        metavar="FILE.png",
+        default=None,
+        help=f"plot file (default {DEMO_PLOT}; without matplotlib and without this option the "
+        "summary alone)",
     )
     _mode_option(d)
 
@@ -303,6 +307,16 @@ def _cmd_demo(args: argparse.Namespace, out: TextIO) -> int:
         result = sim.run(scenario, mode=args.mode)
         runs.append((label, scenario, result))
         print(_one_line(result, scenario, f"{label}:"), file=out)
+    if args.plot is None:
+        # the plot is a bonus of the plain command: a base install (no matplotlib) still runs
+        plot = _plot_module()
+        try:
+            plot.plot_demo(runs, DEMO_PLOT)
+        except plot.PlotUnavailableError:
+            print(f"no plot: plotting needs matplotlib ({plot.PLOT_INSTALL_HINT})", file=out)
+            return EXIT_OK
+        print(f"wrote {DEMO_PLOT}", file=out)
+        return EXIT_OK
     _plotting(_plot_module().plot_demo, runs, args.plot)
     print(f"wrote {args.plot}", file=out)
     return EXIT_OK

@@ -161,6 +161,12 @@ def test_missing_matplotlib_exit_3(
     captured = capsys.readouterr()
     assert "proposed" in captured.out and "conventional" in captured.out  # summary still printed
     assert "pip install 'fuzzyavoid[plot]'" in captured.err
+    # the plain demo (no --plot) on a base install: the summary, a note, exit 0
+    monkeypatch.chdir(tmp_path)
+    assert main(["demo"]) == 0
+    captured = capsys.readouterr()
+    assert "conventional" in captured.out and "pip install 'fuzzyavoid[plot]'" in captured.out
+    assert not (tmp_path / "fuzzyavoid-demo.png").exists()
 
 
 @needs_matplotlib
