@@ -106,6 +106,58 @@ impl Departures {
     };
 }
 
+impl Departures {
+    /// The switches' names (the scenario's `[controller.departures]` keys and the Python
+    /// keywords), in field order.
+    pub const NAMES: [&'static str; 10] = [
+        "travel_distance",
+        "gap_normal",
+        "fast_turn",
+        "rotation_check",
+        "gap_subgoal",
+        "target_horizon",
+        "commit",
+        "close_gaps",
+        "dead_band",
+        "just_in_time",
+    ];
+
+    /// Each switch with its name, in the order of [`Departures::NAMES`].
+    pub fn switches(&self) -> [(&'static str, bool); 10] {
+        let d = self;
+        let v = [
+            d.travel_distance,
+            d.gap_normal,
+            d.fast_turn,
+            d.rotation_check,
+            d.gap_subgoal,
+            d.target_horizon,
+            d.commit,
+            d.close_gaps,
+            d.dead_band,
+            d.just_in_time,
+        ];
+        std::array::from_fn(|i| (Departures::NAMES[i], v[i]))
+    }
+
+    /// The switch named `name` (one of [`Departures::NAMES`]), `None` for another name.
+    pub fn switch_mut(&mut self, name: &str) -> Option<&mut bool> {
+        Some(match name {
+            "travel_distance" => &mut self.travel_distance,
+            "gap_normal" => &mut self.gap_normal,
+            "fast_turn" => &mut self.fast_turn,
+            "rotation_check" => &mut self.rotation_check,
+            "gap_subgoal" => &mut self.gap_subgoal,
+            "target_horizon" => &mut self.target_horizon,
+            "commit" => &mut self.commit,
+            "close_gaps" => &mut self.close_gaps,
+            "dead_band" => &mut self.dead_band,
+            "just_in_time" => &mut self.just_in_time,
+            _ => return None,
+        })
+    }
+}
+
 impl Default for Departures {
     fn default() -> Self {
         Departures::DEFAULT

@@ -26,9 +26,7 @@ from .scenario import (
 
 def _plain(v: Any) -> Any:
     """Mappings as dicts, all the way down (the native parser reads dicts, lists and scalars)."""
-    if isinstance(v, Mapping) and not isinstance(v, dict):
-        return {k: _plain(x) for k, x in v.items()}
-    if isinstance(v, dict):
+    if isinstance(v, Mapping):
         return {k: _plain(x) for k, x in v.items()}
     if isinstance(v, (list, tuple)):
         return [_plain(x) for x in v]

@@ -13,7 +13,7 @@ use super::{
 };
 use crate::controller::{Command, Controller};
 use crate::error::{finite, non_negative, positive, Error, Result};
-use crate::footprint::{Circle, Footprint};
+use crate::footprint::Footprint;
 use crate::scan::LaserScan;
 
 /// Settings of the navigation layer (`[navigation]` in a scenario).
@@ -133,8 +133,6 @@ pub struct Navigator {
     /// The controller's speed law, for the final approach (`None`: the goal is handed over as
     /// it is).
     approach: Option<Approach>,
-    /// A robot that does not turn: its footprint and `d_s`, for costs exact at its heading.
-    held: Option<(Vec<Circle>, f64)>,
     /// The goal of the last cycle (a new one is planned to at once).
     goal: Option<[f64; 2]>,
 }
@@ -229,7 +227,6 @@ impl Navigator {
             clear_radius: band.max(inscribed) + 0.5,
 
             approach: None,
-            held: None,
             goal: None,
         })
     }
@@ -247,8 +244,13 @@ impl Navigator {
             horizon: p.t_threshold,
         });
         if !p.rotation {
-            // it keeps its heading: a gap it could pass only turned is closed to it
-            nav.held = Some((controller.footprint().circles().to_vec(), p.safe_distance));
+            // it keeps its heading: a gap it could pass only turned is closed to it (the
+            // heading is set at each replan)
+            nav.costs.set_held_heading(Some(HeldHeading {
+                circles: controller.footprint().circles().to_vec(),
+                yaw: 0.0,
+                safe_distance: p.safe_distance,
+            }));
         }
         Ok(nav)
     }
@@ -455,13 +457,7 @@ impl Navigator {
     /// without: counted, and [`UNREACHABLE_PLANS`] in a row make the goal unreachable.
     fn replan(&mut self, here: [f64; 2], yaw: f64, goal: [f64; 2], time: f64) -> Result<()> {
         self.blocks.retain(|b| b.until > time);
-        if let Some((circles, safe_distance)) = &self.held {
-            self.costs.set_held_heading(Some(HeldHeading {
-                circles: circles.clone(),
-                yaw,
-                safe_distance: *safe_distance,
-            }));
-        }
+        self.costs.set_held_yaw(yaw);
         self.costs.update(&self.grid);
         for b in &self.blocks {
             self.costs.block(b.centre, b.radius);

@@ -92,6 +92,8 @@ pub struct Costmap {
     cost: Vec<f64>,
     /// The footprint of a robot that does not turn, when set.
     held: Option<HeldHeading>,
+    /// Scratch of the held footprint: each circle's offset \[cells\] and squared reach.
+    held_offsets: Vec<([f64; 2], f64)>,
     // scratch
     states: Vec<CellState>,
     dist2: Vec<f64>,
@@ -146,6 +148,7 @@ impl Costmap {
             corner: [0.0; 2],
             cost: Vec::new(),
             held: None,
+            held_offsets: Vec::new(),
             states: Vec::new(),
             dist2: Vec::new(),
             column: Vec::new(),
@@ -171,6 +174,14 @@ impl Costmap {
     /// the inscribed rule alone.
     pub fn set_held_heading(&mut self, held: Option<HeldHeading>) {
         self.held = held;
+    }
+
+    /// The heading \[rad\] of the held footprint, from the next update on (nothing without
+    /// one).
+    pub fn set_held_yaw(&mut self, yaw: f64) {
+        if let Some(h) = self.held.as_mut() {
+            h.yaw = yaw;
+        }
     }
 
     /// Recompute the costs from `grid`'s present window. No allocation once warm.
@@ -209,29 +220,28 @@ impl Costmap {
             };
             self.cost.push(c);
         }
-        if let Some(h) = &self.held {
-            self.hold(h.clone());
+        if self.held.is_some() {
+            self.hold();
         }
     }
 
     /// The lethal cells of a footprint held at one heading: each circle's centre, at a cell's
     /// centre plus the rotated offset, must keep its radius plus `d_s` from every occupied
     /// cell (looked up in the distance transform; a centre outside the window counts as free).
-    fn hold(&mut self, h: HeldHeading) {
+    fn hold(&mut self) {
+        let Some(h) = &self.held else { return };
         let (n, res) = (self.n, self.res);
         let (s, c) = h.yaw.sin_cos();
-        let offsets: Vec<([f64; 2], f64)> = h
-            .circles
-            .iter()
-            .map(|ci| {
-                let o = [
-                    c * ci.center[0] - s * ci.center[1],
-                    s * ci.center[0] + c * ci.center[1],
-                ];
-                let r = (ci.radius + h.safe_distance) / res;
-                ([o[0] / res, o[1] / res], r * r)
-            })
-            .collect();
+        let mut offsets = std::mem::take(&mut self.held_offsets);
+        offsets.clear();
+        offsets.extend(h.circles.iter().map(|ci| {
+            let o = [
+                c * ci.center[0] - s * ci.center[1],
+                s * ci.center[0] + c * ci.center[1],
+            ];
+            let r = (ci.radius + h.safe_distance) / res;
+            ([o[0] / res, o[1] / res], r * r)
+        }));
         // cells farther than the footprint's reach plus d_s from everything cannot be lethal
         let reach = offsets
             .iter()
@@ -253,7 +263,7 @@ impl Costmap {
                 self.cost[k] = LETHAL;
             }
         }
-        self.held = Some(h);
+        self.held_offsets = offsets;
     }
 
     /// The 2-D squared Euclidean distance transform of `dist2` in place: along each column,

@@ -168,16 +168,9 @@ impl PyParams {
     fn departures<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyDict>> {
         let d = self.inner.active_departures();
         let out = PyDict::new(py);
-        out.set_item("travel_distance", d.travel_distance)?;
-        out.set_item("gap_normal", d.gap_normal)?;
-        out.set_item("fast_turn", d.fast_turn)?;
-        out.set_item("rotation_check", d.rotation_check)?;
-        out.set_item("gap_subgoal", d.gap_subgoal)?;
-        out.set_item("target_horizon", d.target_horizon)?;
-        out.set_item("commit", d.commit)?;
-        out.set_item("close_gaps", d.close_gaps)?;
-        out.set_item("dead_band", d.dead_band)?;
-        out.set_item("just_in_time", d.just_in_time)?;
+        for (name, on) in d.switches() {
+            out.set_item(name, on)?;
+        }
         Ok(out)
     }
     fn __repr__(&self) -> String {

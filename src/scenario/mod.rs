@@ -312,9 +312,10 @@ impl Scenario {
     /// grid planner, [`Scenario::planner_in`]) the navigation layer; `mode` overrides the
     /// file's mode.
     pub fn simulation(&self, mode: Option<Mode>) -> Result<Simulation, ScenarioError> {
+        let controller = self.controller(mode)?;
         let mut sim = Simulation::new(
-            self.footprint()?,
-            self.controller(mode)?,
+            controller.footprint().clone(),
+            controller,
             self.world()?,
             self.start,
             self.sensor,

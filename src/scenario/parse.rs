@@ -33,18 +33,7 @@ pub const TOP_KEYS: [&str; 12] = [
 ];
 
 /// The departure switches of `[controller.departures]`, in the order of [`Departures`].
-pub const DEPARTURES: [&str; 10] = [
-    "travel_distance",
-    "gap_normal",
-    "fast_turn",
-    "rotation_check",
-    "gap_subgoal",
-    "target_horizon",
-    "commit",
-    "close_gaps",
-    "dead_band",
-    "just_in_time",
-];
+pub const DEPARTURES: [&str; 10] = Departures::NAMES;
 
 /// The whole file.
 pub(super) fn scenario(d: &toml::Table, source: &str) -> Res<Scenario> {
@@ -276,7 +265,9 @@ fn controller(mut t: Table) -> Res<(Params, Vec<(&'static str, bool)>)> {
     t.finish()?;
     let mut dep = Departures::DEFAULT;
     for &(k, on) in &departures {
-        *departure(&mut dep, k) = on;
+        if let Some(slot) = dep.switch_mut(k) {
+            *slot = on;
+        }
     }
     let params = Params {
         safe_distance,
@@ -293,22 +284,6 @@ fn controller(mut t: Table) -> Res<(Params, Vec<(&'static str, bool)>)> {
         ..d
     };
     Ok((params, departures))
-}
-
-/// The switch of departure `name` (one of [`DEPARTURES`]).
-pub(crate) fn departure<'a>(d: &'a mut Departures, name: &str) -> &'a mut bool {
-    match name {
-        "travel_distance" => &mut d.travel_distance,
-        "gap_normal" => &mut d.gap_normal,
-        "fast_turn" => &mut d.fast_turn,
-        "rotation_check" => &mut d.rotation_check,
-        "gap_subgoal" => &mut d.gap_subgoal,
-        "target_horizon" => &mut d.target_horizon,
-        "commit" => &mut d.commit,
-        "close_gaps" => &mut d.close_gaps,
-        "dead_band" => &mut d.dead_band,
-        _ => &mut d.just_in_time,
-    }
 }
 
 /// `[motion]`.
