@@ -279,23 +279,19 @@ fn a_robot_that_stops_moving_is_recovered_then_given_up_on() {
     assert_eq!(nav.recoveries(), MAX_RECOVERIES + 1);
 }
 
-#[test]
-fn the_carrot_stays_in_line_of_sight_round_a_corner() {
+/// The Jackal-like costs (lethal 0.35 m, band 0.48 m) of `world` mapped from three `poses` in a
+/// window of `size` metres.
+fn costs_seen_from(world: &World, size: f64, poses: [[f64; 3]; 3]) -> fuzzyavoid::nav::Costmap {
     use fuzzyavoid::nav::{CostConfig, Costmap, GridConfig, OccupancyGrid};
-    // a post at (1, 0.6); the path goes under it, then bends up past it
-    let world = World::new(vec![post([1.0, 0.6], 0.1)]).unwrap();
     let mut grid = OccupancyGrid::new(GridConfig {
         resolution: 0.05,
-        size: 6.0,
+        size,
         ..GridConfig::default()
     })
     .unwrap();
     let mut lidar = new_lidar(LidarConfig::default().range_max);
-    for (k, pose) in [[0.0, 0.0, 0.0], [1.6, 0.0, 0.0], [1.6, 1.2, 0.0]]
-        .into_iter()
-        .enumerate()
-    {
-        observe(&mut grid, &mut lidar, &world, pose, k as f64 * 0.1);
+    for (k, pose) in poses.into_iter().enumerate() {
+        observe(&mut grid, &mut lidar, world, pose, k as f64 * 0.1);
     }
     let mut costs = Costmap::new(CostConfig {
         inscribed: 0.35,
@@ -305,6 +301,18 @@ fn the_carrot_stays_in_line_of_sight_round_a_corner() {
     })
     .unwrap();
     costs.update(&grid);
+    costs
+}
+
+#[test]
+fn the_carrot_stays_in_line_of_sight_round_a_corner() {
+    // a post at (1, 0.6); the path goes under it, then bends up past it
+    let world = World::new(vec![post([1.0, 0.6], 0.1)]).unwrap();
+    let costs = costs_seen_from(
+        &world,
+        6.0,
+        [[0.0, 0.0, 0.0], [1.6, 0.0, 0.0], [1.6, 1.2, 0.0]],
+    );
     // a path that goes under the post and then up beside it
     let path = vec![[0.0, 0.0], [1.6, 0.0], [1.6, 2.0]];
     let far = carrot(&path, [0.0, 0.0], 2.0).unwrap();
@@ -319,6 +327,44 @@ fn the_carrot_stays_in_line_of_sight_round_a_corner() {
     // and the way still to go is measured along the path
     assert!((remaining_length(&path, [0.0, 0.0]) - 3.6).abs() < 1e-12);
     assert!((remaining_length(&path, [1.6, 1.0]) - 1.0).abs() < 1e-12);
+}
+
+#[test]
+fn beside_a_narrow_passage_the_carrot_is_first_the_way_onto_the_paths_line() {
+    use fuzzyavoid::nav::CARROT_COST_SLACK;
+    // two posts make a passage 0.8 m wide at y = 2; the path goes straight through its middle
+    let world = World::new(vec![post([-0.5, 2.0], 0.1), post([0.5, 2.0], 0.1)]).unwrap();
+    let costs = costs_seen_from(
+        &world,
+        8.0,
+        [[0.0, 0.0, 0.0], [0.0, 1.4, 0.0], [0.0, 2.6, 0.0]],
+    );
+    let path = vec![[0.0, 0.0], [0.0, 4.0]];
+    let middle = costs.cost_at(0.0, 2.0).unwrap();
+    assert!(
+        middle > 0.3 && middle < 0.9,
+        "the passage is in the soft band: {middle}"
+    );
+    // on the path's line the carrot is the full lookahead ahead
+    let on_line = carrot_in_sight(&path, [0.0, 1.4], 2.0, &costs).unwrap();
+    assert!(
+        (on_line[1] - 3.4).abs() < 1e-9 && on_line[0].abs() < 1e-9,
+        "{on_line:?}"
+    );
+    // 12 cm beside it, the straight way to that carrot would pass the right post closer than
+    // the path does, though outside its lethal zone
+    let here = [0.12, 1.4];
+    let far = carrot(&path, here, 2.0).unwrap();
+    assert!(costs.segment_ok(here, far, 1.0));
+    assert!(!costs.segment_ok(here, far, middle + CARROT_COST_SLACK));
+    // so the carrot goes no farther than the passage's middle, to which the straight way is
+    // as good as the path
+    let seen = carrot_in_sight(&path, here, 2.0, &costs).unwrap();
+    assert!(seen[1] > 1.45 && seen[1] < 2.0 + 1e-9, "{seen:?}");
+    assert!(
+        costs.segment_ok(here, seen, middle + CARROT_COST_SLACK),
+        "{seen:?}"
+    );
 }
 
 #[test]

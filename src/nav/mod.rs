@@ -56,5 +56,6 @@ pub use grid::{
 pub use navigator::{Guidance, NavConfig, NavState, Navigator};
 pub use plan::{
     carrot, carrot_in_sight, facing_point, remaining_length, CostConfig, Costmap, HeldHeading,
+    CARROT_COST_SLACK,
 };
 pub use recovery::Block;

@@ -640,12 +640,19 @@ fn cell_centre(corner: [f64; 2], res: f64, n: usize, k: usize) -> [f64; 2] {
     ]
 }
 
+/// How much costlier \[soft-cost units\] than the path it stands for the carrot's straight
+/// segment may run ([`carrot_in_sight`]): 0.1, about 2 cm of clearance in a band of 0.23 m.
+pub const CARROT_COST_SLACK: f64 = 0.1;
+
 /// The carrot in line of sight: the point up to `lookahead` metres \[m\] along `path` (as
-/// [`carrot`]) farthest along whose straight segment from `position` crosses no lethal cell of
-/// `costs`. A corner of the path is then not cut through an obstacle's lethal zone: the
-/// controller heads straight for the carrot. Steps back one cell at a time, never nearer
-/// than one cell; from a lethal cell (as after a push) any carrot is in sight. `None` for an
-/// empty path.
+/// [`carrot`]) farthest along whose straight segment from `position` crosses no cell of
+/// `costs` costlier than the path it cuts (the costliest cell of the path from its point
+/// nearest `position` to the carrot, or of `position` itself, plus [`CARROT_COST_SLACK`]), and
+/// never a lethal one. A corner of the path is then not cut through an obstacle's lethal zone,
+/// and a robot beside a narrow passage is steered onto the path's line through it before it
+/// is sent along it: the controller heads straight for the carrot. Steps back one cell at a
+/// time, never nearer than one cell; from a lethal cell (as after a push) any carrot is in
+/// sight. `None` for an empty path.
 pub fn carrot_in_sight(
     path: &[[f64; 2]],
     position: [f64; 2],
@@ -654,19 +661,29 @@ pub fn carrot_in_sight(
 ) -> Option<[f64; 2]> {
     let step = costs.res.max(1e-3);
     let n = (lookahead.max(0.0) / step).ceil().max(1.0) as usize;
-    let limit = match costs.cost_at(position[0], position[1]) {
-        Some(c) if c == LETHAL => LETHAL,
-        _ => 1.0,
-    };
     let first = *path.first()?;
     if path.len() == 1 {
         return Some(first);
     }
     let nearest = nearest_on(path, position);
+    let along = |k: usize| point_along(path, nearest, (k as f64 * step).min(lookahead));
+    let here = costs.cost_at(position[0], position[1]).unwrap_or(0.0);
+    if here == LETHAL {
+        return Some(along(n));
+    }
+    // the costliest cell of the path up to each candidate (clipped below lethal)
+    let mut worst = here.min(1.0);
+    let limits: Vec<f64> = (1..=n)
+        .map(|k| {
+            let p = along(k);
+            worst = worst.max(costs.cost_at(p[0], p[1]).unwrap_or(0.0).min(1.0));
+            (worst + CARROT_COST_SLACK).min(1.0)
+        })
+        .collect();
     let mut k = n;
     loop {
-        let p = point_along(path, nearest, (k as f64 * step).min(lookahead));
-        if k <= 1 || costs.segment_ok(position, p, limit) {
+        let p = along(k);
+        if k <= 1 || costs.segment_ok(position, p, limits[k - 1]) {
             return Some(p);
         }
         k -= 1;
