@@ -2,7 +2,8 @@
 //!
 //! ```text
 //! cargo bench --bench step                 # everything (about 10 minutes)
-//! cargo bench --bench step -- 'step/'      # one group: step, safety, scaling, footprint, sim, nav
+//! cargo bench --bench step -- 'step/'      # one group: step, safety, scaling, footprint, sim, nav,
+//!                                          # track
 //! ```
 //!
 //! Scenes (built with `fuzzyavoid::sim`): `corridor` is the paper-4.2 passage with the robot
@@ -253,5 +254,67 @@ fn nav(c: &mut Criterion) {
     g.finish();
 }
 
-criterion_group!(benches, step, safety, scaling, footprint, sim, nav);
+/// `Tracker::update` at 1440 beams with ten people walking at 0.5-1.2 m/s within 3.5 m of a
+/// robot that stands still (ten confirmed tracks; the first scans, before the tracks are
+/// confirmed, are not timed).
+fn track(c: &mut Criterion) {
+    use fuzzyavoid::sim::{Obstacle, World};
+    use fuzzyavoid::track::{Tracker, TrackerConfig};
+    let people: Vec<Obstacle> = (0..10)
+        .map(|k| {
+            let a = k as f64 * std::f64::consts::TAU / 10.0;
+            let (s, c) = a.sin_cos();
+            let speed = 0.5 + 0.07 * k as f64;
+            // start 2.5 m out, walk across the bearing (tangentially)
+            Obstacle::moving("person", [2.5 * c, 2.5 * s], 0.25, [-speed * s, speed * c]).unwrap()
+        })
+        .collect();
+    let world = World::new(people).unwrap();
+    let mut lidar = Lidar::new(LidarConfig::default()).unwrap();
+    let (angle_min, inc) = lidar.angles();
+    let scans: Vec<Vec<f64>> = (0..20)
+        .map(|k| lidar.scan(&world, [0.0, 0.0, 0.0], k as f64 * 0.1).to_vec())
+        .collect();
+    fn scan_of(r: &[f64], angle_min: f64, inc: f64) -> fuzzyavoid::LaserScan<'_> {
+        let mut s = fuzzyavoid::LaserScan::new(r, angle_min, inc);
+        s.range_max = 4.0;
+        s
+    }
+    let mut g = c.benchmark_group("track");
+    g.bench_function("update/1440x10", |b| {
+        b.iter_custom(|iters| {
+            let mut tracker = Tracker::new(TrackerConfig::default()).unwrap();
+            let mut total = Duration::ZERO;
+            let mut k = 0;
+            for _ in 0..iters {
+                if k == scans.len() {
+                    tracker.reset();
+                    k = 0;
+                }
+                while k < 5 {
+                    tracker
+                        .update(
+                            &scan_of(&scans[k], angle_min, inc),
+                            [0.0; 3],
+                            k as f64 * 0.1,
+                        )
+                        .unwrap();
+                    k += 1;
+                }
+                let scan = scan_of(&scans[k], angle_min, inc);
+                let t0 = std::time::Instant::now();
+                let tracks = tracker
+                    .update(black_box(&scan), [0.0; 3], k as f64 * 0.1)
+                    .unwrap();
+                total += t0.elapsed();
+                black_box(tracks.len());
+                k += 1;
+            }
+            total
+        })
+    });
+    g.finish();
+}
+
+criterion_group!(benches, step, safety, scaling, footprint, sim, nav, track);
 criterion_main!(benches);

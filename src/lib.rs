@@ -65,6 +65,7 @@ pub mod scan;
 pub mod scenario;
 pub mod sim;
 pub mod simd;
+pub mod track;
 pub mod translational;
 
 #[cfg(feature = "python")]
@@ -76,3 +77,4 @@ pub use footprint::{Arm, Circle, Footprint, FootprintTables, Side};
 pub use params::{Departures, Mode, Params};
 pub use safety::{Governor, GovernorConfig, MotionLimits, SafetyConfig, SafetyReport};
 pub use scan::LaserScan;
+pub use track::{Track, Tracker, TrackerConfig};

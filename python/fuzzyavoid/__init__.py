@@ -26,6 +26,8 @@ from ._core import (
     Params,
     Safety,
     Simulator,
+    Track,
+    Tracker,
     __version__,
 )
 from .scenario import Scenario, ScenarioError, builtin_names, load_builtin
@@ -44,6 +46,8 @@ __all__ = [
     "Scenario",
     "ScenarioError",
     "Simulator",
+    "Track",
+    "Tracker",
     "__version__",
     "builtin_names",
     "load_builtin",

@@ -24,6 +24,8 @@ __all__ = [
     "Governor",
     "Navigator",
     "Simulator",
+    "Track",
+    "Tracker",
     "NAVIGATION_DEFAULTS",
     "SCENARIO_TOP_KEYS",
     "SCENARIO_KIND_KEYS",
@@ -301,6 +303,101 @@ class Safety:
         """Every stage off: the fuzzy command as computed."""
     def as_dict(self) -> _SafetyDict:
         """The settings as a dict (same keys and units as the constructor's arguments)."""
+
+class _Detection(TypedDict):
+    center: tuple[float, float]
+    radius: float
+    points: int
+    partial: bool
+    moved: bool
+
+@final
+class Track:
+    """One tracked body, odometry frame (SI units)."""
+
+    @property
+    def id(self) -> int:
+        """Unique for the tracker's life."""
+    @property
+    def position(self) -> tuple[float, float]:
+        """Centre (x, y) [m]."""
+    @property
+    def velocity(self) -> tuple[float, float]:
+        """Velocity (vx, vy) [m/s]."""
+    @property
+    def speed(self) -> float:
+        """Speed [m/s]."""
+    @property
+    def covariance(self) -> npt.NDArray[np.float64]:
+        """Covariance of (x, y, vx, vy), (4, 4) [m^2, m^2/s, m^2/s^2]."""
+    @property
+    def radius(self) -> float:
+        """Half the width seen, smoothed [m]."""
+    @property
+    def confirmed(self) -> bool:
+        """Confirmed by enough hits in a row."""
+    @property
+    def moving(self) -> bool:
+        """Confirmed and moving."""
+    @property
+    def hits(self) -> int:
+        """Hits so far."""
+    @property
+    def born(self) -> float:
+        """Time of the first hit [s]."""
+    @property
+    def last_seen(self) -> float:
+        """Time of the last hit [s]."""
+    def predicted(self, dt: float) -> tuple[float, float]:
+        """Where the track will be dt [s] on at its present velocity, (x, y) [m]."""
+
+@final
+class Tracker:
+    """Multi-target tracker: scans and odometry in, tracks out (metres, seconds)."""
+
+    def __new__(
+        cls,
+        *,
+        cluster_break: float = 0.2,
+        break_beams: float = 3.0,
+        min_points: int = 3,
+        max_width: float = 1.0,
+        min_width: float = 0.08,
+        gate: float = 9.21,
+        confirm_hits: int = 3,
+        max_missed: float = 0.5,
+        accel_std: float = 0.5,
+        measurement_std: float = 0.05,
+        initial_speed_std: float = 1.0,
+        moving_speed: float = 0.3,
+        moving_distance: float = 0.3,
+        max_tracks: int = 64,
+        max_range: float = 8.0,
+        grazing_beams: float = 4.0,
+        evidence_lag: float = 0.3,
+        motion_threshold: float = 0.05,
+    ) -> Self:
+        """Lengths [m], times [s], speeds [m/s], accel_std [m/s^2]; gate: chi-square, 2 dof."""
+    def update(
+        self,
+        ranges: _ArrayLike,
+        angle_min: float,
+        angle_increment: float,
+        pose: _Triple,
+        time: float,
+        range_min: float = 0.0,
+        range_max: float = ...,
+        mount: _Triple | None = None,
+    ) -> list[Track]:
+        """One scan [m, rad] at time [s] from pose (x, y, yaw) [m, rad] in the odometry frame."""
+    @property
+    def tracks(self) -> list[Track]:
+        """Every track after the last update, oldest first."""
+    @property
+    def detections(self) -> list[_Detection]:
+        """The last update's measurements (center [m], radius [m], points, partial, moved)."""
+    def reset(self) -> None:
+        """Forget every track (ids go on)."""
 
 @final
 class Governor:

@@ -266,6 +266,42 @@ impl GapFinder {
     }
 }
 
+/// The clusters of `pts` (points in angular order) between the edges of eq. 10, with the limit
+/// given per pair: an edge follows point j when `|P_{j+1} - P_j| > limit(P_j, P_{j+1})` (eq. 10
+/// itself is `limit = 2 d_s`). Each cluster is `(start, len)`, its points `start, start + 1,
+/// ...` modulo `pts.len()`; with `cyclic` (a full-circle scan) the last and first points are
+/// consecutive too, so a cluster may run over the seam. Written to `out` in order; the tracker
+/// ([`crate::track`]) segments a scan with it.
+pub fn clusters(
+    pts: &[[f64; 2]],
+    cyclic: bool,
+    limit: impl Fn([f64; 2], [f64; 2]) -> f64,
+    out: &mut Vec<(usize, usize)>,
+) {
+    out.clear();
+    let m = pts.len();
+    if m == 0 {
+        return;
+    }
+    let mut start = 0;
+    for j in 0..m - 1 {
+        if farther_than(pts[j], pts[j + 1], limit(pts[j], pts[j + 1])) {
+            out.push((start, j + 1 - start));
+            start = j + 1;
+        }
+    }
+    out.push((start, m - start));
+    let seam_joined = cyclic && out.len() > 1 && {
+        let (a, b) = (pts[m - 1], pts[0]);
+        !farther_than(a, b, limit(a, b))
+    };
+    if seam_joined {
+        // the last cluster runs on into the first
+        let (last_start, last_len) = out.pop().expect("two clusters");
+        out[0] = (last_start, last_len + out[0].1);
+    }
+}
+
 /// Movable gap test (eq. 11): `w_k > w_min + 2 d_s`.
 #[inline]
 pub fn is_movable(gap: &Gap, w_min: f64, d_s: f64) -> bool {

@@ -298,3 +298,30 @@ fn movable_rule() {
     assert!(is_movable(&g, 0.78, 0.2)); // 1.2 > 1.18
     assert!(!is_movable(&g, 0.80, 0.2)); // 1.2 = 1.2 is not >
 }
+
+#[test]
+fn clusters_split_at_the_edges_of_eq_10_and_join_over_the_seam() {
+    // three runs on a ring of radius 2: 0..60 deg, 120..200 deg, 300..359 deg (1 deg apart)
+    let mut pts = arc_points(2.0, 0.0, 60.0, 1.0);
+    pts.extend(arc_points(2.0, 120.0, 200.0, 1.0));
+    pts.extend(arc_points(2.0, 300.0, 359.0, 1.0));
+    let d_s = 0.1;
+    let mut out = Vec::new();
+    clusters(&pts, false, |_, _| 2.0 * d_s, &mut out);
+    let lens: Vec<usize> = out.iter().map(|c| c.1).collect();
+    assert_eq!(out[0].0, 0);
+    assert_eq!(lens, vec![61, 81, 60]);
+    // as many clusters as eq. 10's edges, plus one, on an open scan
+    let mut gaps = Vec::new();
+    GapFinder::default().find_gaps(&pts, false, d_s, &mut gaps);
+    assert_eq!(gaps.len() + 1, out.len());
+    // full circle: 359 deg and 0 deg are 1 deg apart, so the last run goes on into the first
+    clusters(&pts, true, |_, _| 2.0 * d_s, &mut out);
+    assert_eq!(out, vec![(142, 121), (61, 81)]);
+    // a limit per pair: a larger one far away joins nothing here, a tiny one splits every pair
+    clusters(&pts, false, |_, _| 1e-3, &mut out);
+    assert_eq!(out.len(), pts.len());
+    assert!(out.iter().all(|c| c.1 == 1));
+    clusters(&[], true, |_, _| 1.0, &mut out);
+    assert!(out.is_empty());
+}

@@ -13,7 +13,7 @@
 //! argument's name (never a bare `OverflowError`). `docs/BAD_INPUT.md` lists every case.
 //! One file per class: `footprint.rs` (`Arm`, `Footprint`), `params.rs`, `controller.rs`
 //! (`Command`, `Controller`), `safety.rs` (`Safety`, `Governor`), `nav.rs` (`Navigator`), `sim.rs` (`Simulator`),
-//! `scenario.rs` (`parse_scenario`).
+//! `scenario.rs` (`parse_scenario`), `track.rs` (`Track`, `Tracker`).
 
 mod args;
 mod controller;
@@ -23,6 +23,7 @@ mod params;
 mod safety;
 mod scenario;
 mod sim;
+mod track;
 
 use args::*;
 use controller::*;
@@ -43,6 +44,7 @@ fn core_module(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_class::<nav::PyNavigator>()?;
     sim::register(m)?;
     scenario::register(m)?;
+    track::register(m)?;
     m.add("__version__", env!("CARGO_PKG_VERSION"))?;
     Ok(())
 }
