@@ -318,7 +318,7 @@ fn clusters_split_at_the_edges_of_eq_10_and_join_over_the_seam() {
     // full circle: 359 deg and 0 deg are 1 deg apart, so the last run goes on into the first
     clusters(&pts, true, |_, _| 2.0 * d_s, &mut out);
     assert_eq!(out, vec![(142, 121), (61, 81)]);
-    // a limit per pair: a larger one far away joins nothing here, a tiny one splits every pair
+    // a limit per pair: a tiny one splits every pair
     clusters(&pts, false, |_, _| 1e-3, &mut out);
     assert_eq!(out.len(), pts.len());
     assert!(out.iter().all(|c| c.1 == 1));
