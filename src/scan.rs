@@ -47,6 +47,30 @@ pub struct LaserScan<'a> {
 }
 
 impl<'a> LaserScan<'a> {
+    /// A scan of `f32` ranges (as ROS `sensor_msgs/LaserScan` and most drivers give them),
+    /// converted into `buffer` (cleared and reused, so a loop allocates once); otherwise as
+    /// [`LaserScan::new`]. NaN and +-inf keep their meaning (REP 117).
+    ///
+    /// ```
+    /// use fuzzyavoid::LaserScan;
+    /// let ranges: [f32; 4] = [1.5, f32::NAN, f32::INFINITY, 2.25];
+    /// let mut buffer = Vec::new();
+    /// let scan = LaserScan::from_f32(&ranges, -1.0, 0.5, &mut buffer);
+    /// assert_eq!(scan.ranges[0], 1.5);
+    /// assert!(scan.ranges[1].is_nan() && scan.ranges[2] == f64::INFINITY);
+    /// assert_eq!(scan.valid_count(), 2);
+    /// ```
+    pub fn from_f32(
+        ranges: &[f32],
+        angle_min: f64,
+        angle_increment: f64,
+        buffer: &'a mut Vec<f64>,
+    ) -> Self {
+        buffer.clear();
+        buffer.extend(ranges.iter().map(|&r| f64::from(r)));
+        LaserScan::new(buffer, angle_min, angle_increment)
+    }
+
     /// A scan from the sensor at the robot origin, all ranges valid from 0 to +inf.
     pub fn new(ranges: &'a [f64], angle_min: f64, angle_increment: f64) -> Self {
         LaserScan {

@@ -596,3 +596,50 @@ fn the_navigation_layer_leaves_a_trap_the_controller_alone_is_stuck_in() {
         "lookahead"
     );
 }
+
+#[test]
+fn the_builder_gives_the_simulation_of_the_same_parts_and_names_bad_fields() {
+    let fp = arm_robot(45.0, 45.0);
+    let params = Params::default();
+    let post = fuzzyavoid::sim::ObstacleShape::Circle {
+        center: [1.5, 0.3],
+        radius: 0.2,
+    };
+    let world = World::new(vec![obstacle("post", post)]).unwrap();
+    let by_new = sim(
+        fp.clone(),
+        params,
+        world.clone(),
+        [0.0, 0.0, 0.0],
+        [3.0, 0.0],
+    )
+    .unwrap()
+    .run();
+    let ctrl = Controller::new(fp.clone(), params).unwrap();
+    let by_builder = Simulation::builder(fp.clone(), ctrl.clone(), [3.0, 0.0])
+        .world(world.clone())
+        .build()
+        .unwrap()
+        .run();
+    assert_eq!(by_new.outcome, by_builder.outcome);
+    assert_eq!(by_new.trajectory, by_builder.trajectory);
+    // each part given by name; the errors name the field
+    let err = |b: fuzzyavoid::sim::SimulationBuilder| b.build().unwrap_err().argument().to_string();
+    let b = || Simulation::builder(fp.clone(), ctrl.clone(), [3.0, 0.0]).world(world.clone());
+    assert_eq!(err(b().max_time(-1.0)), "max_time");
+    assert_eq!(err(b().goal_tolerance(f64::NAN)), "goal_tolerance");
+    assert_eq!(err(b().start([1.5, 0.3, 0.0])), "start");
+    assert_eq!(err(b().waypoints(vec![[1.5, 0.3]])), "waypoints");
+    let no_world = Simulation::builder(fp.clone(), ctrl.clone(), [3.0, 0.0])
+        .start([0.0, 1.0, FRAC_PI_2])
+        .max_time(5.0)
+        .build()
+        .unwrap();
+    assert_eq!(no_world.pose(), [0.0, 1.0, FRAC_PI_2]);
+    assert!(no_world.world().obstacles().is_empty());
+    let nav = Simulation::builder(fp, ctrl, [3.0, 0.0])
+        .navigation(Some(fuzzyavoid::nav::NavConfig::DEFAULT))
+        .build()
+        .unwrap();
+    assert!(nav.navigator().is_some());
+}

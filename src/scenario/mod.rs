@@ -313,15 +313,17 @@ impl Scenario {
     /// file's mode.
     pub fn simulation(&self, mode: Option<Mode>) -> Result<Simulation, ScenarioError> {
         let controller = self.controller(mode)?;
-        let mut sim = Simulation::new(
+        let mut sim = Simulation::builder(
             controller.footprint().clone(),
             controller,
-            self.world()?,
-            self.start,
-            self.sensor,
-            self.motion,
-            self.episode,
+            self.episode.goal,
         )
+        .world(self.world()?)
+        .start(self.start)
+        .lidar(self.sensor)
+        .motion(self.motion)
+        .episode(self.episode)
+        .build()
         .map_err(|e| ScenarioError::native(e, "scenario"))?;
         if self.planner_in(mode) == Planner::Grid {
             sim.set_navigation(Some(self.navigation))

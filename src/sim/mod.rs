@@ -22,10 +22,12 @@
 //! # Ok::<(), fuzzyavoid::Error>(())
 //! ```
 
+mod builder;
 mod episode;
 mod lidar;
 mod world;
 
+pub use builder::SimulationBuilder;
 pub use episode::{EpisodeConfig, EpisodeResult, Outcome, Sample, STUCK_EXCURSION};
 pub use lidar::{Gaussian, Lidar, LidarConfig, SplitMix64, MAX_BEAMS};
 pub use world::{Obstacle, ObstacleShape, World};
