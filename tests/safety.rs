@@ -506,3 +506,54 @@ fn absurd_speeds_give_finite_commands() {
         }
     }
 }
+
+#[test]
+fn the_governor_keeps_clear_of_where_a_mover_will_be() {
+    use fuzzyavoid::safety::Mover;
+    let mut gov = Governor::new(&jackal(), GovernorConfig::DEFAULT).unwrap();
+    let ahead = [0.5, 0.0, 0.0];
+    // nothing in the scan; a person 0.9 m ahead and 1 m to the right walking across at 1 m/s:
+    // at full speed the robot's stop would meet it
+    let crossing = Mover {
+        center: [0.9, -1.0],
+        velocity: [0.0, 1.0],
+        radius: 0.3,
+    };
+    gov.set_movers(&[crossing]).unwrap();
+    let g = gov.govern_points(&[], ahead, Some(ahead)).unwrap();
+    assert!(g.vx < 0.5 && g.intervention != Intervention::None, "{g:?}");
+    // the same person walking away from the robot's way: nothing to do
+    gov.set_movers(&[Mover {
+        velocity: [0.0, -1.0],
+        ..crossing
+    }])
+    .unwrap();
+    let g = gov.govern_points(&[], ahead, Some(ahead)).unwrap();
+    assert_eq!((g.vx, g.intervention), (0.5, Intervention::None));
+    // a person walking into a robot that stands: no command is refused for being no worse
+    // than braking (here standing), so backing away is allowed
+    gov.set_movers(&[Mover {
+        center: [0.9, 0.0],
+        velocity: [-1.0, 0.0],
+        radius: 0.3,
+    }])
+    .unwrap();
+    let back = gov
+        .govern_points(&[], [-0.3, 0.0, 0.0], Some([0.0; 3]))
+        .unwrap();
+    assert!(back.vx < 0.0, "{back:?}");
+    let into = gov
+        .govern_points(&[], [0.3, 0.0, 0.0], Some([0.0; 3]))
+        .unwrap();
+    assert!(into.vx < 0.3, "{into:?}");
+    // cleared, the forward command goes through; bad movers are named
+    gov.set_movers(&[]).unwrap();
+    assert_eq!(gov.govern_points(&[], ahead, Some(ahead)).unwrap().vx, 0.5);
+    let e = gov
+        .set_movers(&[Mover {
+            radius: f64::NAN,
+            ..crossing
+        }])
+        .unwrap_err();
+    assert_eq!(e.argument(), "movers");
+}

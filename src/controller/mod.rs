@@ -488,6 +488,14 @@ impl Controller {
         Ok(cmd)
     }
 
+    /// Bodies that move (robot frame, [`crate::safety::Mover`]: tracked people) for the
+    /// governor to keep clear of where each will be over the stopping trajectory
+    /// ([`Governor::set_movers`]), from the next cycle on until set again. Errors: as there
+    /// (`movers`).
+    pub fn set_movers(&mut self, movers: &[crate::safety::Mover]) -> Result<()> {
+        self.governor.set_movers(movers)
+    }
+
     /// `scan.points_into(&mut self.pts)` with the beams' sines and cosines kept from one call to
     /// the next while the layout stays (see [`BeamTrig`]).
     #[inline(never)]

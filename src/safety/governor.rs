@@ -244,7 +244,26 @@ pub struct Governor {
     close: Vec<([f64; 2], u64)>,
     last: [f64; 3],
     stats: Interventions,
+    /// Bodies that move ([`Governor::set_movers`]), robot frame.
+    movers: Vec<Mover>,
+    /// This cycle's [`Governor::mover_shortfall`] of braking at once.
+    stop_shortfall: f64,
 }
+
+/// A body that moves (a tracked person, [`crate::track::Track`]), as the governor sees it:
+/// robot frame at this cycle.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Mover {
+    /// Centre now \[m\].
+    pub center: [f64; 2],
+    /// Velocity over the ground, in the robot frame of this cycle \[m/s\].
+    pub velocity: [f64; 2],
+    /// Radius \[m\].
+    pub radius: f64,
+}
+
+/// Time step \[s\] at which a stopping trajectory is compared with the movers.
+const MOVER_STEP: f64 = 0.05;
 
 impl Governor {
     /// A governor for `footprint`. Errors: a bad field of `config` (named), an empty footprint
@@ -258,6 +277,8 @@ impl Governor {
             reach: 0.0,
             blind: BlindSectors::new(config.sectors),
             points: Vec::new(),
+            movers: Vec::new(),
+            stop_shortfall: 0.0,
             trig: Default::default(),
             near: Points::default(),
             close: Vec::new(),
@@ -343,6 +364,35 @@ impl Governor {
     ) -> Result<Governed> {
         validate_points(points)?;
         self.govern_checked(Source::Points, points, command, velocity)
+    }
+
+    /// Bodies that move, checked from the next command on as the points are but where each will
+    /// be at each moment of the stopping trajectory (at its present velocity): no circle may
+    /// come within the kept clearance of a mover's disc, nor nearer to one already that near.
+    /// Until set again (an empty slice: none). Errors: a non-finite field or a negative radius
+    /// (`movers`, nothing changed).
+    pub fn set_movers(&mut self, movers: &[Mover]) -> Result<()> {
+        for m in movers {
+            let ok = [
+                m.center[0],
+                m.center[1],
+                m.velocity[0],
+                m.velocity[1],
+                m.radius,
+            ]
+            .iter()
+            .all(|v| v.is_finite())
+                && m.radius >= 0.0;
+            if !ok {
+                return Err(Error::invalid(
+                    "movers",
+                    format!("must be finite with radius >= 0, got {m:?}"),
+                ));
+            }
+        }
+        self.movers.clear();
+        self.movers.extend_from_slice(movers);
+        Ok(())
     }
 
     /// The controller's entry: `points` are `scan`'s returns (or the user's points when `scan`
@@ -450,6 +500,13 @@ impl Governor {
             ((self.near.x.len() + self.close.len()) * (MAX_DEPTH + 1)).max(CLOSE_HEADINGS + 1);
         self.arena.reserve(most.saturating_sub(self.arena.len()));
 
+        // how short of the clearance of the movers braking at once falls: no command need do
+        // better than that
+        self.stop_shortfall = if self.movers.is_empty() {
+            0.0
+        } else {
+            self.mover_shortfall(&Stopping::new(&lim, cfg.latency, [0.0; 3], v0))
+        };
         let safe =
             |gov: &mut Self, s: f64| gov.trajectory_is_safe([s * u[0], s * u[1], s * u[2]], v0);
         let kept = if safe(self, 1.0) {
@@ -513,13 +570,8 @@ impl Governor {
     fn check_trajectory(&self, command: [f64; 3], v0: [f64; 3], arena: &mut Vec<[f64; 2]>) -> bool {
         let lim = self.config.limits;
         let keep = self.config.keep();
-        let v1 = lim.window(v0, command);
-        let speed = hypot(v1[0], v1[1]);
-        let dir = if speed > 0.0 {
-            [v1[0] / speed, v1[1] / speed]
-        } else {
-            [1.0, 0.0]
-        };
+        let st = Stopping::new(&lim, self.config.latency, command, v0);
+        let (v1, speed, dir) = (st.v1, st.speed, st.dir);
         if speed == 0.0 && v1[2] == 0.0 {
             return true; // standing still
         }
@@ -533,35 +585,15 @@ impl Governor {
                 }
             }
         }
-        let hold = lim.dt + self.config.latency;
-        let t_stop = speed / lim.a_max;
-        let t_turn = v1[2].abs() / lim.alpha_max;
-        let total_turn = v1[2].abs() * hold + v1[2] * v1[2] / (2.0 * lim.alpha_max);
-        let t_end = hold + t_stop.max(t_turn);
+        let (total_turn, t_end) = (st.total_turn, st.t_end);
         // a stop too long for f64 (speeds near 1e150 and beyond, or tiny limits) is refused
         // as unsafe; the headroom keeps every intermediate of s_at and th_at finite
-        let s_stop = speed * hold + speed * speed / (2.0 * lim.a_max);
-        if !(4.0 * (s_stop + total_turn + t_end)).is_finite() {
+        if !st.finite() {
             return false;
         }
         // origin distance and heading at time t
-        let s_at = |t: f64| {
-            if t <= hold {
-                speed * t
-            } else {
-                let tau = (t - hold).min(t_stop);
-                speed * hold + speed * tau - 0.5 * lim.a_max * tau * tau
-            }
-        };
-        let th_at = |t: f64| {
-            let w = v1[2];
-            if t <= hold {
-                w * t
-            } else {
-                let tau = (t - hold).min(t_turn);
-                w * hold + w * tau - 0.5 * w.signum() * lim.alpha_max * tau * tau
-            }
-        };
+        let s_at = |t: f64| st.s_at(t);
+        let th_at = |t: f64| st.th_at(t);
         // each circle on its own: its swept region is first bounded as a whole (one segment
         // at the middle heading, the radius grown by the most the centre strays from it by
         // turning); where points fall inside, the turn is halved and each half bounded again
@@ -656,7 +688,119 @@ impl Governor {
                 }
             }
         }
-        true
+        // bodies that move: no worse than braking at once (which a person walking into the
+        // robot may still make short of the clearance)
+        self.mover_shortfall(&st) >= self.stop_shortfall.min(0.0) - 1e-9
+    }
+
+    /// How far short of the kept clearance the trajectory `st` brings a footprint circle of a
+    /// mover's disc at the same moment (sampled every [`MOVER_STEP`] to its end), counted
+    /// from the clearance there is now when that is less: the least of `gap(t) - min(keep,
+    /// gap(0))` over movers, circles and times; 0 or more when it keeps clear (and with no
+    /// movers).
+    fn mover_shortfall(&self, st: &Stopping) -> f64 {
+        if self.movers.is_empty() {
+            return 0.0;
+        }
+        let keep = self.config.keep();
+        let steps = ((st.t_end / MOVER_STEP).ceil() as usize).clamp(1, 400);
+        let mut worst = 0.0f64;
+        for m in &self.movers {
+            for c in &self.circles {
+                let gap = |t: f64| {
+                    let (sn, cs) = st.th_at(t).sin_cos();
+                    let s = st.s_at(t);
+                    let at = [
+                        cs * c.center[0] - sn * c.center[1] + s * st.dir[0],
+                        sn * c.center[0] + cs * c.center[1] + s * st.dir[1],
+                    ];
+                    let mc = [
+                        m.center[0] + m.velocity[0] * t,
+                        m.center[1] + m.velocity[1] * t,
+                    ];
+                    hypot(at[0] - mc[0], at[1] - mc[1]) - c.radius - m.radius
+                };
+                let floor = keep.min(gap(0.0));
+                for k in 1..=steps {
+                    worst = worst.min(gap(st.t_end * k as f64 / steps as f64) - floor);
+                }
+            }
+        }
+        worst
+    }
+}
+
+/// The base model of a stopping trajectory (see [`Governor::check_trajectory`]): the velocity
+/// moves to the dynamic window's answer to `command` at once and is held for one cycle plus the
+/// latency, then brakes at `a_max` along the same direction while the turn rate brakes at
+/// `alpha_max`.
+#[derive(Debug, Clone, Copy)]
+struct Stopping {
+    v1: [f64; 3],
+    speed: f64,
+    dir: [f64; 2],
+    hold: f64,
+    t_stop: f64,
+    t_turn: f64,
+    total_turn: f64,
+    t_end: f64,
+    s_stop: f64,
+    a_max: f64,
+    alpha_max: f64,
+}
+
+impl Stopping {
+    fn new(lim: &MotionLimits, latency: f64, command: [f64; 3], v0: [f64; 3]) -> Self {
+        let v1 = lim.window(v0, command);
+        let speed = hypot(v1[0], v1[1]);
+        let dir = if speed > 0.0 {
+            [v1[0] / speed, v1[1] / speed]
+        } else {
+            [1.0, 0.0]
+        };
+        let hold = lim.dt + latency;
+        let t_stop = speed / lim.a_max;
+        let t_turn = v1[2].abs() / lim.alpha_max;
+        Stopping {
+            v1,
+            speed,
+            dir,
+            hold,
+            t_stop,
+            t_turn,
+            total_turn: v1[2].abs() * hold + v1[2] * v1[2] / (2.0 * lim.alpha_max),
+            t_end: hold + t_stop.max(t_turn),
+            s_stop: speed * hold + speed * speed / (2.0 * lim.a_max),
+            a_max: lim.a_max,
+            alpha_max: lim.alpha_max,
+        }
+    }
+
+    /// Whether every intermediate of `s_at` and `th_at` stays finite (with headroom).
+    fn finite(&self) -> bool {
+        (4.0 * (self.s_stop + self.total_turn + self.t_end)).is_finite()
+    }
+
+    /// The origin's distance along `dir` at time `t` \[m\].
+    fn s_at(&self, t: f64) -> f64 {
+        let (speed, hold) = (self.speed, self.hold);
+        if t <= hold {
+            speed * t
+        } else {
+            let tau = (t - hold).min(self.t_stop);
+            speed * hold + speed * tau - 0.5 * self.a_max * tau * tau
+        }
+    }
+
+    /// The heading turned through at time `t` \[rad\].
+    fn th_at(&self, t: f64) -> f64 {
+        let (w, hold) = (self.v1[2], self.hold);
+        if t <= hold {
+            w * t
+        } else {
+            let tau = (t - hold).min(self.t_turn);
+            w * hold + w * tau - 0.5 * w.signum() * self.alpha_max * tau * tau
+        }
     }
 }
 

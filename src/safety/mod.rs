@@ -20,7 +20,7 @@ mod governor;
 mod limits;
 mod points;
 
-pub use governor::{Governed, Governor, GovernorConfig, Intervention, Interventions};
+pub use governor::{Governed, Governor, GovernorConfig, Intervention, Interventions, Mover};
 pub use limits::{check_velocity, MotionLimits};
 
 use crate::footprint::Circle;

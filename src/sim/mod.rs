@@ -38,8 +38,9 @@ use crate::distance::hypot;
 use crate::error::{finite, Error, Result};
 use crate::footprint::Footprint;
 use crate::nav::{Guidance, NavConfig, NavState, Navigator};
-use crate::safety::MotionLimits;
+use crate::safety::{MotionLimits, Mover};
 use crate::scan::LaserScan;
+use crate::track::{Tracker, TrackerConfig};
 
 /// Largest number of control cycles an episode may have (`max_time / dt`).
 pub const MAX_CYCLES: usize = 10_000_000;
@@ -92,6 +93,16 @@ pub struct Simulation {
     next_waypoint: usize,
     /// The target of each cycle, when the navigation layer is on.
     carrots: Vec<[f64; 2]>,
+    /// The tracker whose moving tracks the governor keeps clear of, when on.
+    prediction: Option<Prediction>,
+}
+
+/// A tracker on the simulated scans and odometry, and its moving tracks as the governor's
+/// movers.
+#[derive(Debug, Clone)]
+struct Prediction {
+    tracker: Tracker,
+    movers: Vec<Mover>,
 }
 
 impl Simulation {
@@ -212,6 +223,7 @@ impl Simulation {
             waypoints: Vec::new(),
             next_waypoint: 0,
             carrots: Vec::new(),
+            prediction: None,
         })
     }
 
@@ -302,6 +314,25 @@ impl Simulation {
             mount: None,
         };
         let (s, c) = yaw.sin_cos();
+        if let Some(p) = self.prediction.as_mut() {
+            // the tracker reads the scan and the odometry (the true pose here); the governor
+            // keeps clear of where its moving tracks will be
+            p.movers.clear();
+            if let Ok(tracks) = p.tracker.update(&scan, self.pose, self.time) {
+                p.movers.extend(tracks.iter().filter(|t| t.moving).map(|t| {
+                    let d = [t.position[0] - x, t.position[1] - y];
+                    let v = t.velocity;
+                    Mover {
+                        center: [c * d[0] + s * d[1], -s * d[0] + c * d[1]],
+                        velocity: [c * v[0] + s * v[1], -s * v[0] + c * v[1]],
+                        // the disc grown by twice the position's standard deviation
+                        radius: t.radius + 2.0 * t.covariance[0][0].max(t.covariance[1][1]).sqrt(),
+                    }
+                }));
+            }
+            // (finite by construction)
+            let _ = self.controller.set_movers(&p.movers);
+        }
         // with the navigation layer the controller steers to the carrot on the planned path
         // (the scan and the pose are valid by construction: a failure keeps the goal)
         let (heading_for, rest) = self.current_target();
@@ -580,6 +611,29 @@ impl Simulation {
             None => None,
         };
         Ok(())
+    }
+
+    /// Turn prediction on (`true`: a [`Tracker`] with the default settings reads each scan
+    /// and the pose, and the governor keeps every footprint circle clear of where each moving
+    /// track will be at each moment of its stopping trajectory, [`Governor::set_movers`]) or off
+    /// (`false`, the default). Takes effect from the next step, with a fresh tracker.
+    ///
+    /// [`Governor::set_movers`]: crate::safety::Governor::set_movers
+    pub fn set_prediction(&mut self, on: bool) {
+        self.prediction = on.then(|| Prediction {
+            tracker: Tracker::new(TrackerConfig::default())
+                .expect("the default settings are valid"),
+            movers: Vec::new(),
+        });
+        if !on {
+            // (an empty list is always accepted)
+            let _ = self.controller.set_movers(&[]);
+        }
+    }
+
+    /// The tracker of the prediction, when on.
+    pub fn tracker(&self) -> Option<&Tracker> {
+        self.prediction.as_ref().map(|p| &p.tracker)
     }
 
     /// The navigation layer, when on.

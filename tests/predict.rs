@@ -1,0 +1,206 @@
+//! People crossing, coming head-on and overtaking, with and without the tracker's prediction
+//! (`Simulation::set_prediction`: the governor keeps clear of where each moving track will be;
+//! `docs/ALGORITHM.md`, "Tracking"): the Jackal-like robot at v_max 1.0 m/s, d_s 0.1 m,
+//! default mode, 1440-beam lidar with 0.01 m noise, five variants a family (when the person
+//! comes, or where across the corridor). The table is printed (`-- --nocapture`).
+
+use fuzzyavoid::sim::{
+    EpisodeConfig, LidarConfig, Obstacle, ObstacleShape, Outcome, Simulation, World,
+};
+use fuzzyavoid::{Circle, Controller, Footprint, Params};
+
+fn jackal() -> Footprint {
+    Footprint::from_circles(vec![
+        Circle::new([0.127, 0.0], 0.25).unwrap(),
+        Circle::new([-0.127, 0.0], 0.25).unwrap(),
+    ])
+    .unwrap()
+}
+
+struct Case {
+    family: &'static str,
+    people: Vec<Obstacle>,
+    walls: bool,
+}
+
+fn person(center: [f64; 2], velocity: [f64; 2]) -> Obstacle {
+    Obstacle::moving("person", center, 0.3, velocity).unwrap()
+}
+
+/// The families, five variants each (when the person comes, or where across the corridor).
+fn cases() -> Vec<Case> {
+    let mut v = Vec::new();
+    for speed in [0.5, 1.0, 1.5] {
+        for side in [-1.0, 1.0] {
+            for dt in [-1.0, -0.5, 0.0, 0.5, 1.0] {
+                // crossing x = 4 at about the time the robot gets there (5 s)
+                let y0 = side * speed * (5.0 + dt);
+                v.push(Case {
+                    family: match ((speed * 2.0) as i32, side > 0.0) {
+                        (1, false) => "crossing 0.5 from the right",
+                        (1, true) => "crossing 0.5 from the left",
+                        (2, false) => "crossing 1.0 from the right",
+                        (2, true) => "crossing 1.0 from the left",
+                        (3, false) => "crossing 1.5 from the right",
+                        _ => "crossing 1.5 from the left",
+                    },
+                    people: vec![person([4.0, -y0], [0.0, side * speed])],
+                    walls: false,
+                });
+            }
+        }
+    }
+    for y in [-0.4, -0.2, 0.0, 0.2, 0.4] {
+        v.push(Case {
+            family: "head-on, 2.5 m corridor",
+            people: vec![person([9.0, y], [-1.0, 0.0])],
+            walls: true,
+        });
+    }
+    for y in [-0.6, -0.3, 0.0, 0.3, 0.6] {
+        v.push(Case {
+            family: "overtaken at 1.5",
+            people: vec![person([-1.5, y], [1.5, 0.0])],
+            walls: true,
+        });
+    }
+    v
+}
+
+#[derive(Debug, Default, Clone, Copy)]
+struct Tally {
+    runs: usize,
+    reached: usize,
+    hit_moving: usize,
+    hit_still: usize,
+    min_clearance: f64,
+}
+
+fn run(case: &Case, predict: bool, seed: u64) -> (Outcome, bool, f64) {
+    let fp = jackal();
+    let params = Params {
+        v_max: 1.0,
+        safe_distance: 0.1,
+        ..Params::default()
+    };
+    let ctrl = Controller::new(fp.clone(), params).unwrap();
+    let mut obstacles = case.people.clone();
+    if case.walls {
+        for y in [-1.25, 1.25] {
+            obstacles.push(
+                Obstacle::new(
+                    "wall",
+                    ObstacleShape::Segment {
+                        a: [-4.0, y],
+                        b: [14.0, y],
+                    },
+                )
+                .unwrap(),
+            );
+        }
+    }
+    let mut sim = Simulation::builder(fp, ctrl, [8.0, 0.0])
+        .world(World::new(obstacles).unwrap())
+        .lidar(LidarConfig {
+            noise_std: 0.01,
+            seed,
+            ..LidarConfig::default()
+        })
+        .episode(EpisodeConfig {
+            max_time: 30.0,
+            goal_tolerance: 0.3,
+            ..EpisodeConfig::new([8.0, 0.0])
+        })
+        .build()
+        .unwrap();
+    sim.set_prediction(predict);
+    let r = sim.run();
+    // was the robot moving when it touched? (a person walking into a robot that stands is
+    // counted apart)
+    let last = r.trajectory.last().unwrap();
+    let moving = last.vx.hypot(last.vy) > 0.05;
+    (r.outcome, moving, r.min_clearance)
+}
+
+#[test]
+fn people_crossing_head_on_and_overtaking_with_and_without_prediction() {
+    let cases = cases();
+    let mut table: Vec<(&str, [Tally; 2])> = Vec::new();
+    for (k, case) in cases.iter().enumerate() {
+        let i = match table.iter().position(|(f, _)| *f == case.family) {
+            Some(i) => i,
+            None => {
+                let fresh = Tally {
+                    min_clearance: f64::INFINITY,
+                    ..Tally::default()
+                };
+                table.push((case.family, [fresh, fresh]));
+                table.len() - 1
+            }
+        };
+        for (j, predict) in [false, true].into_iter().enumerate() {
+            let (outcome, moving, clearance) = run(case, predict, k as u64);
+            let t = &mut table[i].1[j];
+            t.runs += 1;
+            t.reached += usize::from(outcome == Outcome::Reached);
+            if outcome == Outcome::Collided {
+                if moving {
+                    t.hit_moving += 1;
+                } else {
+                    t.hit_still += 1;
+                }
+            }
+            t.min_clearance = t.min_clearance.min(clearance);
+        }
+    }
+    eprintln!("family | predict off: reached / hit moving / hit standing / min clearance | predict on: ...");
+    for (f, [off, on]) in &table {
+        eprintln!(
+            "{f} | {}/{} {} {} {:.3} | {}/{} {} {} {:.3}",
+            off.reached,
+            off.runs,
+            off.hit_moving,
+            off.hit_still,
+            off.min_clearance,
+            on.reached,
+            on.runs,
+            on.hit_moving,
+            on.hit_still,
+            on.min_clearance
+        );
+    }
+    // without prediction the moving robot touches a person crossing at walking speed; with
+    // it, not where the person is no faster than the robot may go (the bar); the
+    // faster crossing, head-on and overtaking rows are printed above (not solved yet: the
+    // governor can only brake along the commanded direction, and a person walking straight
+    // at the robot or overtaking it reaches it while it brakes or after it stopped)
+    let row = |f: &str| {
+        table
+            .iter()
+            .find(|(g, _)| *g == f)
+            .map(|(_, t)| *t)
+            .unwrap()
+    };
+    for f in [
+        "crossing 0.5 from the right",
+        "crossing 0.5 from the left",
+        "crossing 1.0 from the right",
+        "crossing 1.0 from the left",
+    ] {
+        let [off, on] = row(f);
+        assert!(
+            off.hit_moving > 0,
+            "{f}: no contact without prediction either: {off:?}"
+        );
+        assert_eq!(
+            on.hit_moving, 0,
+            "{f}: the moving robot touched the person: {on:?}"
+        );
+        assert!(on.reached >= off.reached, "{f}: {on:?} against {off:?}");
+    }
+    // and the slower crossing person stays d_s / 2 clear of the robot
+    for f in ["crossing 0.5 from the right", "crossing 0.5 from the left"] {
+        let [_, on] = row(f);
+        assert!(on.min_clearance >= 0.05, "{f}: {on:?}");
+    }
+}
