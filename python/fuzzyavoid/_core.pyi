@@ -591,11 +591,13 @@ class Simulator:
         safety: Safety | None = None,
         navigation: dict[str, float | bool | None] | None = None,
         waypoints: Sequence[_Pair] | None = None,
+        predict: bool = False,
     ) -> Self:
         """start (x, y [m], yaw [rad]); dropout in [0, 1); blackout (t_start, t_end) [s];
         navigation: None (off) or a dict of resolution [m], size [m], replan_period [s],
         lookahead [m], inflation [m] (None: the controller's safe_distance), recovery (bool);
-        waypoints: points [m] to pass in order (within goal_tolerance) before the goal."""
+        waypoints: points [m] to pass in order (within goal_tolerance) before the goal;
+        predict: a tracker on the scans, the governor keeping clear of its moving tracks."""
     def run(self) -> dict[str, Any]:
         """Run the episode to its end (GIL released); the result dict (SI units)."""
     def step(self) -> str:

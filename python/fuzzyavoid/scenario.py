@@ -195,6 +195,9 @@ class ControllerSpec:
     #: Default-mode departure switches set in ``[controller.departures]`` (name, on), e.g.
     #: ``(("travel_distance", False),)``; the ones not given keep the mode's choice.
     departures: tuple[tuple[str, bool], ...] = ()
+    #: A tracker on the scans, and the governor keeping clear of where its moving tracks
+    #: will be (``[controller] predict``; off by default in both modes).
+    predict: bool = _D["controller"]["predict"]
 
     def params(self, mode: str | None = None) -> Params:
         """Build the native :class:`fuzzyavoid.Params`; ``mode`` overrides :attr:`mode`."""
@@ -515,6 +518,7 @@ class Scenario:
             "safety": self.safety.safety(self.motion),
             "navigation": self.navigation.simulator_arg(self.controller.mode),
             "waypoints": [list(w) for w in self.waypoints] or None,
+            "predict": self.controller.predict,
         }
 
     # ---- writing
@@ -576,6 +580,7 @@ class Scenario:
                 "directions": c.directions,
                 "mode": c.mode,
                 **({"departures": dict(c.departures)} if c.departures else {}),
+                **({"predict": True} if c.predict else {}),
             },
             "motion": {
                 "a_max": self.motion.a_max,

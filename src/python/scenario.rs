@@ -136,6 +136,7 @@ fn view<'py>(py: Python<'py>, s: &Scenario) -> PyResult<Bound<'py, PyDict>> {
     c.set_item("directions", p.directions)?;
     c.set_item("mode", p.mode.as_str())?;
     c.set_item("departures", s.departures.clone())?;
+    c.set_item("predict", s.predict)?;
     d.set_item("controller", c)?;
     let m = PyDict::new(py);
     m.set_item("a_max", s.motion.a_max)?;

@@ -3,8 +3,8 @@
 use super::nav::{grid_dict, nav_config, nav_dict, path_array};
 use super::safety::{interventions_dict, PySafety};
 use super::{
-    a_footprint_req, a_params_req, a_safety, int_arg, memberships_dict, named_args, pair, real_arg,
-    triple, u64_arg, value_error, PyCommand, PyFootprint, PyParams,
+    a_footprint_req, a_params_req, a_safety, bool_arg, int_arg, memberships_dict, named_args, pair,
+    real_arg, triple, u64_arg, value_error, PyCommand, PyFootprint, PyParams,
 };
 use crate::nav::NavConfig;
 use crate::sim::{
@@ -31,6 +31,7 @@ named_args! {
     s_stuck_window: real_arg -> f64 = "stuck_window";
     s_stuck_distance: real_arg -> f64 = "stuck_distance";
     s_dropout: real_arg -> f64 = "dropout";
+    s_predict: bool_arg -> bool = "predict";
 }
 
 fn key<'py>(d: &Bound<'py, PyDict>, k: &str, at: &str) -> PyResult<Bound<'py, PyAny>> {
@@ -180,7 +181,8 @@ impl PySimulator {
                         max_time=120.0, dt=0.1, a_max=0.5, alpha_max=std::f64::consts::PI / 3.0,
                         beams=1440, fov=std::f64::consts::TAU, range_max=4.0, noise_std=0.0,
                         seed=0, stuck_window=10.0, stuck_distance=0.05, dropout=0.0,
-                        blackout=None, safety=None, navigation=None, waypoints=None))]
+                        blackout=None, safety=None, navigation=None, waypoints=None,
+                        predict=false))]
     #[allow(clippy::too_many_arguments)]
     fn new(
         #[pyo3(from_py_with = a_footprint_req)] footprint: PyRef<'_, PyFootprint>,
@@ -205,6 +207,7 @@ impl PySimulator {
         #[pyo3(from_py_with = a_safety)] safety: Option<PyRef<'_, PySafety>>,
         navigation: Option<&Bound<'_, PyAny>>,
         waypoints: Option<&Bound<'_, PyAny>>,
+        #[pyo3(from_py_with = s_predict)] predict: bool,
     ) -> PyResult<Self> {
         let navigation = nav_config(navigation)?;
         let mut route = Vec::new();
@@ -266,6 +269,7 @@ impl PySimulator {
             .set_navigation(navigation)
             .map_err(|e| PyValueError::new_err(format!("navigation.{e}")))?;
         inner.set_waypoints(route).map_err(value_error)?;
+        inner.set_prediction(predict);
         Ok(PySimulator { inner })
     }
 

@@ -86,7 +86,7 @@ impl ScenarioError {
             }
             "max_time" | "stuck_window" | "stuck_distance" => "run",
             "safe_distance" | "t_threshold" | "r_threshold" | "t_eta" | "r_eta" | "v_max"
-            | "omega_max" | "rotation" | "directions" | "mode"
+            | "omega_max" | "rotation" | "directions" | "mode" | "predict"
                 if section != "navigation" =>
             {
                 "controller"
@@ -228,6 +228,9 @@ pub struct Scenario {
     pub episode: EpisodeConfig,
     /// Points to pass in order before the goal (`[goal] waypoints`).
     pub waypoints: Vec<[f64; 2]>,
+    /// `[controller] predict`: a tracker on the scans, and the governor keeping clear of where
+    /// its moving tracks will be ([`Simulation::set_prediction`]); off by default.
+    pub predict: bool,
     /// The file or built-in it came from (not part of the content).
     pub source: String,
 }
@@ -333,6 +336,7 @@ impl Scenario {
             sim.set_waypoints(self.waypoints.clone())
                 .map_err(|e| ScenarioError::native(e, "goal"))?;
         }
+        sim.set_prediction(self.predict);
         Ok(sim)
     }
 }

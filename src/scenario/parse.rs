@@ -53,7 +53,7 @@ pub(super) fn scenario(d: &toml::Table, source: &str) -> Res<Scenario> {
         .collect::<Vec<_>>()
         .join(" ");
     let robot = robot(top.table("robot")?)?;
-    let (params, departures) = controller(top.table("controller")?)?;
+    let (params, departures, predict) = controller(top.table("controller")?)?;
     let motion = motion(top.table("motion")?)?;
     let sensor = sensor(top.table("sensor")?)?;
     let mut safety = safety(top.table("safety")?)?;
@@ -105,6 +105,7 @@ pub(super) fn scenario(d: &toml::Table, source: &str) -> Res<Scenario> {
         robot,
         params,
         departures,
+        predict,
         motion,
         sensor,
         safety,
@@ -198,8 +199,11 @@ fn arm(mut a: Table) -> Res<Arm> {
     })
 }
 
-/// `[controller]`, and the departure switches it sets.
-fn controller(mut t: Table) -> Res<(Params, Vec<(&'static str, bool)>)> {
+/// The departure switches a file sets: (name, on).
+type Switches = Vec<(&'static str, bool)>;
+
+/// `[controller]`, the departure switches it sets, and `predict`.
+fn controller(mut t: Table) -> Res<(Params, Switches, bool)> {
     let d = Params::default();
     let eta = |t: &mut Table, k: &str, dv: f64| -> Res<f64> {
         let v = t.number(k, dv)?;
@@ -262,6 +266,7 @@ fn controller(mut t: Table) -> Res<(Params, Vec<(&'static str, bool)>)> {
             }
         }
     }
+    let predict = t.boolean("predict", false)?;
     t.finish()?;
     let mut dep = Departures::DEFAULT;
     for &(k, on) in &departures {
@@ -283,7 +288,7 @@ fn controller(mut t: Table) -> Res<(Params, Vec<(&'static str, bool)>)> {
         departures: dep,
         ..d
     };
-    Ok((params, departures))
+    Ok((params, departures, predict))
 }
 
 /// `[motion]`.

@@ -4,6 +4,7 @@ a person walking past a still robot, bad input, and the real laser logs."""
 from __future__ import annotations
 
 import math
+import textwrap
 from pathlib import Path
 from types import ModuleType
 
@@ -146,3 +147,29 @@ def test_the_real_logs_show_few_moving_tracks(carmen_logs, fa_io):
     fr079, used, back = _moving_tracks_per_minute(fa_io, carmen_logs["fr079"])
     assert used == 4791 and back == 0
     assert fr079 <= 1.5, f"{fr079:.2f} moving tracks per minute"
+
+
+def test_predict_in_a_scenario_turns_the_tracker_on_in_the_simulator():
+    base = textwrap.dedent(
+        """
+        obstacles = [{ kind = "circle", center = [3.0, -2.0], radius = 0.3, velocity = [0.0, 0.5] }]
+        [start]
+        pose = [0.0, 0.0, 0.0]
+        [goal]
+        position = [6.0, 0.0]
+        [run]
+        max_time = 20.0
+        """
+    )
+    off = fa.Scenario.from_toml(base)
+    on = fa.Scenario.from_toml(base + "[controller]\npredict = true\n")
+    assert (off.controller.predict, on.controller.predict) == (False, True)
+    assert on.simulator_kwargs()["predict"] is True
+    assert fa.Scenario.from_dict(on.to_dict()).controller.predict is True
+    assert "predict" not in off.to_dict()["controller"]
+    # both run to an end; the runs differ only by what the governor is told
+    r_off, r_on = fa.run(off), fa.run(on)
+    assert r_off.outcome in {"reached", "collided", "stuck", "timeout"}
+    assert r_on.outcome in {"reached", "stuck", "timeout"}
+    with pytest.raises(fa.ScenarioError, match="controller.predict: expected true or false"):
+        fa.Scenario.from_toml(base + '[controller]\npredict = "yes"\n')
