@@ -30,6 +30,7 @@ from ._core import (
 )
 from .scenario import Scenario, ScenarioError, builtin_names, load_builtin
 from .sim import Result, run
+from .sweep import sweep  # the function; the module's names: from fuzzyavoid.sweep import ...
 
 __all__ = [
     "Arm",
@@ -48,4 +49,5 @@ __all__ = [
     "builtin_names",
     "load_builtin",
     "run",
+    "sweep",
 ]

@@ -81,6 +81,7 @@ from fuzzyavoid.barn import (
 )
 from fuzzyavoid.bench_report import grid_markdown, summarize, summary_line
 from fuzzyavoid.scenario import Scenario, ScenarioError
+from fuzzyavoid.sweep_report import Progress
 
 if sys.version_info >= (3, 11):
     import tomllib as _toml
@@ -479,53 +480,20 @@ def barn(
 # Summaries and tables
 
 
-class _Progress:
+class _Progress(Progress):
     """Progress on stderr: tqdm when it is installed, else a counter line every 10 episodes;
     nothing when ``quiet``."""
 
     def __init__(self, total: int, quiet: bool, stream: TextIO) -> None:
-        self.total = total
-        self.done = 0
-        self.counts: dict[str, int] = {}
-        self.stream = stream
-        self.quiet = quiet
-        self.bar: Any = None
-        if not quiet:
-            try:
-                from tqdm import tqdm  # optional: pip install 'fuzzyavoid[progress]'
-            except ImportError:
-                pass
-            else:
-                self.bar = tqdm(total=total, file=stream, unit="episode", desc="barn")
+        super().__init__(total, quiet=quiet, stream=stream, desc="barn")
 
-    def update(self, row: Mapping[str, Any]) -> None:
-        """Count one finished episode."""
-        self.done += 1
-        outcome = str(row.get("outcome"))
-        self.counts[outcome] = self.counts.get(outcome, 0) + 1
-        if self.quiet:
-            return
-        if self.bar is not None:
-            self.bar.update(1)
-            self.bar.set_postfix(
-                {k[:4]: self.counts[k] for k in OUTCOMES if k in self.counts}, refresh=False
-            )
-        elif self.done % 10 == 0 or self.done == self.total:
-            tally = ", ".join(f"{k} {self.counts[k]}" for k in OUTCOMES if k in self.counts)
-            print(f"barn: {self.done}/{self.total} episodes ({tally})", file=self.stream)
-            self.stream.flush()
+    def due(self) -> bool:
+        """Every 10 episodes and at the end."""
+        return self.done % 10 == 0 or self.done == self.total
 
-    def note(self, line: str) -> None:
-        """Print a line on stderr without breaking the bar."""
-        if self.bar is not None:
-            self.bar.write(line, file=self.stream)
-        else:
-            print(line, file=self.stream)
-
-    def close(self) -> None:
-        """Finish the bar."""
-        if self.bar is not None:
-            self.bar.close()
+    def line(self) -> str:
+        """``barn: 10/150 episodes (reached 9, collided 1)``."""
+        return f"barn: {self.done}/{self.total} episodes ({self.tally()})"
 
 
 # --------------------------------------------------------------------------------------------

@@ -7,6 +7,8 @@
     fuzzyavoid scenarios
     fuzzyavoid demo [--plot FILE.png] [--mode paper|default]
     fuzzyavoid bench barn [...]      # benchmarks, see fuzzyavoid.bench (fuzzyavoid bench --help)
+    fuzzyavoid sweep SOURCE... [--set KEY=V1,V2]... [--seeds 0..19] [--jobs N] [--out F.jsonl]
+                     [--resume] [--report] [--backend local|ray]   # see fuzzyavoid.sweep
 
 ``SCENARIO`` is a built-in name (``fuzzyavoid scenarios`` lists them) or a path to a TOML file.
 
@@ -26,6 +28,7 @@ import math
 import os
 import sys
 from collections.abc import Sequence
+from pathlib import Path
 from typing import Any, TextIO
 
 from .scenario import Scenario, ScenarioError, builtin_names, load, load_builtin
@@ -136,12 +139,86 @@ def _parser() -> argparse.ArgumentParser:
     )
     _mode_option(d)
 
+    _sweep_parser(sub)
+
     sub.add_parser(
         "bench",
         help="benchmarks over published world sets: 'fuzzyavoid bench barn --help'",
         add_help=False,
     )  # its arguments are parsed by fuzzyavoid.bench (see main)
     return p
+
+
+_SWEEP_EPILOG = """\
+SOURCE: a scenario file, a glob of files ('worlds/*.toml'), a built-in name, barn (every BARN
+world), barn:SEL (barn:0:50, barn:0,2,4, barn:0..48), generate:N[:SEED] (generated worlds).
+docs/sweep.md gives the syntax and examples.
+
+exit status:
+  0    the episodes ran (also the ones that ended in an error row)
+  1    unexpected failure
+  2    bad arguments: an unknown --set key, an empty grid, a malformed --seeds range, --jobs 0,
+       an unreachable --address, a missing source
+  3    an optional package asked for is missing (matplotlib, Ray, pyarrow)
+  130  interrupted (Ctrl-C): the file holds whole rows; --resume goes on
+"""
+
+
+def _sweep_parser(sub: Any) -> None:
+    """Add ``sweep``."""
+    s = sub.add_parser(
+        "sweep",
+        help="many episodes: scenarios x a grid of --set values x seeds, on all cores or Ray",
+        description=(
+            "Run every scenario for every combination of the --set values and --seeds, in "
+            "parallel, writing one JSON line per episode as it finishes."
+        ),
+        epilog=_SWEEP_EPILOG,
+        formatter_class=argparse.RawDescriptionHelpFormatter,
+    )
+    s.add_argument("sources", nargs="+", metavar="SOURCE", help="what to run (see below)")
+    s.add_argument(
+        "--set",
+        action="append",
+        default=[],
+        metavar="KEY=V1,V2,...",
+        help="sweep a scenario key over values (TOML, split at top-level commas), e.g. "
+        "controller.safe_distance=0.05,0.1; repeatable, the grid is the product",
+    )
+    s.add_argument(
+        "--seeds", metavar="SEEDS", help="sensor.seed values: 0..19 (inclusive), 7 or 1,3,5"
+    )
+    s.add_argument(
+        "--jobs", type=int, default=None, metavar="N", help="processes (default: all usable cores)"
+    )
+    s.add_argument("--backend", choices=("local", "ray"), default="local", help="(local)")
+    s.add_argument(
+        "--address", metavar="HOST:PORT", help="with --backend ray: an existing cluster (or auto)"
+    )
+    s.add_argument("--out", metavar="FILE.jsonl", help="the rows, and FILE.csv at the end")
+    s.add_argument(
+        "--resume", action="store_true", help="keep the rows --out holds, run the others"
+    )
+    s.add_argument(
+        "--parquet", action="store_true", help="also FILE.parquet at the end (needs pyarrow)"
+    )
+    s.add_argument(
+        "--report",
+        action="store_true",
+        help="print a table grouped by the swept keys and plot success and collision",
+    )
+    s.add_argument(
+        "--plot",
+        metavar="FILE.png",
+        help="with --report: the plot (default: beside --out, else sweep-report.png)",
+    )
+    s.add_argument(
+        "--worlds-file",
+        metavar="PATH",
+        help="BARN worlds.json for barn sources (default: $FUZZYAVOID_DATA/barn/worlds.json, "
+        "else ../shared/data/barn/worlds.json)",
+    )
+    s.add_argument("--quiet", action="store_true", help="no progress or summary on stderr")
 
 
 def _mode_option(p: argparse.ArgumentParser) -> None:
@@ -322,6 +399,84 @@ def _cmd_demo(args: argparse.Namespace, out: TextIO) -> int:
     return EXIT_OK
 
 
+#: Argument names of :func:`fuzzyavoid.sweep` -> their flags, for the one-line errors.
+_SWEEP_FLAGS = {
+    "set": "--set",
+    "seeds": "--seeds",
+    "jobs": "--jobs",
+    "backend": "--backend",
+    "address": "--address",
+    "out": "--out",
+    "resume": "--resume",
+    "sources": "SOURCE",
+}
+
+
+def _cmd_sweep(args: argparse.Namespace, out: TextIO, err: TextIO) -> int:
+    """``fuzzyavoid sweep``."""
+    import time
+
+    from .sweep import MissingExtraError, sweep
+    from .sweep_report import plot_report, report_table
+
+    if args.plot and not args.report:
+        raise _Failure(EXIT_BAD_INPUT, "--plot needs --report")
+    if args.report and args.set:
+        _plotting(_plot_module()._require_matplotlib)
+    written = [0]
+
+    def count(row: dict[str, Any]) -> None:
+        written[0] += 1
+
+    t0 = time.perf_counter()
+    try:
+        rows = sweep(
+            args.sources,
+            set=args.set,
+            seeds=args.seeds,
+            jobs=args.jobs,
+            backend=args.backend,
+            address=args.address,
+            out=args.out,
+            resume=args.resume,
+            worlds_file=args.worlds_file,
+            parquet=args.parquet,
+            progress=not args.quiet,
+            on_row=count,
+            _stdout=None if args.out else out,
+            _stderr=err,
+        )
+    except (ValueError, TypeError) as e:
+        name, sep, rest = str(e).partition(": ")
+        flag = _SWEEP_FLAGS.get(name) if sep else None
+        raise _Failure(EXIT_BAD_INPUT, f"{flag}: {rest}" if flag else str(e)) from None
+    except MissingExtraError as e:
+        raise _Failure(EXIT_NO_PLOT, str(e)) from None
+    except KeyboardInterrupt:
+        where = f"in {args.out}" if args.out else "on stdout"
+        go_on = "; --resume goes on" if args.out else ""
+        raise _Failure(130, f"interrupted: {written[0]} new rows {where}{go_on}") from None
+    keys = list(rows[0]["params"]) if rows else []
+    if args.report:
+        out.write(report_table(rows, keys))
+        out.flush()
+        plot = args.plot or (
+            str(Path(args.out).with_suffix(".png")) if args.out else "sweep-report.png"
+        )
+        if _plotting(plot_report, rows, keys, plot) is not None:
+            print(f"wrote {plot}", file=err)
+    if not args.quiet:
+        errors = sum(1 for r in rows if r.get("outcome") == "error")
+        reached = sum(1 for r in rows if r.get("outcome") == "reached")
+        print(
+            f"sweep: {len(rows)} episodes ({written[0]} run now), {reached} reached, "
+            f"{errors} errors; wall {time.perf_counter() - t0:.1f} s"
+            + (f"; wrote {args.out} and {Path(args.out).with_suffix('.csv')}" if args.out else ""),
+            file=err,
+        )
+    return EXIT_OK
+
+
 def main(argv: Sequence[str] | None = None) -> int:
     """Run the command line with ``argv`` (default ``sys.argv[1:]``); returns the exit status."""
     argv = sys.argv[1:] if argv is None else list(argv)
@@ -342,6 +497,8 @@ def main(argv: Sequence[str] | None = None) -> int:
             return _cmd_scenarios(out)
         if args.command == "demo":
             return _cmd_demo(args, out)
+        if args.command == "sweep":
+            return _cmd_sweep(args, out, sys.stderr)
         parser.print_help(out)
         return EXIT_BAD_INPUT
     except ScenarioError as e:
@@ -353,6 +510,9 @@ def main(argv: Sequence[str] | None = None) -> int:
         return e.status
     except BrokenPipeError:  # e.g. piped into head
         return EXIT_OK
+    except KeyboardInterrupt:
+        print("error: interrupted", file=sys.stderr)
+        return 130
     except Exception as e:  # noqa: BLE001 - one line, no traceback, for any failure
         if os.environ.get("FUZZYAVOID_TRACEBACK"):
             raise
