@@ -16,7 +16,8 @@ export PROPTEST_RNG_SEED="${PROPTEST_RNG_SEED:-20261220}"
 python3 -m venv .venv
 . .venv/bin/activate
 python -m pip install -q --upgrade pip
-python -m pip install -q '.[test,irsim]'
+# ray: the sweep's Ray backend is tested against a real local Ray (tests/python/test_sweep.py)
+python -m pip install -q '.[test,irsim,ray]'
 cargo test --all-targets
 # the golden outputs once more with the plain loops forced (src/simd.rs): the same bits
 FUZZYAVOID_SIMD=plain cargo test --test golden

@@ -408,6 +408,7 @@ _SWEEP_FLAGS = {
     "address": "--address",
     "out": "--out",
     "resume": "--resume",
+    "parquet": "--parquet",
     "sources": "SOURCE",
 }
 

@@ -620,6 +620,8 @@ def sweep(
     _check_grid(settings, seed_list)
     if resume and out is None:
         raise ValueError("resume: needs out (the file to go on with)")
+    if parquet and out is None:
+        raise ValueError("parquet: needs out (the table is written beside it)")
     if parquet:
         _backends.require("pyarrow", "Parquet needs pyarrow: pip install pyarrow")
     episodes = tasks(expand_sources(sources, worlds_file), settings, seed_list)

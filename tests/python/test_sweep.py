@@ -9,6 +9,7 @@ from __future__ import annotations
 
 import json
 import math
+import os
 import signal
 import subprocess
 import sys
@@ -45,6 +46,19 @@ HEADER: dict[str, Any] = {
     "init": [-2.25, 3.0, 90.0],
     "goal": [-2.25, 13.0],
 }
+
+
+def need_ray() -> Any:
+    """The ``ray`` module; skips the test without it (fails it under ``CI=true``, where
+    scripts/test.sh installs the ``ray`` extra)."""
+    try:
+        import ray
+    except ImportError:
+        reason = "Ray is not installed: pip install 'fuzzyavoid[ray]'"
+        if os.environ.get("CI", "").strip().lower() == "true":
+            pytest.fail(f"{reason} (CI=true: scripts/test.sh installs it)")
+        pytest.skip(reason)
+    return ray
 
 
 def strip(rows: Sequence[dict[str, Any]]) -> list[dict[str, Any]]:
@@ -429,6 +443,7 @@ BAD_CLI: list[tuple[str, list[str], str]] = [
     ("W5-jobs-negative", ["--jobs", "-2"], "error: --jobs: "),
     ("W6-bad-address", ["--backend", "ray", "--address", "nowhere"], "error: --address: "),
     ("W8-resume-without-out", ["--resume"], "error: --resume: "),
+    ("W8-parquet-without-out", ["--parquet"], "error: --parquet: "),
     ("W8-address-without-ray", ["--address", "127.0.0.1:1"], "error: --address: "),
     ("W9-seed-twice", ["--seeds", "1", "--set", "sensor.seed=2"], "error: --set: "),
 ]
@@ -439,7 +454,7 @@ def test_bad_arguments_exit_2_with_one_line(
     args: list[str], prefix: str, tmp_path: Path, capsys: pytest.CaptureFixture[str]
 ) -> None:
     if "ray" in args:
-        pytest.importorskip("ray", reason="Ray is not installed: pip install 'fuzzyavoid[ray]'")
+        need_ray()
     out = tmp_path / "never.jsonl"
     assert cli_main(["sweep", "paper-4.2", *args, "--quiet"]) == 2
     err = capsys.readouterr().err
@@ -491,7 +506,7 @@ def test_bad_arguments_in_python_name_the_argument(
 def test_w6_unreachable_ray_address_errors_within_30_s(
     capsys: pytest.CaptureFixture[str],
 ) -> None:
-    pytest.importorskip("ray", reason="Ray is not installed: pip install 'fuzzyavoid[ray]'")
+    need_ray()
     t0 = time.monotonic()
     args = ["sweep", "paper-4.2", "--backend", "ray", "--address", "127.0.0.1:1", "--quiet"]
     assert cli_main(args) == 2
@@ -526,7 +541,7 @@ def test_a_bad_line_inside_the_file_stops_resume(tmp_path: Path) -> None:
 
 
 def test_ray_gives_the_same_rows_as_the_local_backend(barn_file: Path) -> None:
-    ray = pytest.importorskip("ray", reason="Ray is not installed: pip install 'fuzzyavoid[ray]'")
+    ray = need_ray()
     kw: dict[str, Any] = {
         "set": {"run.max_time": [20.0], "controller.safe_distance": [0.05, 0.1]},
         "seeds": "0..1",

@@ -1,0 +1,151 @@
+"""What a sweep costs and gains (``fuzzyavoid.sweep``; docs/sweep.md).
+
+    python benches/sweep_bench.py [--worlds-file PATH] [--barn-repeats 3] [--loop-repeats 5]
+                                  [--episodes 1000] [--max-time 0.5] [--barn-max-time T]
+
+(a) Speed-up: the 150 BARN worlds at the settings of ``fuzzyavoid bench barn`` (v_max 0.5 m/s,
+d_s 0.1 m, default mode, 100 s; ``--barn-max-time`` shortens them) swept with ``jobs=2`` and
+``jobs=1``, the two alternating, ``--barn-repeats`` times each; the ratio of the medians, and
+whether the two gave the same rows (they must).
+
+(b) Overhead: ``--episodes`` short episodes (paper-4.2 cut to ``--max-time`` s, noisy scans,
+one seed each) swept with ``jobs=1`` into a JSONL file (with its final rewrite and the CSV,
+no progress bar), against two plain loops over the same episodes: ``run_episode`` (the sweep's
+own episode function, so the difference is the sweep's bookkeeping) and a hand-written loop of
+``Scenario.from_dict`` + ``sim.run`` (what a user writes without the sweep, no rows built).
+Alternating, ``--loop-repeats`` times each; the medians and the ratios (the target: <= 1.05).
+
+Medians of wall-clock seconds; the machine's load average is printed with them (the numbers
+are only as quiet as the machine).
+"""
+
+from __future__ import annotations
+
+import argparse
+import os
+import platform
+import statistics
+import sys
+import tempfile
+import time
+from collections.abc import Callable
+from pathlib import Path
+from typing import Any
+
+from fuzzyavoid import sim
+from fuzzyavoid.barn import default_worlds_paths
+from fuzzyavoid.scenario import Scenario
+from fuzzyavoid.sweep import _with_settings, expand_sources, run_episode, sweep, tasks
+
+
+def _strip(rows: list[dict[str, Any]]) -> list[dict[str, Any]]:
+    """Rows without the wall-clock field."""
+    return [{k: v for k, v in r.items() if k != "wall_time"} for r in rows]
+
+
+def _time(fn: Callable[[], Any]) -> tuple[float, Any]:
+    """Wall-clock seconds of ``fn()`` and its value."""
+    t0 = time.perf_counter()
+    value = fn()
+    return time.perf_counter() - t0, value
+
+
+def _load() -> str:
+    """The 1, 5 and 15 minute load averages."""
+    one, five, fifteen = os.getloadavg()
+    return f"load average {one:.2f}, {five:.2f}, {fifteen:.2f}"
+
+
+def speedup(worlds_file: Path | None, repeats: int, max_time: float | None) -> None:
+    """(a): BARN, jobs 2 against jobs 1."""
+    settings = {"run.max_time": [max_time]} if max_time is not None else None
+    times: dict[int, list[float]] = {1: [], 2: []}
+    rows: dict[int, list[dict[str, Any]]] = {}
+    for i in range(repeats):
+        for jobs in (1, 2) if i % 2 == 0 else (2, 1):
+            t0 = time.perf_counter()
+            got = sweep(["barn"], set=settings, jobs=jobs, worlds_file=worlds_file)
+            t = time.perf_counter() - t0
+            times[jobs].append(t)
+            rows[jobs] = got
+            print(f"  barn jobs={jobs}: {t:.2f} s ({_load()})", flush=True)
+    m1, m2 = statistics.median(times[1]), statistics.median(times[2])
+    same = _strip(rows[1]) == _strip(rows[2])
+    n = len(rows[1])
+    print(
+        f"(a) {n} BARN worlds{'' if max_time is None else f' cut to {max_time:g} s'}: "
+        f"jobs=1 {m1:.2f} s, jobs=2 {m2:.2f} s (medians of {repeats}): speed-up "
+        f"{m1 / m2:.2f}x; rows identical: {same}"
+    )
+
+
+def overhead(episodes: int, max_time: float, repeats: int) -> None:
+    """(b): the sweep against plain loops over the same episodes."""
+    settings = {"run.max_time": [max_time], "sensor.noise_std": [0.01]}
+    seeds = f"0..{episodes - 1}"
+    eps = tasks(expand_sources(["paper-4.2"]), settings, list(range(episodes)))
+    dicts = [_with_settings(ep.base or {}, {**ep.params, "sensor.seed": ep.seed}) for ep in eps]
+
+    def loop_episode() -> None:
+        for ep in eps:
+            run_episode(ep)
+
+    def loop_hand() -> None:
+        for d in dicts:
+            sim.run(Scenario.from_dict(d, source="paper-4.2"))
+
+    with tempfile.TemporaryDirectory() as tmp:
+        out = Path(tmp) / "rows.jsonl"
+
+        def swept() -> None:
+            sweep(["paper-4.2"], set=settings, seeds=seeds, jobs=1, out=out)
+
+        runs = {"sweep": swept, "run_episode loop": loop_episode, "hand loop": loop_hand}
+        times: dict[str, list[float]] = {k: [] for k in runs}
+        for i in range(repeats):
+            order = list(runs) if i % 2 == 0 else list(reversed(runs))
+            for name in order:
+                t, _ = _time(runs[name])
+                times[name].append(t)
+            print(
+                "  " + ", ".join(f"{k} {times[k][-1]:.3f} s" for k in runs) + f" ({_load()})",
+                flush=True,
+            )
+    med = {k: statistics.median(v) for k, v in times.items()}
+    print(
+        f"(b) {episodes} episodes of paper-4.2 cut to {max_time:g} s, jobs=1 (medians of "
+        f"{repeats}): sweep {med['sweep']:.3f} s, run_episode loop "
+        f"{med['run_episode loop']:.3f} s, hand loop {med['hand loop']:.3f} s: sweep / "
+        f"run_episode loop {med['sweep'] / med['run_episode loop']:.3f}, sweep / hand loop "
+        f"{med['sweep'] / med['hand loop']:.3f} (target <= 1.05)"
+    )
+
+
+def main(argv: list[str] | None = None) -> int:
+    """Run (a) and (b); returns the exit status."""
+    p = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
+    p.add_argument("--worlds-file", type=Path, default=None, help="BARN worlds.json")
+    p.add_argument("--barn-repeats", type=int, default=3, help="runs of each job count (3)")
+    p.add_argument("--barn-max-time", type=float, default=None, help="cut the BARN episodes [s]")
+    p.add_argument("--loop-repeats", type=int, default=5, help="runs of each loop (5)")
+    p.add_argument("--episodes", type=int, default=1000, help="short episodes for (b) (1000)")
+    p.add_argument("--max-time", type=float, default=0.5, help="their length [s] (0.5)")
+    p.add_argument("--skip-barn", action="store_true", help="only (b)")
+    args = p.parse_args(argv)
+    print(
+        f"{platform.processor() or platform.machine()}, {len(os.sched_getaffinity(0))} usable "
+        f"cores, Python {platform.python_version()}; {_load()}"
+    )
+    if not args.skip_barn:
+        paths = [args.worlds_file] if args.worlds_file else default_worlds_paths()
+        if not any(p.is_file() for p in paths):
+            print(f"no BARN worlds file (tried {', '.join(map(str, paths))})", file=sys.stderr)
+            return 2
+        speedup(args.worlds_file, args.barn_repeats, args.barn_max_time)
+    overhead(args.episodes, args.max_time, args.loop_repeats)
+    print(f"done; {_load()}")
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
