@@ -13,7 +13,9 @@ one seed each) swept with ``jobs=1`` into a JSONL file (with its final rewrite a
 no progress bar), against two plain loops over the same episodes: ``run_episode`` (the sweep's
 own episode function, so the difference is the sweep's bookkeeping) and a hand-written loop of
 ``Scenario.from_dict`` + ``sim.run`` (what a user writes without the sweep, no rows built).
-Alternating, ``--loop-repeats`` times each; the medians and the ratios (the target: <= 1.05).
+Alternating, ``--loop-repeats`` times each; the medians of the wall-clock and of the CPU time
+(the process's own: a shared machine's other load counts less in it) and their ratios (the
+target: <= 1.05).
 
 Medians of wall-clock seconds; the machine's load average is printed with them (the numbers
 are only as quiet as the machine).
@@ -43,11 +45,11 @@ def _strip(rows: list[dict[str, Any]]) -> list[dict[str, Any]]:
     return [{k: v for k, v in r.items() if k != "wall_time"} for r in rows]
 
 
-def _time(fn: Callable[[], Any]) -> tuple[float, Any]:
-    """Wall-clock seconds of ``fn()`` and its value."""
-    t0 = time.perf_counter()
-    value = fn()
-    return time.perf_counter() - t0, value
+def _time(fn: Callable[[], Any]) -> tuple[float, float]:
+    """Wall-clock and CPU seconds (this process: all of a ``jobs=1`` sweep) of ``fn()``."""
+    t0, c0 = time.perf_counter(), time.process_time()
+    fn()
+    return time.perf_counter() - t0, time.process_time() - c0
 
 
 def _load() -> str:
@@ -101,24 +103,29 @@ def overhead(episodes: int, max_time: float, repeats: int) -> None:
             sweep(["paper-4.2"], set=settings, seeds=seeds, jobs=1, out=out)
 
         runs = {"sweep": swept, "run_episode loop": loop_episode, "hand loop": loop_hand}
-        times: dict[str, list[float]] = {k: [] for k in runs}
+        wall: dict[str, list[float]] = {k: [] for k in runs}
+        cpu: dict[str, list[float]] = {k: [] for k in runs}
         for i in range(repeats):
             order = list(runs) if i % 2 == 0 else list(reversed(runs))
             for name in order:
-                t, _ = _time(runs[name])
-                times[name].append(t)
+                t, c = _time(runs[name])
+                wall[name].append(t)
+                cpu[name].append(c)
             print(
-                "  " + ", ".join(f"{k} {times[k][-1]:.3f} s" for k in runs) + f" ({_load()})",
+                "  "
+                + ", ".join(f"{k} {wall[k][-1]:.3f} s (cpu {cpu[k][-1]:.3f} s)" for k in runs)
+                + f" ({_load()})",
                 flush=True,
             )
-    med = {k: statistics.median(v) for k, v in times.items()}
-    print(
-        f"(b) {episodes} episodes of paper-4.2 cut to {max_time:g} s, jobs=1 (medians of "
-        f"{repeats}): sweep {med['sweep']:.3f} s, run_episode loop "
-        f"{med['run_episode loop']:.3f} s, hand loop {med['hand loop']:.3f} s: sweep / "
-        f"run_episode loop {med['sweep'] / med['run_episode loop']:.3f}, sweep / hand loop "
-        f"{med['sweep'] / med['hand loop']:.3f} (target <= 1.05)"
-    )
+    for label, times in (("wall", wall), ("cpu", cpu)):
+        med = {k: statistics.median(v) for k, v in times.items()}
+        print(
+            f"(b) {episodes} episodes of paper-4.2 cut to {max_time:g} s, jobs=1, {label} time "
+            f"(medians of {repeats}): sweep {med['sweep']:.3f} s, run_episode loop "
+            f"{med['run_episode loop']:.3f} s, hand loop {med['hand loop']:.3f} s: sweep / "
+            f"run_episode loop {med['sweep'] / med['run_episode loop']:.3f}, sweep / hand loop "
+            f"{med['sweep'] / med['hand loop']:.3f} (target <= 1.05)"
+        )
 
 
 def main(argv: list[str] | None = None) -> int:

@@ -641,7 +641,7 @@ def sweep(
     bar: Progress | None = None
     results: Generator[dict[str, Any], None, None] | None = None
     try:
-        if ray_mod is not None:
+        if ray_mod is not None and todo:  # nothing left to run: no cluster to start
             started = _backends.start_ray(ray_mod, n_jobs if jobs is not None else None, address)
             results = _backends.run_ray(todo, jobs and n_jobs, ray_mod, shutdown=started)
         else:

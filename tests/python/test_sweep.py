@@ -560,5 +560,17 @@ def test_ray_gives_the_same_rows_as_the_local_backend(barn_file: Path) -> None:
     assert not any(math.isnan(r["wall_time"]) for r in remote)
 
 
+def test_a_local_sweep_imports_no_optional_package() -> None:
+    code = (
+        "import sys, fuzzyavoid\n"
+        "rows = fuzzyavoid.sweep(['paper-4.2'], set={'run.max_time': [0.5, 1.0]}, jobs=2)\n"
+        "assert [r['outcome'] for r in rows] == ['timeout', 'timeout'], rows\n"
+        "print(sorted(m for m in ('ray', 'matplotlib', 'pyarrow', 'tqdm') if m in sys.modules))\n"
+    )
+    done = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, timeout=60)
+    assert done.returncode == 0, done.stderr
+    assert done.stdout.strip() == "[]"
+
+
 def test_the_package_exports_the_function() -> None:
     assert fuzzyavoid.sweep is sweep and "sweep" in fuzzyavoid.__all__
