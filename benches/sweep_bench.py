@@ -15,7 +15,8 @@ own episode function, so the difference is the sweep's bookkeeping) and a hand-w
 ``Scenario.from_dict`` + ``sim.run`` (what a user writes without the sweep, no rows built).
 Alternating, ``--loop-repeats`` times each; the medians of the wall-clock and of the CPU time
 (the process's own: a shared machine's other load counts less in it) and their ratios (the
-target: <= 1.05).
+target: <= 1.05), and the sweep's own time: its wall time less the sum of its rows'
+``wall_time`` (the episodes), which the noise of the episodes does not reach.
 
 Medians of wall-clock seconds; the machine's load average is printed with them (the numbers
 are only as quiet as the machine).
@@ -99,8 +100,11 @@ def overhead(episodes: int, max_time: float, repeats: int) -> None:
     with tempfile.TemporaryDirectory() as tmp:
         out = Path(tmp) / "rows.jsonl"
 
+        inside: list[float] = []  # per sweep: the sum of its rows' wall_time [s]
+
         def swept() -> None:
-            sweep(["paper-4.2"], set=settings, seeds=seeds, jobs=1, out=out)
+            rows = sweep(["paper-4.2"], set=settings, seeds=seeds, jobs=1, out=out)
+            inside.append(sum(r["wall_time"] for r in rows))
 
         runs = {"sweep": swept, "run_episode loop": loop_episode, "hand loop": loop_hand}
         wall: dict[str, list[float]] = {k: [] for k in runs}
@@ -117,6 +121,12 @@ def overhead(episodes: int, max_time: float, repeats: int) -> None:
                 + f" ({_load()})",
                 flush=True,
             )
+    own = [t - e for t, e in zip(wall["sweep"], inside)]
+    print(
+        f"(b) the sweep's own time (its wall time less the episodes' wall_time; median of "
+        f"{repeats}): {statistics.median(own):.3f} s = "
+        f"{100.0 * statistics.median(o / e for o, e in zip(own, inside)):.2f} % of the episodes"
+    )
     for label, times in (("wall", wall), ("cpu", cpu)):
         med = {k: statistics.median(v) for k, v in times.items()}
         print(

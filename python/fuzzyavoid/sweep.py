@@ -228,9 +228,11 @@ def parse_seeds(spec: str | int | Iterable[int] | None) -> list[int] | None:
         seeds = [_seed(str(s), str(items)) for s in items]
     if not seeds:
         raise ValueError("seeds: no seed: the grid would be empty")
-    twice = next((s for i, s in enumerate(seeds) if s in seeds[:i]), None)
-    if twice is not None:
-        raise ValueError(f"seeds: {twice} is given twice")
+    seen: set[int] = set()
+    for seed in seeds:
+        if seed in seen:
+            raise ValueError(f"seeds: {seed} is given twice")
+        seen.add(seed)
     return seeds
 
 
@@ -485,6 +487,7 @@ def run_episode(ep: Episode) -> dict[str, Any]:
             row["metric"] = barn_metric(bool(result.reached), float(result.time), ep.optimal_time)
         for k, v in _result_scalars(result).items():
             row.setdefault(k, v)
+        del result  # its arrays (trajectory, map) are freed within the episode's wall time
     row["wall_time"] = _time.perf_counter() - t0
     return row
 
@@ -533,24 +536,11 @@ def read_rows(path: str | Path, *, repair: bool = False) -> list[dict[str, Any]]
     return rows
 
 
-def _rewrite_in_order(path: Path, episodes: Sequence[Episode]) -> list[dict[str, Any]]:
-    """Rewrite the file with the rows of ``episodes`` in their order, then any other rows it
-    held (a previous sweep's); return the rows of ``episodes``."""
-    rows = read_rows(path)
-    order = {episode_key(ep): i for i, ep in enumerate(episodes)}
-    mine: dict[int, dict[str, Any]] = {}
-    other = []
-    for r in rows:
-        i = order.get(episode_key(r))
-        if i is None:
-            other.append(r)
-        else:
-            mine.setdefault(i, r)
-    ordered = [mine[i] for i in sorted(mine)]
+def _write_rows(path: Path, rows: Sequence[Mapping[str, Any]]) -> None:
+    """Replace the file with ``rows`` (through a temporary file beside it)."""
     tmp = path.with_name(path.name + ".tmp")
-    tmp.write_text("".join(_dumps(r) + "\n" for r in ordered + other), encoding="utf-8")
+    tmp.write_text("".join(_dumps(r) + "\n" for r in rows), encoding="utf-8")
     os.replace(tmp, path)
-    return ordered
 
 
 # --------------------------------------------------------------------------------------------
@@ -627,11 +617,15 @@ def sweep(
     episodes = tasks(expand_sources(sources, worlds_file), settings, seed_list)
     ray_mod = _backends.import_ray() if backend == "ray" else None
     path = Path(out) if out is not None else None
+    keys = [episode_key(ep) for ep in episodes]
     rows: dict[tuple[str, str, Any], dict[str, Any]] = {}
+    before: list[dict[str, Any]] = []  # the file's rows, kept by --resume
     if path is not None and resume:
-        for r in read_rows(path, repair=True):
+        before = read_rows(path, repair=True)
+        for r in before:
             rows.setdefault(episode_key(r), r)
-    todo = [ep for ep in episodes if episode_key(ep) not in rows]
+    file_keys = [episode_key(r) for r in before]  # the rows in the file, in its order
+    todo = [i for i, k in enumerate(keys) if k not in rows]
     sink: TextIO | None = _stdout
     if path is not None:
         try:
@@ -639,19 +633,22 @@ def sweep(
         except OSError as e:
             raise ValueError(f"out: {path}: {e.strerror or e}") from None
     bar: Progress | None = None
-    results: Generator[dict[str, Any], None, None] | None = None
+    results: Generator[tuple[int, dict[str, Any]], None, None] | None = None
     try:
-        if ray_mod is not None and todo:  # nothing left to run: no cluster to start
+        run = [episodes[i] for i in todo]
+        if ray_mod is not None and run:  # nothing left to run: no cluster to start
             started = _backends.start_ray(ray_mod, n_jobs if jobs is not None else None, address)
-            results = _backends.run_ray(todo, jobs and n_jobs, ray_mod, shutdown=started)
+            results = _backends.run_ray(run, jobs and n_jobs, ray_mod, shutdown=started)
         else:
-            results = _backends.run_local(todo, n_jobs)
-        bar = Progress(len(todo), len(episodes) - len(todo), quiet=not progress, stream=_stderr)
-        for row in results:
-            rows[episode_key(row)] = row
+            results = _backends.run_local(run, n_jobs)
+        bar = Progress(len(run), len(episodes) - len(run), quiet=not progress, stream=_stderr)
+        for j, row in results:
+            key = keys[todo[j]]
+            rows[key] = row
             if sink is not None:
                 sink.write(_dumps(row) + "\n")
                 sink.flush()
+                file_keys.append(key)
             bar.update(row)
             if on_row is not None:
                 on_row(row)
@@ -662,9 +659,13 @@ def sweep(
             results.close()  # stops the workers when the loop did not finish
         if path is not None and sink is not None:
             sink.close()
+    ordered = [rows[k] for k in keys]
     if path is None:
-        return [rows[episode_key(ep)] for ep in episodes]
-    ordered = _rewrite_in_order(path, episodes)
+        return ordered
+    if file_keys != keys:  # finished out of order, or other rows in the file: the grid's order
+        mine = frozenset(keys)
+        other = [r for r, k in zip(before, file_keys) if k not in mine]
+        _write_rows(path, ordered + other)
     if csv or parquet:
         write_tables(ordered, path, csv=csv, parquet=parquet)
     return ordered

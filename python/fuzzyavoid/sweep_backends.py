@@ -1,8 +1,9 @@
 """Where the episodes of a sweep run (:mod:`fuzzyavoid.sweep`): in this process or a pool of
 local processes (``backend="local"``), or as Ray tasks (``backend="ray"``: a local Ray started
-for the sweep, or an existing cluster at ``address``). Each backend yields the rows as the
-episodes finish; closing the generator (or an exception, Ctrl-C included, in the loop that
-reads it) stops the episodes still running and drops those not started.
+for the sweep, or an existing cluster at ``address``). Each backend yields ``(i, row)`` as the
+episodes finish (``i``: the episode's position in the list given); closing the generator (or
+an exception, Ctrl-C included, in the loop that reads it) stops the episodes still running and
+drops those not started.
 
 Ray is optional (``pip install 'fuzzyavoid[ray]'``) and imported only here, only when asked for.
 """
@@ -54,22 +55,29 @@ def import_ray() -> Any:
 # Local
 
 
+def _indexed(task: tuple[int, Episode]) -> tuple[int, dict[str, Any]]:
+    """:func:`run_episode` of ``(i, episode)``, with ``i``."""
+    return task[0], run_episode(task[1])
+
+
 def _ignore_sigint() -> None:
     """In a worker: leave Ctrl-C to the parent, which stops the pool."""
     signal.signal(signal.SIGINT, signal.SIG_IGN)
 
 
-def run_local(episodes: Sequence[Episode], jobs: int) -> Generator[dict[str, Any], None, None]:
-    """The rows of ``episodes`` as they finish: in this process for ``jobs`` 1 (or one
+def run_local(
+    episodes: Sequence[Episode], jobs: int
+) -> Generator[tuple[int, dict[str, Any]], None, None]:
+    """``(i, row)`` of ``episodes`` as they finish: in this process for ``jobs`` 1 (or one
     episode), else in a pool of ``jobs`` processes, one episode per task."""
     jobs = max(1, min(jobs, len(episodes)))
     if jobs == 1:
-        for ep in episodes:
-            yield run_episode(ep)
+        for i, ep in enumerate(episodes):
+            yield i, run_episode(ep)
         return
     pool = multiprocessing.get_context().Pool(jobs, initializer=_ignore_sigint)
     try:
-        yield from pool.imap_unordered(run_episode, episodes, chunksize=1)
+        yield from pool.imap_unordered(_indexed, enumerate(episodes), chunksize=1)
         pool.close()
     finally:
         pool.terminate()  # at once: after close() the workers have ended already
@@ -142,8 +150,8 @@ def start_ray(ray: Any, jobs: int | None, address: str | None) -> bool:
 
 def run_ray(
     episodes: Sequence[Episode], jobs: int | None, ray: Any, *, shutdown: bool = False
-) -> Generator[dict[str, Any], None, None]:
-    """The rows of ``episodes`` as Ray tasks finish (Ray initialised: :func:`start_ray`), at
+) -> Generator[tuple[int, dict[str, Any]], None, None]:
+    """``(i, row)`` of ``episodes`` as Ray tasks finish (Ray initialised: :func:`start_ray`), at
     most ``2 * jobs`` in flight (``jobs`` None: the cluster's CPUs); at the end, or when the
     generator is closed, the tasks still pending are cancelled and, with ``shutdown``, Ray
     is shut down."""
@@ -153,10 +161,10 @@ def run_ray(
             return
         cpus = int(ray.cluster_resources().get("CPU", 1)) or 1
         window = 2 * (jobs or cpus)
-        remote = ray.remote(num_cpus=1, max_retries=0)(run_episode)
-        queue = iter(episodes)
-        for ep in queue:
-            pending.append(remote.remote(ep))
+        remote = ray.remote(num_cpus=1, max_retries=0)(_indexed)
+        queue = iter(enumerate(episodes))
+        for task in queue:
+            pending.append(remote.remote(task))
             if len(pending) >= window:
                 break
         while pending:

@@ -398,7 +398,7 @@ def test_report_of_barn_rows_has_the_metric(small_worlds: Path) -> None:
     assert metric == pytest.approx(sum(r["metric"] for r in rows) / 3, abs=5e-5) and metric > 0
 
 
-def test_report_without_matplotlib_is_one_line_exit_3(
+def test_w10_report_without_matplotlib_is_one_line_exit_3(
     monkeypatch: pytest.MonkeyPatch, capsys: pytest.CaptureFixture[str]
 ) -> None:
     monkeypatch.setitem(sys.modules, "matplotlib", None)
@@ -517,6 +517,44 @@ def test_w6_unreachable_ray_address_errors_within_30_s(
         sweep(["paper-4.2"], backend="ray", address="127.0.0.1:1")
 
 
+def test_w6_an_address_that_is_not_ray_errors_at_the_deadline() -> None:
+    import socket
+
+    need_ray()
+    with socket.socket() as listener:  # accepts connections (the backlog), never answers
+        listener.bind(("127.0.0.1", 0))
+        listener.listen(8)
+        port = listener.getsockname()[1]
+        code = (
+            "import sys\n"
+            "import fuzzyavoid.sweep_backends as b\n"
+            "b.RAY_CONNECT_TIMEOUT = 3.0\n"
+            "from fuzzyavoid.cli import main\n"
+            f"sys.exit(main(['sweep', 'paper-4.2', '--backend', 'ray', '--address', "
+            f"'127.0.0.1:{port}', '--quiet']))\n"
+        )
+        t0 = time.monotonic()
+        done = subprocess.run(
+            [sys.executable, "-c", code], capture_output=True, text=True, timeout=60
+        )
+        elapsed = time.monotonic() - t0
+    assert done.returncode == 2, done.stderr
+    last = done.stderr.strip().splitlines()[-1]
+    assert last == f"error: --address: no Ray cluster answered at 127.0.0.1:{port} within 3 s"
+    assert 3.0 <= elapsed < 20.0
+
+
+def test_w10_missing_pyarrow_is_one_line_exit_3(
+    monkeypatch: pytest.MonkeyPatch, tmp_path: Path, capsys: pytest.CaptureFixture[str]
+) -> None:
+    monkeypatch.setitem(sys.modules, "pyarrow", None)
+    out = tmp_path / "p.jsonl"
+    assert cli_main(["sweep", "paper-4.2", "--out", str(out), "--parquet", "--quiet"]) == 3
+    err = capsys.readouterr().err
+    assert err == "error: Parquet needs pyarrow: pip install pyarrow\n"
+    assert not out.exists()
+
+
 def test_w10_missing_ray_is_one_line_naming_the_extra(
     monkeypatch: pytest.MonkeyPatch, capsys: pytest.CaptureFixture[str]
 ) -> None:
@@ -528,7 +566,7 @@ def test_w10_missing_ray_is_one_line_naming_the_extra(
         sweep(["paper-4.2"], backend="ray")
 
 
-def test_a_bad_line_inside_the_file_stops_resume(tmp_path: Path) -> None:
+def test_w11_a_bad_line_inside_the_file_stops_resume(tmp_path: Path) -> None:
     out = tmp_path / "bad.jsonl"
     out.write_text('{"scenario": "a"}\nnot json\n{"scenario": "b"}\n')
     with pytest.raises(ValueError, match="^out: .* line 2 is not a JSON object"):
