@@ -5,8 +5,10 @@
 
 (a) Speed-up: the 150 BARN worlds at the settings of ``fuzzyavoid bench barn`` (v_max 0.5 m/s,
 d_s 0.1 m, default mode, 100 s; ``--barn-max-time`` shortens them) swept with ``jobs=2`` and
-``jobs=1``, the two alternating, ``--barn-repeats`` times each; the ratio of the medians, and
-whether the two gave the same rows (they must).
+``jobs=1``, the two alternating, ``--barn-repeats`` times each; the ratio of the medians,
+whether the two gave the same rows (they must), and how many episodes were running on average
+(the rows' ``wall_time`` summed over the sweep's wall time: near 2 when the two workers are
+kept busy, whatever else the machine runs, which slows the episodes themselves).
 
 (b) Overhead: ``--episodes`` short episodes (paper-4.2 cut to ``--max-time`` s, noisy scans,
 one seed each) swept with ``jobs=1`` into a JSONL file (with its final rewrite and the CSV,
@@ -63,6 +65,7 @@ def speedup(worlds_file: Path | None, repeats: int, max_time: float | None) -> N
     """(a): BARN, jobs 2 against jobs 1."""
     settings = {"run.max_time": [max_time]} if max_time is not None else None
     times: dict[int, list[float]] = {1: [], 2: []}
+    busy: dict[int, list[float]] = {1: [], 2: []}  # the rows' wall_time summed / wall time
     rows: dict[int, list[dict[str, Any]]] = {}
     for i in range(repeats):
         for jobs in (1, 2) if i % 2 == 0 else (2, 1):
@@ -70,15 +73,22 @@ def speedup(worlds_file: Path | None, repeats: int, max_time: float | None) -> N
             got = sweep(["barn"], set=settings, jobs=jobs, worlds_file=worlds_file)
             t = time.perf_counter() - t0
             times[jobs].append(t)
+            busy[jobs].append(sum(r["wall_time"] for r in got) / t)
             rows[jobs] = got
-            print(f"  barn jobs={jobs}: {t:.2f} s ({_load()})", flush=True)
+            print(
+                f"  barn jobs={jobs}: {t:.2f} s, episodes in flight {busy[jobs][-1]:.2f} "
+                f"({_load()})",
+                flush=True,
+            )
     m1, m2 = statistics.median(times[1]), statistics.median(times[2])
     same = _strip(rows[1]) == _strip(rows[2])
     n = len(rows[1])
     print(
         f"(a) {n} BARN worlds{'' if max_time is None else f' cut to {max_time:g} s'}: "
         f"jobs=1 {m1:.2f} s, jobs=2 {m2:.2f} s (medians of {repeats}): speed-up "
-        f"{m1 / m2:.2f}x; rows identical: {same}"
+        f"{m1 / m2:.2f}x; rows identical: {same}; episodes in flight (the rows' wall_time "
+        f"summed over the wall time) {statistics.median(busy[1]):.2f} / "
+        f"{statistics.median(busy[2]):.2f}"
     )
 
 
