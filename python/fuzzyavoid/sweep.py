@@ -377,7 +377,7 @@ def _file_source(path: str) -> _Source:
 
 def _builtin_source(name: str) -> _Source:
     """A built-in scenario's TOML dict."""
-    res = importlib.resources.files("fuzzyavoid").joinpath("scenarios", f"{name}.toml")
+    res = importlib.resources.files("fuzzyavoid").joinpath("scenarios").joinpath(f"{name}.toml")
     return _Source(name, _toml.loads(res.read_text(encoding="utf-8")))
 
 

@@ -147,7 +147,7 @@ def generate_world(
         p = float(rng.uniform(lo, hi)) if hi > lo else lo
         s = int(rng.choice(passes))
         field = _smooth(rng.random(shape) < p, s)
-        filled = {(FIELD_COLS[j], FIELD_ROWS[i]) for i, j in zip(*np.nonzero(field), strict=True)}
+        filled = {(FIELD_COLS[j], FIELD_ROWS[i]) for i, j in zip(*np.nonzero(field))}
         path = passage(filled, clearance)
         if path is not None:
             return {
