@@ -189,7 +189,12 @@ def _sweep_parser(sub: Any) -> None:
         "--seeds", metavar="SEEDS", help="sensor.seed values: 0..19 (inclusive), 7 or 1,3,5"
     )
     s.add_argument(
-        "--jobs", type=int, default=None, metavar="N", help="processes (default: all usable cores)"
+        "--jobs",
+        type=int,
+        default=None,
+        metavar="N",
+        help="processes (default: all usable cores); with --backend ray the CPUs of the local "
+        "Ray, or at most 2 N tasks in flight on a cluster",
     )
     s.add_argument("--backend", choices=("local", "ray"), default="local", help="(local)")
     s.add_argument(
