@@ -23,10 +23,11 @@ generated world's index), ``params`` (the swept keys and values), ``seed`` (None
 the result, and last ``wall_time`` [s] (the episode's wall-clock time, the only field that
 differs between runs). A scenario that cannot be read or built, or an episode that raises, is a
 row with ``outcome = "error"`` and an ``error`` message. When the sweep completes the file is
-rewritten in the grid's order (so it does not depend on the backend or the number of jobs) and
-a CSV is written beside it (Parquet too with ``--parquet``). ``--resume`` keeps the rows
-already in the file (by scenario, params and seed) and runs only the others; a cut last line is
-dropped. Ctrl-C stops the workers, leaves only whole lines and exits 130.
+in the grid's order (rewritten if the episodes finished in another; so it does not depend on
+the backend or the number of jobs) and a CSV is written beside it (Parquet too with
+``--parquet``). ``--resume`` keeps the rows already in the file (by scenario, params and seed)
+and runs only the others; a cut last line is dropped. Ctrl-C stops the workers, leaves only
+whole lines and exits 130.
 
 Import names from this module (``from fuzzyavoid.sweep import parse_seeds``): the package's
 ``fuzzyavoid.sweep`` is the function.
