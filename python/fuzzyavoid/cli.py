@@ -108,7 +108,8 @@ def _parser() -> argparse.ArgumentParser:
         metavar="T",
         type=float,
         default=None,
-        help="simulated time [s] of the cycle for --mf-plot (default 0: the first cycle)",
+        help="simulated time [s] of the cycle for --mf-plot, from 0 to the end of the episode "
+        "(default 0: the first cycle)",
     )
 
     sub.add_parser(
@@ -258,6 +259,11 @@ def _cmd_run(args: argparse.Namespace, out: TextIO) -> int:
         raise _Failure(EXIT_BAD_INPUT, "--mf-time needs --mf-plot")
     if args.mf_time is not None and not math.isfinite(args.mf_time):
         raise _Failure(EXIT_BAD_INPUT, f"--mf-time: must be finite, got {args.mf_time}")
+    if args.mf_time is not None and args.mf_time < 0:
+        raise _Failure(
+            EXIT_BAD_INPUT,
+            f"--mf-time: must be >= 0 s (the episode starts at 0), got {args.mf_time}",
+        )
     scenario = load(args.scenario)
     if args.planner is not None:
         scenario = dataclasses.replace(
@@ -266,6 +272,12 @@ def _cmd_run(args: argparse.Namespace, out: TextIO) -> int:
     if args.plot or args.gif or args.mf_plot:
         _plotting(_plot_module()._require_matplotlib)
     result = sim.run(scenario, mode=args.mode)
+    if args.mf_time is not None and args.mf_time > result.time + 1e-9:
+        raise _Failure(
+            EXIT_BAD_INPUT,
+            f"--mf-time: {args.mf_time:g} s is past the end of the episode, which lasted "
+            f"{result.time:g} s ({result.outcome}): give a time from 0 to {result.time:g}",
+        )
     if args.json:
         json.dump(result.to_json_dict(include_trajectory=args.trajectory), out, allow_nan=False)
         out.write("\n")
