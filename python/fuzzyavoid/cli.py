@@ -3,9 +3,10 @@
 ::
 
     fuzzyavoid run SCENARIO [--json [--trajectory]] [--mode paper|default] [--planner none|grid]
-                   [--plot FILE.png] [--gif FILE.gif] [--mf-plot FILE.png [--mf-time T]]
+                   [--plot FILE.png] [--gif FILE.gif] [--video FILE.mp4]
+                   [--mf-plot FILE.png [--mf-time T]] [--rays | --no-rays] [--quiet]
     fuzzyavoid scenarios
-    fuzzyavoid demo [--plot FILE.png] [--mode paper|default]
+    fuzzyavoid demo [--plot FILE.png] [--mode paper|default] [--rays | --no-rays]
     fuzzyavoid bench barn [...]      # benchmarks, see fuzzyavoid.bench (fuzzyavoid bench --help)
 
 ``SCENARIO`` is a built-in name (``fuzzyavoid scenarios`` lists them) or a path to a TOML file.
@@ -13,8 +14,13 @@
 Exit status: 0 when the episode ran (whether or not the robot reached the goal: the result
 says so), 1 for an unexpected failure, 2 for a bad scenario or bad arguments (one line
 ``error: <file>: <message>`` on stderr, no traceback), 3 when a plot was asked for but
-matplotlib is not installed (``pip install 'fuzzyavoid[plot]'``). Set the environment variable
+matplotlib is not installed (``pip install 'fuzzyavoid[plot]'``), or an MP4 but imageio-ffmpeg
+is not (``pip install 'fuzzyavoid[video]'``). Set the environment variable
 ``FUZZYAVOID_TRACEBACK=1`` to see the traceback of an unexpected failure.
+
+Progress (the episode, once it has run 2 s; the frames of a GIF or MP4) goes to stderr, never
+stdout: a bar with tqdm (``pip install 'fuzzyavoid[progress]'``), else a line every 2 s;
+``--quiet`` turns it off.
 """
 
 from __future__ import annotations
@@ -47,6 +53,7 @@ exit status:
   1  unexpected failure
   2  bad scenario file, unknown scenario name or bad arguments
   3  a plot or GIF was asked for but matplotlib is missing: pip install 'fuzzyavoid[plot]'
+     (an MP4 also needs imageio-ffmpeg: pip install 'fuzzyavoid[video]')
 """
 
 
@@ -99,6 +106,12 @@ def _parser() -> argparse.ArgumentParser:
     r.add_argument("--plot", metavar="FILE.png", help="write a trajectory / yaw / speed plot")
     r.add_argument("--gif", metavar="FILE.gif", help="write an animated GIF of the run")
     r.add_argument(
+        "--video",
+        metavar="FILE.mp4",
+        help="write an MP4 (H.264) of the run, the frames of --gif (needs imageio-ffmpeg: "
+        "pip install 'fuzzyavoid[video]')",
+    )
+    r.add_argument(
         "--mf-plot",
         metavar="FILE.png",
         help="write the membership functions of the cycle at --mf-time",
@@ -110,6 +123,13 @@ def _parser() -> argparse.ArgumentParser:
         default=None,
         help="simulated time [s] of the cycle for --mf-plot, from 0 to the end of the episode "
         "(default 0: the first cycle)",
+    )
+    _rays_option(r)
+    r.add_argument(
+        "--quiet",
+        action="store_true",
+        help="no progress on stderr (shown for an episode that runs over 2 s and while writing "
+        "a GIF or MP4)",
     )
 
     sub.add_parser(
@@ -136,6 +156,7 @@ def _parser() -> argparse.ArgumentParser:
         "summary alone)",
     )
     _mode_option(d)
+    _rays_option(d)
 
     sub.add_parser(
         "bench",
@@ -143,6 +164,20 @@ def _parser() -> argparse.ArgumentParser:
         add_help=False,
     )  # its arguments are parsed by fuzzyavoid.bench (see main)
     return p
+
+
+def _rays_option(p: argparse.ArgumentParser) -> None:
+    """Add ``--rays`` / ``--no-rays``."""
+    from .rays import RAYS_MAX_BEAMS
+
+    p.add_argument(
+        "--rays",
+        action=argparse.BooleanOptionalAction,
+        default=None,
+        help="draw the lidar rays in the pictures (the last cycle's in --plot, each frame's in "
+        "--gif/--video, the cycle's in --mf-plot); default: only for scans of at most "
+        f"{RAYS_MAX_BEAMS} beams",
+    )
 
 
 def _mode_option(p: argparse.ArgumentParser) -> None:
@@ -264,14 +299,18 @@ def _cmd_run(args: argparse.Namespace, out: TextIO) -> int:
             EXIT_BAD_INPUT,
             f"--mf-time: must be >= 0 s (the episode starts at 0), got {args.mf_time}",
         )
+    _check_media_args(args)
+    pictures = args.plot or args.gif or args.video or args.mf_plot
     scenario = load(args.scenario)
     if args.planner is not None:
         scenario = dataclasses.replace(
             scenario, navigation=dataclasses.replace(scenario.navigation, planner=args.planner)
         )
-    if args.plot or args.gif or args.mf_plot:
+    if pictures:
         _plotting(_plot_module()._require_matplotlib)
-    result = sim.run(scenario, mode=args.mode)
+    if args.video:
+        _plotting(_video_module().require_ffmpeg)
+    result = _run_episode(scenario, args)
     if args.mf_time is not None and args.mf_time > result.time + 1e-9:
         raise _Failure(
             EXIT_BAD_INPUT,
@@ -283,20 +322,79 @@ def _cmd_run(args: argparse.Namespace, out: TextIO) -> int:
         out.write("\n")
     else:
         _summary(result, scenario, out)
-    plot = _plot_module() if (args.plot or args.gif or args.mf_plot) else None
+    plot = _plot_module() if pictures else None
     note = sys.stderr if args.json else out
     if plot is not None and args.plot:
-        _plotting(plot.plot_run, scenario, result, args.plot)
+        _plotting(plot.plot_run, scenario, result, args.plot, rays=args.rays)
         print(f"wrote {args.plot}", file=note)
-    if plot is not None and args.gif:
-        _plotting(plot.save_gif, scenario, result, args.gif)
-        print(f"wrote {args.gif}", file=note)
+    for path, write in ((args.gif, "save_gif"), (args.video, "save_mp4")):
+        if plot is not None and path:
+            # the total (frames and the held last one) comes with each frame
+            with _progress(0, f"writing {path}", "frames", args) as bar:
+                _plotting(
+                    getattr(_video_module(), write),
+                    scenario,
+                    result,
+                    path,
+                    rays=args.rays,
+                    progress=bar.update_to,
+                )
+            print(f"wrote {path}", file=note)
     if plot is not None and args.mf_plot:
         t = 0.0 if args.mf_time is None else float(args.mf_time)
         snap = sim.replay(scenario, t, mode=args.mode)
-        _plotting(plot.plot_memberships, scenario, snap, args.mf_plot, mode=result.mode)
+        _plotting(
+            plot.plot_memberships, scenario, snap, args.mf_plot, mode=result.mode, rays=args.rays
+        )
         print(f"wrote {args.mf_plot} (cycle at t = {snap.time:.1f} s)", file=note)
     return EXIT_OK
+
+
+def _check_media_args(args: argparse.Namespace) -> None:
+    """The picture options of ``run``: ``--video`` an .mp4, ``--gif`` not one, ``--rays`` /
+    ``--no-rays`` with a picture to draw them in."""
+    mp4 = ".mp4"
+    if args.video is not None and not args.video.lower().endswith(mp4):
+        raise _Failure(
+            EXIT_BAD_INPUT, f"--video: writes an MP4: the file must end in .mp4, got {args.video!r}"
+        )
+    if args.gif is not None and args.gif.lower().endswith(mp4):
+        raise _Failure(
+            EXIT_BAD_INPUT, f"--gif: writes a GIF, not an MP4: use --video {args.gif} for an MP4"
+        )
+    if args.rays is not None and not (args.plot or args.gif or args.video or args.mf_plot):
+        flag = "--rays" if args.rays else "--no-rays"
+        raise _Failure(EXIT_BAD_INPUT, f"{flag} needs --plot, --gif, --video or --mf-plot")
+
+
+def _video_module() -> Any:
+    """:mod:`fuzzyavoid.video` (imported on demand: it imports matplotlib's modules)."""
+    from . import video
+
+    return video
+
+
+def _progress(total: float, desc: str, unit: str, args: argparse.Namespace, **kw: Any) -> Any:
+    """A :class:`~fuzzyavoid.progress.Progress` on stderr, off with ``--quiet``."""
+    from .progress import Progress
+
+    return Progress(total, desc=desc, unit=unit, enabled=not args.quiet, **kw)
+
+
+def _run_episode(scenario: Scenario, args: argparse.Namespace) -> Any:
+    """:func:`fuzzyavoid.sim.run` in ``--mode``, with its progress on stderr once it has run
+    :data:`~fuzzyavoid.progress.RUN_DELAY` seconds (none with ``--quiet``: then the episode
+    runs in one native call)."""
+    from . import sim
+    from .progress import RUN_DELAY
+
+    if args.quiet:
+        return sim.run(scenario, mode=args.mode)
+    desc, unit = scenario.name, "s simulated"
+    with _progress(scenario.max_time, desc, unit, args, decimals=1, delay=RUN_DELAY) as bar:
+        result = sim.run(scenario, mode=args.mode, progress=bar.update_to)
+        bar.close(total=result.time)
+    return result
 
 
 def _cmd_scenarios(out: TextIO) -> int:
@@ -323,13 +421,13 @@ def _cmd_demo(args: argparse.Namespace, out: TextIO) -> int:
         # the plot is a bonus of the plain command: a base install (no matplotlib) still runs
         plot = _plot_module()
         try:
-            plot.plot_demo(runs, DEMO_PLOT)
+            plot.plot_demo(runs, DEMO_PLOT, rays=args.rays)
         except plot.PlotUnavailableError:
             print(f"no plot: plotting needs matplotlib ({plot.PLOT_INSTALL_HINT})", file=out)
             return EXIT_OK
         print(f"wrote {DEMO_PLOT}", file=out)
         return EXIT_OK
-    _plotting(_plot_module().plot_demo, runs, args.plot)
+    _plotting(_plot_module().plot_demo, runs, args.plot, rays=args.rays)
     print(f"wrote {args.plot}", file=out)
     return EXIT_OK
 

@@ -1,5 +1,6 @@
 """Figures of simulated runs: trajectories (paper Fig. 10), yaw (Fig. 11), the membership
-functions of one cycle (Figs. 5, 6, 9) and animated GIFs.
+functions of one cycle (Figs. 5, 6, 9), optionally with the lidar rays
+(:mod:`fuzzyavoid.rays`); the animated GIFs and MP4s are in :mod:`fuzzyavoid.video`.
 
 matplotlib is optional (``pip install 'fuzzyavoid[plot]'``) and imported only when a figure is
 made; without it every function raises :class:`PlotUnavailableError`. Figures are drawn on
@@ -12,7 +13,6 @@ turn rate; the minimum clearances are written in the title and legend.
 
 from __future__ import annotations
 
-import dataclasses
 import math
 from collections.abc import Sequence
 from pathlib import Path
@@ -20,6 +20,7 @@ from typing import TYPE_CHECKING, Any
 
 import numpy as np
 
+from .rays import Scan, ScanReplay, draw_rays, want_rays
 from .scenario import Obstacle, Scenario
 from .sim import Result, Snapshot
 
@@ -35,7 +36,7 @@ __all__ = [
     "plot_run",
     "plot_trajectory",
     "plot_demo",
-    "save_gif",
+    "save_gif",  # noqa: F822 - from fuzzyavoid.video, on first use (__getattr__)
 ]
 
 #: What to install for plotting.
@@ -111,7 +112,7 @@ def _world_extent(
     return (min(xs) - margin, max(xs) + margin, min(ys) - margin, max(ys) + margin)
 
 
-def _draw_obstacle(ax: Axes, o: Obstacle, *, alpha: float = 1.0, color: str | None = None) -> None:
+def _draw_obstacle(ax: Axes, o: Obstacle, *, alpha: float = 1.0, color: Any = None) -> None:
     """Draw one obstacle: a filled shape, or a thick line for a wall."""
     from matplotlib.patches import Circle, Polygon
 
@@ -259,7 +260,7 @@ def draw_world(
     ax.set_ylabel("y [m]")
 
 
-def _world_circles(circles: np.ndarray, pose: Sequence[float]) -> np.ndarray:
+def _world_circles(circles: np.ndarray, pose: Sequence[float] | np.ndarray) -> np.ndarray:
     """Footprint circles (K, 3) moved to the world ``pose`` (x, y, yaw)."""
     x, y, yaw = float(pose[0]), float(pose[1]), float(pose[2])
     c, s = math.cos(yaw), math.sin(yaw)
@@ -272,7 +273,7 @@ def _world_circles(circles: np.ndarray, pose: Sequence[float]) -> np.ndarray:
 def draw_robot(
     ax: Axes,
     circles: np.ndarray,
-    pose: Sequence[float],
+    pose: Sequence[float] | np.ndarray,
     *,
     color: Any = "#1f5fbf",
     lw: float = 1.0,
@@ -334,10 +335,13 @@ def plot_trajectory(
     every: float = SNAPSHOT_INTERVAL,
     title: str | None = None,
     colorbar: bool = True,
+    rays: bool | None = None,
 ) -> None:
     """The path of ``result`` in its world with the footprint drawn every ``every`` seconds
     (coloured by time; a moving obstacle is drawn at the same instants in the same colours),
-    like the paper's Fig. 10."""
+    like the paper's Fig. 10. ``rays``: also draw the lidar rays of the last cycle, where the
+    robot ended (taken by replaying the episode); None: only when the scan has at most
+    :data:`~fuzzyavoid.rays.RAYS_MAX_BEAMS` beams."""
     from matplotlib import colormaps
     from matplotlib.cm import ScalarMappable
     from matplotlib.colors import Normalize
@@ -361,6 +365,10 @@ def plot_trajectory(
         for o in scenario.obstacles:
             if o.moving:
                 _draw_obstacle(ax, o.at(t), alpha=0.45, color=color)
+    drew_rays = bool(traj.size) and want_rays(rays, scenario.sensor.beams)
+    if drew_rays:
+        last = ScanReplay(scenario, mode=result.mode).at(len(traj) - 1)
+        draw_rays(ax, last, scenario.sensor.range_max, label=f"scan at {last.time:.1f} s")
     if traj.size:
         ax.plot(traj[:, 1], traj[:, 2], color=_PATH, lw=1.2, zorder=3)
         if result.collided:
@@ -374,6 +382,7 @@ def plot_trajectory(
                 ls="none",
                 label="collision",
             )
+        if result.collided or drew_rays:
             ax.legend(loc="lower right", fontsize=7, framealpha=0.8)
     x0, x1, y0, y1 = _world_extent(scenario, traj[:, 1:3] if traj.size else None)
     ax.set_xlim(x0, x1)
@@ -470,24 +479,31 @@ def _plot_speed(ax: Axes, result: Result) -> None:
     ax.set_title("speed and turn rate (per-cycle clearance is not recorded)", fontsize=9)
 
 
-def plot_run(scenario: Scenario, result: Result, path: str | Path) -> Path:
+def plot_run(
+    scenario: Scenario, result: Result, path: str | Path, *, rays: bool | None = None
+) -> Path:
     """Write a PNG: the trajectory with footprints every 2 s, yaw over time, speed and turn
-    rate over time."""
+    rate over time; ``rays`` as in :func:`plot_trajectory`."""
     x0, x1, y0, y1 = _world_extent(scenario, result.trajectory[:, 1:3])
     aspect = (y1 - y0) / max(x1 - x0, 1e-6)
     width = 11.0
     top = min(max(width * aspect * 0.95, 2.6), 7.5)
     fig = _figure(width, top + 2.8)
     grid = fig.add_gridspec(2, 2, height_ratios=[top, 2.4])
-    plot_trajectory(fig.add_subplot(grid[0, :]), scenario, result)
+    plot_trajectory(fig.add_subplot(grid[0, :]), scenario, result, rays=rays)
     _plot_yaw(fig.add_subplot(grid[1, 0]), [(result.name, result)])
     _plot_speed(fig.add_subplot(grid[1, 1]), result)
     return _save(fig, path)
 
 
-def plot_demo(runs: Sequence[tuple[str, Scenario, Result]], path: str | Path) -> Path:
+def plot_demo(
+    runs: Sequence[tuple[str, Scenario, Result]],
+    path: str | Path,
+    *,
+    rays: bool | None = None,
+) -> Path:
     """Write a PNG comparing runs (label, scenario, result): one trajectory panel per run,
-    above a common yaw panel."""
+    above a common yaw panel; ``rays`` as in :func:`plot_trajectory`."""
     sc0 = runs[0][1]
     x0, x1, y0, y1 = _world_extent(sc0, runs[0][2].trajectory[:, 1:3])
     aspect = (y1 - y0) / max(x1 - x0, 1e-6)
@@ -497,7 +513,7 @@ def plot_demo(runs: Sequence[tuple[str, Scenario, Result]], path: str | Path) ->
     grid = fig.add_gridspec(len(runs) + 1, 1, height_ratios=[row] * len(runs) + [2.2])
     for i, (label, sc, r) in enumerate(runs):
         ax = fig.add_subplot(grid[i, 0])
-        plot_trajectory(ax, sc, r, title=f"{label}: {_run_title(r)}")
+        plot_trajectory(ax, sc, r, title=f"{label}: {_run_title(r)}", rays=rays)
     _plot_yaw(fig.add_subplot(grid[len(runs), 0]), [(label, r) for label, _, r in runs])
     return _save(fig, path)
 
@@ -512,10 +528,19 @@ def _mf_label(key: str) -> str:
     return f"${{}}^{side}\\mu_{{{sub}}}$"
 
 
-def plot_memberships(scenario: Scenario, snap: Snapshot, path: str | Path, *, mode: str) -> Path:
-    """Write a PNG of one control cycle: the scene around the robot with the scan, the
-    translational MFs (t_mu_O, t_mu_G, t_mu_mix; paper Figs. 5, 9) and the rotational MFs
-    (r_mu_M, r_mu_E, r_mu_O, r_mu_G, r_mu_mix; paper Fig. 6) over direction in degrees."""
+def plot_memberships(
+    scenario: Scenario,
+    snap: Snapshot,
+    path: str | Path,
+    *,
+    mode: str,
+    rays: bool | None = None,
+) -> Path:
+    """Write a PNG of one control cycle: the scene around the robot with the scan's returns
+    (and its rays: ``rays`` True, or None and at most :data:`~fuzzyavoid.rays.RAYS_MAX_BEAMS`
+    beams), the translational MFs (t_mu_O, t_mu_G, t_mu_mix; paper Figs. 5, 9) and the
+    rotational MFs (r_mu_M, r_mu_E, r_mu_O, r_mu_G, r_mu_mix; paper Fig. 6) over direction in
+    degrees."""
     from matplotlib.patches import FancyArrow
 
     m = snap.memberships
@@ -532,6 +557,9 @@ def plot_memberships(scenario: Scenario, snap: Snapshot, path: str | Path, *, mo
     draw_world(ax_scene, scenario, t=snap.time, labels=False)
     circles = scenario.footprint().circle_array()
     draw_robot(ax_scene, circles, snap.pose, color=_PATH, lw=1.5)
+    if want_rays(rays, len(snap.ranges)):
+        scan = Scan(time=snap.time, pose=snap.pose, ranges=snap.ranges, angles=snap.angles)
+        draw_rays(ax_scene, scan, scenario.sensor.range_max)
     ok = np.isfinite(snap.ranges)
     a = snap.angles[ok] + yaw
     ax_scene.scatter(
@@ -622,79 +650,10 @@ def plot_memberships(scenario: Scenario, snap: Snapshot, path: str | Path, *, mo
     return _save(fig, path)
 
 
-# --------------------------------------------------------------------------------------------
-# Animation
+def __getattr__(name: str) -> Any:
+    """``save_gif`` lives in :mod:`fuzzyavoid.video` (with ``save_mp4``); this name stays."""
+    if name == "save_gif":
+        from .video import save_gif
 
-
-def save_gif(
-    scenario: Scenario,
-    result: Result,
-    path: str | Path,
-    *,
-    fps: int = 10,
-    max_frames: int = 150,
-    dpi: int = 80,
-) -> Path:
-    """Write an animated GIF of the run (one frame per cycle, thinned to at most
-    ``max_frames``; played at ``fps`` frames per second) with matplotlib's PillowWriter. With
-    the navigation layer on, the map at the end is the background and each frame shows the
-    carrot the controller was steering to."""
-    _require_matplotlib()
-    try:
-        from matplotlib.animation import PillowWriter
-    except ImportError as e:  # pragma: no cover - pillow is a matplotlib dependency
-        raise PlotUnavailableError(f"GIFs need pillow: {PLOT_INSTALL_HINT}") from e
-
-    traj = result.trajectory
-    if traj.size == 0:
-        raise ValueError("result: the trajectory is empty")
-    stride = max(1, math.ceil(len(traj) / max_frames))
-    rows = list(range(0, len(traj), stride))
-    if rows[-1] != len(traj) - 1:
-        rows.append(len(traj) - 1)
-    x0, x1, y0, y1 = _world_extent(scenario, traj[:, 1:3])
-    aspect = (y1 - y0) / max(x1 - x0, 1e-6)
-    fig = _figure(9.0, min(max(9.0 * aspect + 0.8, 2.5), 8.0))
-    ax = fig.add_subplot()
-    static = [o for o in scenario.obstacles if not o.moving]
-    moving = [o for o in scenario.obstacles if o.moving]
-    nav = result.navigation
-    carrots = _no_points() if nav is None else np.asarray(nav.get("carrots", _no_points()))
-    if nav is not None:
-        draw_navigation(ax, {"grid": nav.get("grid")})
-    draw_world(ax, dataclasses.replace(scenario, obstacles=tuple(static)), labels=True)
-    (carrot,) = ax.plot([], [], "o", ms=5, color="#e08020", zorder=7)
-    ax.set_xlim(x0, x1)
-    ax.set_ylim(y0, y1)
-    ax.grid(True, lw=0.3, alpha=0.5)
-    circles = scenario.footprint().circle_array()
-    (trail,) = ax.plot([], [], color=_PATH, lw=1.2, zorder=3)
-    title = ax.set_title("", fontsize=9)
-    dynamic: list[Any] = []
-    p = Path(path)
-    writer = PillowWriter(fps=fps)
-    with writer.saving(fig, str(p), dpi):
-        for i in rows:
-            for artist in dynamic:
-                artist.remove()
-            dynamic = []
-            t = float(traj[i, 0])
-            trail.set_data(traj[: i + 1, 1], traj[: i + 1, 2])
-            if len(carrots):
-                # the carrot of the cycle that starts at this sample
-                k = min(i, len(carrots) - 1)
-                carrot.set_data([carrots[k, 0]], [carrots[k, 1]])
-            dynamic += draw_robot(ax, circles, traj[i, 1:4], color=_PATH, lw=1.5)
-            for o in moving:
-                before = len(ax.patches)
-                _draw_obstacle(ax, o.at(t), color="#e08030")
-                dynamic += list(ax.patches[before:])
-            speed = math.hypot(float(traj[i, 4]), float(traj[i, 5]))
-            title.set_text(
-                f"{scenario.name} ({result.mode})  t = {t:5.1f} s  "
-                f"speed {speed:.2f} m/s  yaw {math.degrees(float(traj[i, 3])):6.1f} deg"
-            )
-            writer.grab_frame()
-        for _ in range(max(1, fps)):  # hold the last frame for a second
-            writer.grab_frame()
-    return p
+        return save_gif
+    raise AttributeError(f"module {__name__!r} has no attribute {name!r}")

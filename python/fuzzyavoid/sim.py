@@ -42,7 +42,7 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass, field
-from typing import Any
+from typing import Any, Callable
 
 import numpy as np
 
@@ -261,12 +261,34 @@ def make_simulator(scenario: Scenario, *, mode: str | None = None) -> Any:
         raise ScenarioError("", msg, scenario.source) from None
 
 
-def run(scenario: Scenario, *, mode: str | None = None) -> Result:
+#: With a ``progress`` callback, :func:`run` calls it every this many cycles.
+PROGRESS_CYCLES = 20
+
+
+def run(
+    scenario: Scenario,
+    *,
+    mode: str | None = None,
+    progress: Callable[[float], None] | None = None,
+) -> Result:
     """Run one episode of ``scenario`` to its end; ``mode`` (``"paper"`` or ``"default"``)
-    overrides the controller mode of the scenario."""
+    overrides the controller mode of the scenario.
+
+    ``progress``, when given, is called with the simulated time [s] every
+    :data:`PROGRESS_CYCLES` cycles and at the end; the episode is then stepped from Python
+    (holding the GIL between cycles) instead of in one native call, with the same result."""
     s = scenario.with_mode(mode)
     sim = make_simulator(s)
-    d = sim.run()
+    if progress is None:
+        d = sim.run()
+    else:
+        cycles = 0
+        while sim.step() == "running":
+            cycles += 1
+            if cycles % PROGRESS_CYCLES == 0:
+                progress(float(sim.time))
+        progress(float(sim.time))
+        d = sim.result()
     nav = None
     if s.navigation.planner_in(s.controller.mode) != "none":
         nav = {
