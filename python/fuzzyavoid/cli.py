@@ -166,6 +166,16 @@ def _parser() -> argparse.ArgumentParser:
     return p
 
 
+def _mode_option(p: argparse.ArgumentParser) -> None:
+    """Add ``--mode default|paper``."""
+    p.add_argument(
+        "--mode",
+        choices=("default", "paper"),
+        default=None,
+        help="controller mode, overriding the scenario file ('paper': the equations as printed)",
+    )
+
+
 def _rays_option(p: argparse.ArgumentParser) -> None:
     """Add ``--rays`` / ``--no-rays``."""
     from .rays import RAYS_MAX_BEAMS
@@ -177,16 +187,6 @@ def _rays_option(p: argparse.ArgumentParser) -> None:
         help="draw the lidar rays in the pictures (the last cycle's in --plot, each frame's in "
         "--gif/--video, the cycle's in --mf-plot); default: only for scans of at most "
         f"{RAYS_MAX_BEAMS} beams",
-    )
-
-
-def _mode_option(p: argparse.ArgumentParser) -> None:
-    """Add ``--mode default|paper``."""
-    p.add_argument(
-        "--mode",
-        choices=("default", "paper"),
-        default=None,
-        help="controller mode, overriding the scenario file ('paper': the equations as printed)",
     )
 
 
