@@ -439,6 +439,8 @@ class Governor:
         """Govern command against a LaserScan-style scan (ranges [m], angles [rad], REP 117)."""
     def interventions(self) -> _Interventions:
         """How often and how much it intervened since it was made or reset."""
+    def set_movers(self, movers: _ArrayLike) -> None:
+        """(M, 5) x, y [m], vx, vy [m/s], radius [m], robot frame: kept clear of, ahead."""
     def reset(self) -> None:
         """Forget blind times, the last command and the statistics."""
 
@@ -487,6 +489,8 @@ class Controller:
         """One ``step`` plus its membership functions, "command" and "safety" (SI units)."""
     def reset(self) -> None:
         """Forget the default mode's memory of past cycles."""
+    def set_movers(self, movers: _ArrayLike) -> None:
+        """(M, 5) x, y [m], vx, vy [m/s], radius [m] (robot frame) for the safety governor."""
     def step_many(
         self,
         points: Sequence[_ArrayLike],

@@ -289,6 +289,36 @@ pub(crate) fn as_f64_array<'py>(
     np.getattr("asarray")?.call((arr,), Some(&kw))
 }
 
+/// Movers as an (M, 5) array-like of `x, y, vx, vy, radius` (robot frame; m, m/s); an empty
+/// list is none. Errors name `movers`; the crate checks the values.
+pub(crate) fn movers_arg(
+    py: Python<'_>,
+    obj: &Bound<'_, PyAny>,
+) -> PyResult<Vec<crate::safety::Mover>> {
+    let arr = as_f64_array(py, obj, "movers")?;
+    let shape: Vec<usize> = arr.getattr("shape")?.extract()?;
+    let empty = shape.iter().product::<usize>() == 0;
+    if empty {
+        return Ok(Vec::new());
+    }
+    if shape.len() != 2 || shape[1] != 5 {
+        return Err(shape_error(
+            "movers",
+            "an (M, 5) array of x, y, vx, vy, radius",
+            &shape,
+        ));
+    }
+    let rows: Vec<Vec<f64>> = arr.call_method0("tolist")?.extract()?;
+    Ok(rows
+        .into_iter()
+        .map(|r| crate::safety::Mover {
+            center: [r[0], r[1]],
+            velocity: [r[2], r[3]],
+            radius: r[4],
+        })
+        .collect())
+}
+
 pub(super) fn shape_error(name: &str, want: &str, shape: &[usize]) -> PyErr {
     let dims: Vec<String> = shape.iter().map(|d| d.to_string()).collect();
     let shape = match dims.len() {

@@ -327,6 +327,13 @@ impl PyController {
         Ok(out)
     }
 
+    /// Bodies that move for the safety governor (as `Governor.set_movers`: an (M, 5)
+    /// array-like of x, y [m], vx, vy [m/s], radius [m], robot frame), from the next cycle on.
+    fn set_movers(&mut self, py: Python<'_>, movers: &Bound<'_, PyAny>) -> PyResult<()> {
+        let m = super::movers_arg(py, movers)?;
+        self.inner.set_movers(&m).map_err(value_error)
+    }
+
     /// Forget the default mode's memory of past cycles (the kept heading).
     fn reset(&mut self) {
         self.inner.reset()

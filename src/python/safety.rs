@@ -278,6 +278,16 @@ impl PyGovernor {
         interventions_dict(py, &self.inner.stats())
     }
 
+    /// Bodies that move (tracked people), an (M, 5) array-like of x, y [m], vx, vy [m/s]
+    /// (over the ground, robot frame of this cycle) and radius [m]: each is kept clear of
+    /// where it will be at each moment of the stopping trajectory, from the next command on,
+    /// until set again (an empty list: none). ValueError `movers` for a non-finite value or a
+    /// negative radius, a wrong shape; TypeError for what is not numbers.
+    fn set_movers(&mut self, py: Python<'_>, movers: &Bound<'_, PyAny>) -> PyResult<()> {
+        let m = super::movers_arg(py, movers)?;
+        self.inner.set_movers(&m).map_err(value_error)
+    }
+
     /// Forget blind times, the last command and the statistics.
     fn reset(&mut self) {
         self.inner.reset();

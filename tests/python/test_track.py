@@ -173,3 +173,25 @@ def test_predict_in_a_scenario_turns_the_tracker_on_in_the_simulator():
     assert r_on.outcome in {"reached", "stuck", "timeout"}
     with pytest.raises(fa.ScenarioError, match="controller.predict: expected true or false"):
         fa.Scenario.from_toml(base + '[controller]\npredict = "yes"\n')
+
+
+def test_the_governor_keeps_clear_of_a_mover_given_from_python():
+    fp = fa.Footprint.circles([(0.127, 0.0, 0.25), (-0.127, 0.0, 0.25)])
+    gov = fa.Governor(fp, safe_distance=0.1, a_max=0.5)
+    ahead = (0.5, 0.0, 0.0)
+    # a person 0.9 m ahead, 1 m to the right, walking across at 1 m/s
+    gov.set_movers([[0.9, -1.0, 0.0, 1.0, 0.3]])
+    g = gov.govern(np.zeros((0, 2)), command=ahead, velocity=ahead)
+    assert g["vx"] < 0.5 and g["intervention"] != "none", g
+    gov.set_movers(np.zeros((0, 5)))
+    assert gov.govern(np.zeros((0, 2)), command=ahead, velocity=ahead)["vx"] == 0.5
+    with pytest.raises(ValueError, match="movers"):
+        gov.set_movers([[0.9, -1.0, 0.0, 1.0, -0.3]])
+    with pytest.raises(ValueError, match="movers"):
+        gov.set_movers([[0.9, -1.0, 0.0]])
+    with pytest.raises(TypeError, match="movers"):
+        gov.set_movers([["a", "b", "c", "d", "e"]])
+    ctrl = fa.Controller(fp, fa.Params(safe_distance=0.1))
+    ctrl.set_movers([[0.9, -1.0, 0.0, 1.0, 0.3]])
+    with pytest.raises(ValueError, match="movers"):
+        ctrl.set_movers([[math.nan, 0.0, 0.0, 0.0, 0.3]])
