@@ -491,6 +491,7 @@ fn obstacle_validation_names_the_field() {
             radius: -1.0,
         },
         velocity: [0.0, 0.0],
+        route: None,
     };
     let ok = segment("ok", [0.0, 0.0], [1.0, 0.0]);
     assert_eq!(
@@ -500,3 +501,33 @@ fn obstacle_validation_names_the_field() {
 }
 
 // ---------------------------------------------------------------- simulation setup
+
+#[test]
+fn a_walker_is_where_its_route_takes_it() {
+    use fuzzyavoid::sim::Route;
+    // a person walking 0 -> (4, 0) -> (4, 2) at 1 m/s, then staying there
+    let route = Route::new(vec![[0.0, 0.0], [4.0, 0.0], [4.0, 2.0]], 1.0, false).unwrap();
+    let w = Obstacle::walking("person", 0.3, route.clone()).unwrap();
+    assert!(w.is_moving());
+    assert_eq!(w.center_at(5.0), Some([4.0, 1.0]));
+    assert_eq!(w.center_at(60.0), Some([4.0, 2.0]));
+    let world = World::new(vec![w]).unwrap();
+    // the lidar sees it where it is at each time
+    let along_x = world.cast([-2.0, 0.0], 0.0, 20.0, 0.0);
+    assert!((along_x - 1.7).abs() < 1e-9, "{along_x}");
+    assert!(world.cast([-2.0, 0.0], 0.0, 20.0, 5.0).is_infinite());
+    let up = world.cast([4.0, 5.0], -std::f64::consts::FRAC_PI_2, 20.0, 60.0);
+    assert!((up - 2.7).abs() < 1e-9, "{up}");
+    assert!(world.obstacle_at([2.0, 0.0], 2.0).is_some());
+    assert!(world.obstacle_at([2.0, 0.0], 0.0).is_none());
+    // only circles walk, centred on the first waypoint, and not with a velocity as well
+    let mut off = Obstacle::walking("p", 0.3, route.clone()).unwrap();
+    off.shape = ObstacleShape::Circle {
+        center: [1.0, 0.0],
+        radius: 0.3,
+    };
+    assert_eq!(off.validate().unwrap_err().argument(), "waypoints");
+    let mut both = Obstacle::walking("p", 0.3, route).unwrap();
+    both.velocity = [1.0, 0.0];
+    assert_eq!(both.validate().unwrap_err().argument(), "waypoints");
+}

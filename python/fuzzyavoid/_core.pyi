@@ -31,6 +31,7 @@ __all__ = [
     "SCENARIO_KIND_KEYS",
     "SCENARIO_DEPARTURES",
     "parse_scenario",
+    "route_position",
     "__version__",
 ]
 
@@ -643,3 +644,8 @@ class Simulator:
         navigation off."""
     def memberships(self) -> dict[str, Any]:
         """The membership functions of the last cycle."""
+
+def route_position(
+    waypoints: Sequence[_Pair], speed: float, looped: bool, t: float
+) -> tuple[float, float]:
+    """Where a walker on waypoints [m] at speed [m/s] is at time t [s] (round again if looped)."""

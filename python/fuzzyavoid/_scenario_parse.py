@@ -64,6 +64,8 @@ def scenario_of_view(v: dict[str, Any], source: str) -> Scenario:
         o = dict(o)
         if "points" in o:
             o["points"] = tuple(tuple(p) for p in o["points"])
+        if "waypoints" in o:
+            o["waypoints"] = tuple(tuple(p) for p in o["waypoints"])
         obstacles.append(Obstacle(**o))
     return Scenario(
         name=v["name"],

@@ -323,7 +323,8 @@ class NavigationSpec:
 class Obstacle:
     """One obstacle, world frame, metres and radians.
 
-    ``circle``: ``center``, ``radius``, optional constant ``velocity`` [m/s];
+    ``circle``: ``center``, ``radius``, optional constant ``velocity`` [m/s], or ``waypoints``
+    walked at ``speed`` [m/s] from the first (its ``center``), round again with ``loop``;
     ``box``: ``center``, ``size`` (full extents), ``angle``;
     ``polygon`` (closed, simple), ``polyline`` (open chain) and ``segment``: ``points``.
     """
@@ -336,10 +337,15 @@ class Obstacle:
     angle: float = 0.0
     points: tuple[Point, ...] = ()
     velocity: Point | None = None
+    waypoints: tuple[Point, ...] = ()
+    speed: float | None = None
+    loop: bool = False
 
     @property
     def moving(self) -> bool:
-        """Whether the obstacle moves (a circle with a non-zero velocity)."""
+        """Whether the obstacle moves (a circle with a non-zero velocity or a route)."""
+        if self.waypoints:
+            return True
         return self.velocity is not None and (self.velocity[0] != 0.0 or self.velocity[1] != 0.0)
 
     @property
@@ -348,7 +354,14 @@ class Obstacle:
         return self.kind in ("circle", "box", "polygon")
 
     def at(self, t: float) -> Obstacle:
-        """The obstacle at time ``t`` [s] (moved by its velocity; itself when static)."""
+        """The obstacle at time ``t`` [s] (moved by its velocity or along its route; itself
+        when static)."""
+        if self.waypoints and self.speed is not None:
+            from ._core import route_position
+
+            return dataclasses.replace(
+                self, center=route_position(list(self.waypoints), self.speed, self.loop, t)
+            )
         if not self.moving or self.center is None or self.velocity is None:
             return self
         cx, cy = self.center
@@ -391,6 +404,10 @@ class Obstacle:
             d["radius"] = self.radius
             if self.velocity is not None:
                 d["velocity"] = self.velocity
+            if self.waypoints:
+                d["waypoints"] = [list(p) for p in self.waypoints]
+                d["speed"] = self.speed
+                d["loop"] = self.loop
         elif self.kind == "box":
             d["center"] = self.center
             d["size"] = self.size
@@ -554,7 +571,13 @@ class Scenario:
                 assert o.center is not None
                 od["center"] = list(o.center)
                 od["radius"] = o.radius
-                if o.velocity is not None:
+                if o.waypoints:
+                    del od["center"]
+                    od["waypoints"] = [list(p) for p in o.waypoints]
+                    od["speed"] = o.speed
+                    if o.loop:
+                        od["loop"] = True
+                elif o.velocity is not None:
                     od["velocity"] = list(o.velocity)
             elif o.kind == "box":
                 assert o.center is not None and o.size is not None

@@ -173,6 +173,12 @@ fn view<'py>(py: Python<'py>, s: &Scenario) -> PyResult<Bound<'py, PyDict>> {
                 if o.velocity != [0.0, 0.0] {
                     od.set_item("velocity", pair(py, o.velocity)?)?;
                 }
+                if let Some(r) = &o.route {
+                    let pts: Vec<_> = r.waypoints().iter().map(|p| (p[0], p[1])).collect();
+                    od.set_item("waypoints", pts)?;
+                    od.set_item("speed", r.speed())?;
+                    od.set_item("loop", r.looped())?;
+                }
             }
             ObstacleShape::Box {
                 center,

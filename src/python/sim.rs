@@ -8,8 +8,8 @@ use super::{
 };
 use crate::nav::NavConfig;
 use crate::sim::{
-    EpisodeConfig, EpisodeResult, LidarConfig, MotionConfig, Obstacle, ObstacleShape, Simulation,
-    World,
+    EpisodeConfig, EpisodeResult, LidarConfig, MotionConfig, Obstacle, ObstacleShape, Route,
+    Simulation, World,
 };
 use crate::{Controller, Error};
 use numpy::{PyArray1, PyArray2};
@@ -46,14 +46,19 @@ fn num(d: &Bound<'_, PyDict>, k: &str, at: &str) -> PyResult<f64> {
 }
 
 fn points(d: &Bound<'_, PyDict>, at: &str) -> PyResult<Vec<[f64; 2]>> {
-    let v = key(d, "points", at)?;
+    point_list(d, "points", at)
+}
+
+/// The list of (x, y) under key `k` of `d`; errors name `at.k`.
+fn point_list(d: &Bound<'_, PyDict>, k: &str, at: &str) -> PyResult<Vec<[f64; 2]>> {
+    let v = key(d, k, at)?;
     let mut out = Vec::new();
     for (i, p) in v
         .try_iter()
-        .map_err(|_| PyTypeError::new_err(format!("{at}.points: expected a list of (x, y)")))?
+        .map_err(|_| PyTypeError::new_err(format!("{at}.{k}: expected a list of (x, y)")))?
         .enumerate()
     {
-        out.push(pair(&p?, &format!("{at}.points[{i}]"))?);
+        out.push(pair(&p?, &format!("{at}.{k}[{i}]"))?);
     }
     Ok(out)
 }
@@ -72,6 +77,19 @@ fn obstacle(i: usize, item: &Bound<'_, PyAny>) -> PyResult<Obstacle> {
     let kind: String = key(d, "kind", &at)?
         .extract()
         .map_err(|_| PyTypeError::new_err(format!("{at}.kind: expected a string")))?;
+    if kind == "circle" && d.contains("waypoints")? {
+        // a walker: its centre is the first waypoint
+        let named = |e: Error| PyValueError::new_err(format!("{at}.{e}"));
+        let radius = num(d, "radius", &at)?;
+        let pts = point_list(d, "waypoints", &at)?;
+        let speed = num(d, "speed", &at)?;
+        let looped = match d.get_item("loop")? {
+            Some(v) => bool_arg(&v, &format!("{at}.loop"))?,
+            None => false,
+        };
+        let route = Route::new(pts, speed, looped).map_err(named)?;
+        return Obstacle::walking(name, radius, route).map_err(named);
+    }
     let shape = match kind.as_str() {
         "circle" => ObstacleShape::Circle {
             center: pair(&key(d, "center", &at)?, &format!("{at}.center"))?,
@@ -373,8 +391,26 @@ impl PySimulator {
     }
 }
 
+/// Where a walker on a route is at time `t` [s]: `waypoints` (at least 2 (x, y) [m]) walked at
+/// `speed` [m/s], round again when `looped` (the simulator's `Route::position`, for pictures).
+/// ValueError naming waypoints or speed.
+#[pyfunction]
+#[pyo3(signature = (waypoints, speed, looped, t))]
+fn route_position(
+    waypoints: Vec<(f64, f64)>,
+    speed: f64,
+    looped: bool,
+    t: f64,
+) -> PyResult<(f64, f64)> {
+    let pts = waypoints.into_iter().map(|(x, y)| [x, y]).collect();
+    let r = Route::new(pts, speed, looped).map_err(value_error)?;
+    let p = r.position(t);
+    Ok((p[0], p[1]))
+}
+
 pub(crate) fn register(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_class::<PySimulator>()?;
+    m.add_function(wrap_pyfunction!(route_position, m)?)?;
     // the navigation layer's defaults, read by the scenario format (one place for them)
     m.add(
         "NAVIGATION_DEFAULTS",

@@ -2,12 +2,15 @@
 
 use super::table::{as_string, err, pair, positive, type_name, Res, Table};
 use super::ScenarioError;
-use crate::sim::{Obstacle, ObstacleShape};
+use crate::sim::{Obstacle, ObstacleShape, Route};
 use toml::Value;
 
 /// The obstacle kinds of `[[obstacles]]`, and the keys each takes besides `name` and `kind`.
 pub const KINDS: [(&str, &[&str]); 5] = [
-    ("circle", &["center", "radius", "velocity"]),
+    (
+        "circle",
+        &["center", "radius", "velocity", "waypoints", "speed", "loop"],
+    ),
     ("box", &["center", "size", "angle", "angle_deg"]),
     ("polygon", &["points"]),
     ("segment", &["points"]),
@@ -82,8 +85,48 @@ fn obstacle(mut t: Table) -> Res<Obstacle> {
         };
         ScenarioError::new(t.key(key), reason)
     };
+    let mut route = None;
     let (shape, velocity) = match *kind {
+        "circle" if t.has("waypoints") => {
+            // a walker: from its first waypoint, at `speed`, round again with `loop`
+            let radius = positive(&t.key("radius"), t.number_req("radius")?)?;
+            let wkey = t.key("waypoints");
+            let pts = t
+                .array("waypoints")?
+                .iter()
+                .enumerate()
+                .map(|(i, p)| pair(p, &format!("{wkey}[{i}]")))
+                .collect::<Res<Vec<_>>>()?;
+            for (k, why) in [
+                (
+                    "center",
+                    "a walker starts at its first waypoint: give center or waypoints, not both",
+                ),
+                ("velocity", "give velocity or waypoints, not both"),
+            ] {
+                if t.has(k) {
+                    return Err(err(t.key(k), why));
+                }
+            }
+            if !t.has("speed") {
+                return Err(err(
+                    t.key("speed"),
+                    "missing (waypoints need a walking speed)",
+                ));
+            }
+            let speed = t.number_req("speed")?;
+            let looped = t.boolean("loop", false)?;
+            let r = Route::new(pts, speed, looped).map_err(|e| native(&t, e))?;
+            let center = r.waypoints()[0];
+            route = Some(r);
+            (ObstacleShape::Circle { center, radius }, [0.0, 0.0])
+        }
         "circle" => {
+            for k in ["speed", "loop"] {
+                if t.has(k) {
+                    return Err(err(t.key(k), "only with waypoints"));
+                }
+            }
             let center = t.point_req("center")?;
             let radius = positive(&t.key("radius"), t.number_req("radius")?)?;
             let velocity = match t.raw("velocity") {
@@ -168,6 +211,7 @@ fn obstacle(mut t: Table) -> Res<Obstacle> {
         name,
         shape,
         velocity,
+        route,
     };
     o.validate().map_err(|e| native(&t, e))?;
     Ok(o)

@@ -30,7 +30,7 @@ mod world;
 pub use builder::SimulationBuilder;
 pub use episode::{EpisodeConfig, EpisodeResult, Outcome, Sample, STUCK_EXCURSION};
 pub use lidar::{Gaussian, Lidar, LidarConfig, SplitMix64, MAX_BEAMS};
-pub use world::{Obstacle, ObstacleShape, World};
+pub use world::{Obstacle, ObstacleShape, Route, World};
 
 use crate::angle::wrap;
 use crate::controller::{Command, Controller};

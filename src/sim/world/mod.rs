@@ -18,9 +18,11 @@ use std::ops::Range;
 
 mod outline;
 mod rays;
+mod route;
 
 use outline::*;
 use rays::*;
+pub use route::Route;
 
 /// Points closer than this to an open obstacle (segment, polyline) count as lying on it.
 const ON_LINE: f64 = 1e-9;
@@ -133,7 +135,8 @@ impl ObstacleShape {
     }
 }
 
-/// A named obstacle. Only circles may move (constant `velocity`, world frame, m/s).
+/// A named obstacle. Only circles may move: at a constant `velocity` (world frame, m/s) or
+/// along a [`Route`].
 #[derive(Debug, Clone, PartialEq)]
 pub struct Obstacle {
     /// Name used in the per-obstacle clearance of an episode (need not be unique).
@@ -142,6 +145,9 @@ pub struct Obstacle {
     pub shape: ObstacleShape,
     /// Constant velocity \[m/s\]; `[0, 0]` for a static obstacle. Non-zero only for circles.
     pub velocity: [f64; 2],
+    /// A path walked at a constant speed (only for a circle, whose centre is then its first
+    /// waypoint; not with a velocity).
+    pub route: Option<Route>,
 }
 
 impl Obstacle {
@@ -151,6 +157,22 @@ impl Obstacle {
             name: name.into(),
             shape,
             velocity: [0.0, 0.0],
+            route: None,
+        };
+        o.validate()?;
+        Ok(o)
+    }
+
+    /// A circle of `radius` walking `route` (its centre at time 0 is the first waypoint).
+    pub fn walking(name: impl Into<String>, radius: f64, route: Route) -> Result<Self> {
+        let o = Obstacle {
+            name: name.into(),
+            shape: ObstacleShape::Circle {
+                center: route.waypoints()[0],
+                radius,
+            },
+            velocity: [0.0, 0.0],
+            route: Some(route),
         };
         o.validate()?;
         Ok(o)
@@ -167,33 +189,61 @@ impl Obstacle {
             name: name.into(),
             shape: ObstacleShape::Circle { center, radius },
             velocity,
+            route: None,
         };
         o.validate()?;
         Ok(o)
     }
 
-    /// Check the shape and the velocity (finite; zero unless the shape is a circle).
+    /// Check the shape, the velocity (finite; zero unless the shape is a circle) and the
+    /// route (only for a circle centred on its first waypoint, and not with a velocity).
     pub fn validate(&self) -> Result<()> {
         self.shape.validate()?;
         finite_point("velocity", self.velocity)?;
-        if self.velocity != [0.0, 0.0] && !matches!(self.shape, ObstacleShape::Circle { .. }) {
+        let circle = match self.shape {
+            ObstacleShape::Circle { center, .. } => Some(center),
+            _ => None,
+        };
+        if self.velocity != [0.0, 0.0] && circle.is_none() {
             return Err(Error::invalid(
                 "velocity",
                 format!("only circles may move, this is a {}", self.shape.kind()),
             ));
+        }
+        if let Some(r) = &self.route {
+            let Some(center) = circle else {
+                return Err(Error::invalid(
+                    "waypoints",
+                    format!("only circles may move, this is a {}", self.shape.kind()),
+                ));
+            };
+            if self.velocity != [0.0, 0.0] {
+                return Err(Error::invalid(
+                    "waypoints",
+                    "give a velocity or waypoints, not both",
+                ));
+            }
+            if center != r.waypoints()[0] {
+                return Err(Error::invalid(
+                    "waypoints",
+                    "the circle's centre must be the first waypoint",
+                ));
+            }
         }
         Ok(())
     }
 
     /// Whether the obstacle moves.
     pub fn is_moving(&self) -> bool {
-        self.velocity != [0.0, 0.0]
+        self.velocity != [0.0, 0.0] || self.route.is_some()
     }
 
-    /// The centre of a circle at time `t` (`center + velocity * t`); `None` for other shapes.
+    /// The centre of a circle at time `t` (on its route, or `center + velocity * t`); `None`
+    /// for other shapes.
     pub fn center_at(&self, t: f64) -> Option<[f64; 2]> {
-        match self.shape {
-            ObstacleShape::Circle { center, .. } => Some([
+        match (&self.shape, &self.route) {
+            (ObstacleShape::Circle { .. }, Some(r)) => Some(r.position(t)),
+            (ObstacleShape::Circle { center, .. }, None) => Some([
                 center[0] + self.velocity[0] * t,
                 center[1] + self.velocity[1] * t,
             ]),
@@ -229,22 +279,37 @@ struct Body {
     bound_center: [f64; 2],
     bound_radius: f64,
     velocity: [f64; 2],
+    route: Option<Route>,
 }
 
 impl Body {
+    /// How far the body has moved from its place at time 0 by time `t`.
+    fn offset(&self, t: f64) -> [f64; 2] {
+        match &self.route {
+            Some(r) => {
+                let (p, p0) = (r.position(t), r.waypoints()[0]);
+                [p[0] - p0[0], p[1] - p0[1]]
+            }
+            None => [self.velocity[0] * t, self.velocity[1] * t],
+        }
+    }
+
+    fn still(&self) -> bool {
+        self.velocity == [0.0, 0.0] && self.route.is_none()
+    }
+
     fn bound_center_at(&self, t: f64) -> [f64; 2] {
-        [
-            self.bound_center[0] + self.velocity[0] * t,
-            self.bound_center[1] + self.velocity[1] * t,
-        ]
+        let d = self.offset(t);
+        [self.bound_center[0] + d[0], self.bound_center[1] + d[1]]
     }
 
     fn iso_at(&self, t: f64) -> Isometry2<f64> {
-        if self.velocity == [0.0, 0.0] {
+        if self.still() {
             self.iso
         } else {
+            let d = self.offset(t);
             let mut iso = self.iso;
-            iso.translation.vector += Vector2::new(self.velocity[0] * t, self.velocity[1] * t);
+            iso.translation.vector += Vector2::new(d[0], d[1]);
             iso
         }
     }
@@ -281,7 +346,11 @@ impl Body {
     }
 
     fn moved(&self, c: [f64; 2], t: f64) -> [f64; 2] {
-        [c[0] + self.velocity[0] * t, c[1] + self.velocity[1] * t]
+        if self.still() {
+            return c;
+        }
+        let d = self.offset(t);
+        [c[0] + d[0], c[1] + d[1]]
     }
 }
 
@@ -400,6 +469,7 @@ impl World {
             bound_center,
             bound_radius,
             velocity: o.velocity,
+            route: o.route.clone(),
         })
     }
 
@@ -643,8 +713,11 @@ impl World {
 
     /// Speed \[m/s\] of obstacle `i` (0 for static ones).
     pub(crate) fn speed(&self, i: usize) -> f64 {
-        let v = self.bodies[i].velocity;
-        hypot(v[0], v[1])
+        let b = &self.bodies[i];
+        match &b.route {
+            Some(r) => r.speed(),
+            None => hypot(b.velocity[0], b.velocity[1]),
+        }
     }
 
     /// `min_i (distance(center_i, obstacle) - r_i)` over the footprint circles: negative when a
