@@ -90,13 +90,7 @@ fn obstacle(mut t: Table) -> Res<Obstacle> {
         "circle" if t.has("waypoints") => {
             // a walker: from its first waypoint, at `speed`, round again with `loop`
             let radius = positive(&t.key("radius"), t.number_req("radius")?)?;
-            let wkey = t.key("waypoints");
-            let pts = t
-                .array("waypoints")?
-                .iter()
-                .enumerate()
-                .map(|(i, p)| pair(p, &format!("{wkey}[{i}]")))
-                .collect::<Res<Vec<_>>>()?;
+            let pts = t.points("waypoints")?;
             for (k, why) in [
                 (
                     "center",

@@ -75,13 +75,7 @@ pub(super) fn scenario(d: &toml::Table, source: &str) -> Res<Scenario> {
     let mut g = top.table("goal")?;
     let goal = g.point_req("position")?;
     let goal_tolerance = positive(&g.key("tolerance"), g.number("tolerance", 0.1)?)?;
-    let wkey = g.key("waypoints");
-    let waypoints = g
-        .array("waypoints")?
-        .iter()
-        .enumerate()
-        .map(|(i, p)| pair(p, &format!("{wkey}[{i}]")))
-        .collect::<Res<Vec<_>>>()?;
+    let waypoints = g.points("waypoints")?;
     g.finish()?;
     let d = EpisodeConfig::default();
     let mut r = top.table("run")?;

@@ -322,6 +322,16 @@ impl<'a> Table<'a> {
         }
     }
 
+    /// An array of `[x, y]` points (empty when absent); errors name the point (`k[i]`).
+    pub(super) fn points(&mut self, k: &str) -> Res<Vec<[f64; 2]>> {
+        let key = self.key(k);
+        self.array(k)?
+            .iter()
+            .enumerate()
+            .map(|(i, p)| pair(p, &format!("{key}[{i}]")))
+            .collect()
+    }
+
     /// An array (empty when absent).
     pub(super) fn array(&mut self, k: &str) -> Res<&'a [Value]> {
         match self.raw(k) {
