@@ -478,3 +478,39 @@ fn a_window_smaller_than_the_footprint_is_refused() {
     };
     assert!(Navigator::new(&jackal(), 0.1, fits).is_ok());
 }
+
+#[test]
+fn with_recovery_on_the_navigator_not_the_episodes_window_says_stuck() {
+    // a robot that can barely move (v_max 1 mm/s): within 0.05 m of where it was for the
+    // episode's whole 10 s window from the start
+    let world = World::new(vec![post([4.0, 2.0], 0.2)]).unwrap();
+    let params = Params {
+        v_max: 0.001,
+        ..jackal_params()
+    };
+    let episode = EpisodeConfig {
+        max_time: 120.0,
+        ..EpisodeConfig::new([6.0, 0.0])
+    };
+    let without = NavConfig {
+        recovery: false,
+        ..NavConfig::DEFAULT
+    };
+    // recovery off: the window ends it as soon as it can
+    let r = run(
+        world.clone(),
+        [0.0, 0.0, 0.0],
+        episode,
+        params,
+        Some(without),
+    );
+    assert_eq!(r.outcome, Outcome::Stuck);
+    assert!(r.time <= episode.stuck_window + 0.2, "{}", r.time);
+    // recovery on: the navigator backs off, replans, and gives up after its own rules
+    let mut s = simulation(world, [0.0, 0.0, 0.0], episode, params);
+    s.set_navigation(Some(NavConfig::DEFAULT)).unwrap();
+    let r = s.run();
+    assert_eq!(r.outcome, Outcome::Stuck);
+    assert!(r.time > 2.0 * episode.stuck_window, "{}", r.time);
+    assert_eq!(s.navigator().unwrap().state(), NavState::Stuck);
+}

@@ -472,6 +472,10 @@ impl Simulation {
             self.next_waypoint += 1;
         }
         let nav_state = self.navigator.as_ref().map(Navigator::state);
+        // with the navigation layer's recovery on, the navigator says when the robot is stuck
+        // (its recoveries take longer than the episode's window: backing off, turning,
+        // replanning; 45 s without progress); without it the episode's window does
+        let window_decides = !self.navigator.as_ref().is_some_and(|n| n.config().recovery);
         let to_goal = hypot(
             self.episode.goal[0] - new_pose[0],
             self.episode.goal[1] - new_pose[1],
@@ -480,7 +484,7 @@ impl Simulation {
             Outcome::Collided
         } else if to_goal <= tol && self.next_waypoint == self.waypoints.len() {
             Outcome::Reached
-        } else if self.is_stuck() || nav_state == Some(NavState::Stuck) {
+        } else if (window_decides && self.is_stuck()) || nav_state == Some(NavState::Stuck) {
             Outcome::Stuck
         } else if nav_state == Some(NavState::Unreachable) {
             Outcome::Unreachable
