@@ -25,6 +25,17 @@ pub enum Beam {
     Invalid,
 }
 
+impl Beam {
+    /// A return farther than `max_range` \[m\] read as nothing within range (the tracker's
+    /// shorter range).
+    pub(crate) fn within(self, max_range: f64) -> Beam {
+        match self {
+            Beam::Return(r) if r > max_range => Beam::Clear,
+            b => b,
+        }
+    }
+}
+
 /// A polar scan in ROS `sensor_msgs/LaserScan` form. Beam k is at angle
 /// `angle_min + k * angle_increment` in the sensor frame.
 #[derive(Debug, Clone, Copy)]

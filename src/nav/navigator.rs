@@ -8,8 +8,8 @@ use super::recovery::{
     Block, Monitor, BACKOFF_TIME, BLOCK_TIME, MAX_RECOVERIES, NO_PROGRESS_TIME, UNREACHABLE_PLANS,
 };
 use super::{
-    carrot, carrot_in_sight, facing_point, remaining_length, CostConfig, Costmap, GridConfig,
-    HeldHeading, OccupancyGrid,
+    carrot, facing_point, remaining_length, CostConfig, Costmap, GridConfig, HeldHeading,
+    OccupancyGrid,
 };
 use crate::controller::{Command, Controller};
 use crate::error::{finite, non_negative, positive, Error, Result};
@@ -115,6 +115,8 @@ pub struct Navigator {
     grid: OccupancyGrid,
     costs: Costmap,
     path: Vec<[f64; 2]>,
+    /// Scratch of the carrot's line of sight (the path's cost bound per candidate).
+    sight: Vec<f64>,
     last_plan: Option<f64>,
     reachable: bool,
     /// The goal handed to the controller by the last cycle.
@@ -215,6 +217,7 @@ impl Navigator {
             grid: OccupancyGrid::new(config.grid())?,
             costs,
             path: Vec::new(),
+            sight: Vec::new(),
             last_plan: None,
             reachable: true,
             carrot: None,
@@ -411,8 +414,14 @@ impl Navigator {
                 ahead: goal,
             }));
         }
-        let target =
-            carrot_in_sight(&self.path, here, self.config.lookahead, &self.costs).unwrap_or(goal);
+        let target = super::plan::carrot_in_sight_with(
+            &self.path,
+            here,
+            self.config.lookahead,
+            &self.costs,
+            &mut self.sight,
+        )
+        .unwrap_or(goal);
         let ahead = facing_point(&self.path, here, target, self.config.lookahead, FACING_TURN);
         Ok(self.hand(Guidance {
             target,

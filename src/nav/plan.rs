@@ -659,6 +659,17 @@ pub fn carrot_in_sight(
     lookahead: f64,
     costs: &Costmap,
 ) -> Option<[f64; 2]> {
+    carrot_in_sight_with(path, position, lookahead, costs, &mut Vec::new())
+}
+
+/// [`carrot_in_sight`] with its scratch (the navigator's, so that a cycle allocates nothing).
+pub(crate) fn carrot_in_sight_with(
+    path: &[[f64; 2]],
+    position: [f64; 2],
+    lookahead: f64,
+    costs: &Costmap,
+    limits: &mut Vec<f64>,
+) -> Option<[f64; 2]> {
     let step = costs.res.max(1e-3);
     let n = (lookahead.max(0.0) / step).ceil().max(1.0) as usize;
     let first = *path.first()?;
@@ -673,13 +684,12 @@ pub fn carrot_in_sight(
     }
     // the costliest cell of the path up to each candidate (clipped below lethal)
     let mut worst = here.min(1.0);
-    let limits: Vec<f64> = (1..=n)
-        .map(|k| {
-            let p = along(k);
-            worst = worst.max(costs.cost_at(p[0], p[1]).unwrap_or(0.0).min(1.0));
-            (worst + CARROT_COST_SLACK).min(1.0)
-        })
-        .collect();
+    limits.clear();
+    limits.extend((1..=n).map(|k| {
+        let p = along(k);
+        worst = worst.max(costs.cost_at(p[0], p[1]).unwrap_or(0.0).min(1.0));
+        (worst + CARROT_COST_SLACK).min(1.0)
+    }));
     let mut k = n;
     loop {
         let p = along(k);

@@ -77,9 +77,9 @@ fn obstacle(i: usize, item: &Bound<'_, PyAny>) -> PyResult<Obstacle> {
     let kind: String = key(d, "kind", &at)?
         .extract()
         .map_err(|_| PyTypeError::new_err(format!("{at}.kind: expected a string")))?;
+    let named = |e: Error| PyValueError::new_err(format!("{at}.{e}"));
     if kind == "circle" && d.contains("waypoints")? {
         // a walker: its centre is the first waypoint
-        let named = |e: Error| PyValueError::new_err(format!("{at}.{e}"));
         let radius = num(d, "radius", &at)?;
         let pts = point_list(d, "waypoints", &at)?;
         let speed = num(d, "speed", &at)?;
@@ -125,7 +125,6 @@ fn obstacle(i: usize, item: &Bound<'_, PyAny>) -> PyResult<Obstacle> {
             )))
         }
     };
-    let named = |e: Error| PyValueError::new_err(format!("{at}.{e}"));
     match d.get_item("velocity")? {
         Some(v) => {
             let vel = pair(&v, &format!("{at}.velocity"))?;

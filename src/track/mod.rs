@@ -202,16 +202,6 @@ impl Track {
     }
 }
 
-impl Beam {
-    /// A return farther than `max_range` \[m\] reads as nothing within range.
-    fn within(self, max_range: f64) -> Beam {
-        match self {
-            Beam::Return(r) if r > max_range => Beam::Clear,
-            b => b,
-        }
-    }
-}
-
 /// A measurement: a cluster's centre and half-width, odometry frame.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Detection {

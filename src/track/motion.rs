@@ -37,12 +37,15 @@ impl Snapshot {
         self.increment = scan.angle_increment;
         self.cyclic = scan.is_full_circle();
         self.ranges.clear();
-        self.ranges
-            .extend(scan.ranges.iter().map(|&r| match scan.beam(r) {
-                Beam::Return(r) if r <= max_range => r,
-                Beam::Return(_) | Beam::Clear => f64::INFINITY,
-                Beam::Invalid => f64::NAN,
-            }));
+        self.ranges.extend(
+            scan.ranges
+                .iter()
+                .map(|&r| match scan.beam(r).within(max_range) {
+                    Beam::Return(r) => r,
+                    Beam::Clear => f64::INFINITY,
+                    Beam::Invalid => f64::NAN,
+                }),
+        );
     }
 
     /// The distance of odometry point `p` from the sensor and the shortest range of the beams
