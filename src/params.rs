@@ -74,6 +74,11 @@ pub struct Departures {
     /// grazes (within 3 cm of `d_s`), and a turn waits until the goal-facing footprint is within
     /// the distance the turn needs (`v_max (|turn| / omega_max + 0.7 s) + 0.1 m`) of contact.
     pub just_in_time: bool,
+    /// D11: the fuzzy part reads a return nearer than both of its neighbours (by more than
+    /// 2 mm) as the nearer neighbour, the median of the three, so a lone beam's noise or speckle
+    /// closes no direction ([`crate::LaserScan::median_ranges_into`]); the safety layer (braking
+    /// bound, governor) still reads the raw scan. Scans only (`step_points` is not filtered).
+    pub range_median: bool,
 }
 
 impl Departures {
@@ -89,6 +94,7 @@ impl Departures {
         close_gaps: false,
         dead_band: false,
         just_in_time: false,
+        range_median: false,
     };
 
     /// The departures the default mode uses.
@@ -103,13 +109,14 @@ impl Departures {
         close_gaps: true,
         dead_band: true,
         just_in_time: true,
+        range_median: true,
     };
 }
 
 impl Departures {
     /// The switches' names (the scenario's `[controller.departures]` keys and the Python
     /// keywords), in field order.
-    pub const NAMES: [&'static str; 10] = [
+    pub const NAMES: [&'static str; 11] = [
         "travel_distance",
         "gap_normal",
         "fast_turn",
@@ -120,10 +127,11 @@ impl Departures {
         "close_gaps",
         "dead_band",
         "just_in_time",
+        "range_median",
     ];
 
     /// Each switch with its name, in the order of [`Departures::NAMES`].
-    pub fn switches(&self) -> [(&'static str, bool); 10] {
+    pub fn switches(&self) -> [(&'static str, bool); 11] {
         let d = self;
         let v = [
             d.travel_distance,
@@ -136,6 +144,7 @@ impl Departures {
             d.close_gaps,
             d.dead_band,
             d.just_in_time,
+            d.range_median,
         ];
         std::array::from_fn(|i| (Departures::NAMES[i], v[i]))
     }
@@ -153,6 +162,7 @@ impl Departures {
             "close_gaps" => &mut self.close_gaps,
             "dead_band" => &mut self.dead_band,
             "just_in_time" => &mut self.just_in_time,
+            "range_median" => &mut self.range_median,
             _ => return None,
         })
     }

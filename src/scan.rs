@@ -322,6 +322,56 @@ impl<'a> LaserScan<'a> {
         self.points_with_from(k, len, trig, out)
     }
 
+    /// The ranges with each return nearer by more than [`MEDIAN_TOLERANCE`] than both of its
+    /// neighbours (returns too; a full circle wraps) raised to the nearer neighbour: the median
+    /// of the three. Every other beam (a dropout, a clear beam, an end of a partial scan, a
+    /// return beside a non-return, one within the tolerance, one farther than its neighbours)
+    /// stays as it is; `-inf` reads as [`LaserScan::too_close`]. Into `out` (cleared; no
+    /// allocation once warm). A lone short beam (noise, speckle) then closes no direction,
+    /// while an object two beams wide keeps its nearest range and a clean surface its exact
+    /// points (departure D11 of `docs/ALGORITHM.md`).
+    pub fn median_ranges_into(&self, out: &mut Vec<f64>) {
+        let r = self.ranges;
+        let n = r.len();
+        out.clear();
+        out.extend_from_slice(r);
+        if n < 3 {
+            return;
+        }
+        // a beam's return range, NaN when it is none (NaN fails every comparison below)
+        let ret = |v: f64| {
+            let v = self.return_range(v);
+            if self.is_valid_range(v) {
+                v
+            } else {
+                f64::NAN
+            }
+        };
+        // a lone near beam is raised to the nearer of its neighbours
+        let raised = |before: f64, here: f64, after: f64| {
+            let lo = if before < after { before } else { after };
+            (here < lo - MEDIAN_TOLERANCE && !(before + after).is_nan()).then_some(lo)
+        };
+        let (mut before, mut here) = (ret(r[0]), ret(r[1]));
+        for (k, &next) in r.iter().enumerate().skip(2) {
+            let after = ret(next);
+            if let Some(lo) = raised(before, here, after) {
+                out[k - 1] = lo;
+            }
+            before = here;
+            here = after;
+        }
+        if self.is_full_circle() {
+            let (first, second) = (ret(r[0]), ret(r[1]));
+            if let Some(lo) = raised(before, here, first) {
+                out[n - 1] = lo;
+            }
+            if let Some(lo) = raised(here, first, second) {
+                out[0] = lo;
+            }
+        }
+    }
+
     /// Number of beams that are returns.
     pub fn valid_count(&self) -> usize {
         self.ranges
@@ -330,6 +380,11 @@ impl<'a> LaserScan<'a> {
             .count()
     }
 }
+
+/// How far \[m\] a return may lie outside the span of its two neighbours before
+/// [`LaserScan::median_ranges_into`] moves it (2 mm: the range resolution of common scanners;
+/// the nearest point of a clean wall or post, a local minimum by micrometres, stays exact).
+pub const MEDIAN_TOLERANCE: f64 = 0.002;
 
 /// The `[cos, sin]` of each beam of the last scan layout seen, so that a scan's points cost no
 /// trigonometry while the layout (mount yaw, `angle_min`, `angle_increment`, beam count) stays.
@@ -409,6 +464,16 @@ mod tests {
     use super::*;
     use std::f64::consts::PI;
 
+    /// Uniform numbers in [0, 1) from a seeded LCG.
+    fn uniform(mut seed: u64) -> impl FnMut() -> f64 {
+        move || {
+            seed = seed
+                .wrapping_mul(6364136223846793005)
+                .wrapping_add(1442695040888963407);
+            (seed >> 11) as f64 / (1u64 << 53) as f64
+        }
+    }
+
     #[test]
     fn points_with_equals_points_into() {
         let special = [
@@ -421,13 +486,7 @@ mod tests {
             3.0,
             1e300,
         ];
-        let mut seed = 11u64;
-        let mut rnd = move || {
-            seed = seed
-                .wrapping_mul(6364136223846793005)
-                .wrapping_add(1442695040888963407);
-            (seed >> 11) as f64 / (1u64 << 53) as f64
-        };
+        let mut rnd = uniform(11);
         for (case, beams) in [0usize, 1, 3, 4, 5, 8, 31, 360, 1081, 1440]
             .into_iter()
             .enumerate()
@@ -565,5 +624,107 @@ mod tests {
                 .argument(),
             "points"
         );
+    }
+
+    #[test]
+    fn median_of_neighbours_moves_lone_beams_only() {
+        use std::f64::consts::TAU;
+        let (nan, inf) = (f64::NAN, f64::INFINITY);
+        // a partial scan: the ends, dropouts, clear beams and their neighbours stay
+        let r = [
+            0.5, 2.0, 2.0, 0.7, 2.0, 2.0, 1.0, 1.0, 2.0, nan, 0.3, 2.0, inf, 2.0,
+        ];
+        let s = LaserScan::new(&r, 0.0, 0.01);
+        let mut out = vec![9.0; 40];
+        s.median_ranges_into(&mut out);
+        let want = [
+            0.5, 2.0, 2.0, 2.0, 2.0, 2.0, 1.0, 1.0, 2.0, nan, 0.3, 2.0, inf, 2.0,
+        ];
+        // (a lone far beam stays: it closes nothing)
+        let r2 = [1.0, 1.0, 3.0, 1.0, 1.0];
+        LaserScan::new(&r2, 0.0, 0.01).median_ranges_into(&mut out);
+        assert_eq!(out, r2.to_vec());
+        let mut out = vec![9.0; 40];
+        s.median_ranges_into(&mut out);
+        assert_eq!(out.len(), r.len());
+        for (k, (o, w)) in out.iter().zip(want).enumerate() {
+            assert!(
+                o == &w || (o.is_nan() && w.is_nan()),
+                "beam {k}: {o} != {w}"
+            );
+        }
+        // a full circle wraps: the first and last beams are each other's neighbours
+        let n = 8;
+        let mut r = vec![1.0; n];
+        r[0] = 0.2;
+        r[n - 1] = 3.0;
+        let s = LaserScan::new(&r, 0.0, TAU / n as f64);
+        s.median_ranges_into(&mut out);
+        assert_eq!(out[0], 1.0);
+        assert_eq!(out[n - 1], 3.0);
+        r[0] = 1.0;
+        r[n - 1] = 0.4;
+        LaserScan::new(&r, 0.0, TAU / n as f64).median_ranges_into(&mut out);
+        assert_eq!(out, vec![1.0; n]);
+        // not a full circle: the ends stay
+        LaserScan::new(&r, 0.0, 0.01).median_ranges_into(&mut out);
+        assert_eq!(out, r);
+        // -inf is a return at too_close (here range_min): two of them stay, a lone one moves
+        let r = [
+            1.0,
+            f64::NEG_INFINITY,
+            f64::NEG_INFINITY,
+            1.0,
+            1.1,
+            f64::NEG_INFINITY,
+            1.2,
+        ];
+        let mut s = LaserScan::new(&r, 0.0, 0.01);
+        s.range_min = 0.1;
+        s.median_ranges_into(&mut out);
+        assert_eq!(out[1], f64::NEG_INFINITY);
+        assert_eq!(out[2], f64::NEG_INFINITY);
+        assert_eq!(out[3], 1.0);
+        assert_eq!(out[5], 1.1);
+        // within MEDIAN_TOLERANCE of the neighbours' span a beam stays exact: a clean surface's
+        // nearest point, a local minimum by less than the tolerance
+        let r = [
+            1.0,
+            1.0 - 0.5 * MEDIAN_TOLERANCE,
+            1.0001,
+            2.0,
+            2.0 - 1.5 * MEDIAN_TOLERANCE,
+            2.0,
+        ];
+        LaserScan::new(&r, 0.0, 0.01).median_ranges_into(&mut out);
+        assert_eq!(out[1], r[1]);
+        assert_eq!(out[4], 2.0);
+        // fewer than three beams: as they are
+        let r = [0.3, 0.9];
+        LaserScan::new(&r, 0.0, 0.01).median_ranges_into(&mut out);
+        assert_eq!(out, vec![0.3, 0.9]);
+    }
+
+    #[test]
+    fn median_keeps_every_object_two_beams_wide() {
+        // random walls with objects of two or more beams: each object's nearest range stays
+        let mut rnd = uniform(5);
+        let mut out = Vec::new();
+        for _ in 0..200 {
+            let n = 60;
+            let mut r: Vec<f64> = (0..n).map(|_| 2.0 + rnd()).collect();
+            let start = 1 + (rnd() * 50.0) as usize;
+            let width = 2 + (rnd() * 6.0) as usize;
+            let near = 0.2 + rnd();
+            for v in &mut r[start..(start + width).min(n - 1)] {
+                *v = near + 0.01 * rnd();
+            }
+            let s = LaserScan::new(&r, 0.0, 0.01);
+            s.median_ranges_into(&mut out);
+            let least = |v: &[f64]| v.iter().copied().fold(f64::INFINITY, f64::min);
+            let lo = start.saturating_sub(1);
+            let hi = (start + width + 1).min(n);
+            assert!(least(&out[lo..hi]) <= least(&r[lo..hi]) + 0.01);
+        }
     }
 }

@@ -112,13 +112,18 @@ fn memberships(out: &mut String, m: &Memberships, full: bool) {
     }
 }
 
+/// The parameters of a case. D11 (the median of the ranges) is off: it filters the scan
+/// before the fuzzy method, which the file holds as the reference implementation computed it
+/// (D11 is tested in `src/scan.rs` and `src/controller/tests.rs`).
 fn params(mode: Mode, n: usize, rotation: bool) -> Params {
-    Params {
+    let mut p = Params {
         mode,
         directions: n,
         rotation,
         ..Params::default()
-    }
+    };
+    p.departures.range_median = false;
+    p
 }
 
 /// One scene: a world, a robot pose and footprint, a goal (world frame) and a lidar layout.

@@ -196,6 +196,7 @@ class Params:
         close_gaps: bool | None = None,
         dead_band: bool | None = None,
         just_in_time: bool | None = None,
+        range_median: bool | None = None,
         turn_saturation: float = ...,
         check_horizon: float = 0.5,
         commit_band: float = 0.02,

@@ -168,6 +168,12 @@ pub struct Controller {
     governor: Governor,
     /// The last command sent (the present velocity when none is given).
     last_cmd: [f64; 3],
+    /// D11: the raw scan's points (the safety layer's) while `pts` holds the median-filtered
+    /// ones (the fuzzy part's); `raw_pts_in_use` says whether this cycle filtered.
+    raw_pts: Vec<[f64; 2]>,
+    raw_pts_in_use: bool,
+    /// D11 scratch: the filtered ranges.
+    median_ranges: Vec<f64>,
 }
 
 impl Controller {
@@ -211,6 +217,9 @@ impl Controller {
             dense: false,
             #[cfg(test)]
             force_sparse: false,
+            raw_pts: Vec::new(),
+            raw_pts_in_use: false,
+            median_ranges: Vec::new(),
             last_heading: None,
             side: 0,
             safety,
@@ -347,6 +356,7 @@ impl Controller {
         check_goal(goal)?;
         check_velocity(velocity)?;
         angular_order(points, &mut self.keys, &mut self.order, &mut self.pts);
+        self.raw_pts_in_use = false;
         let cmd = self.cycle(goal, full_circle);
         self.secure(cmd, None, velocity)
     }
@@ -451,7 +461,7 @@ impl Controller {
                 let latency = lim.dt + sf.settings.latency;
                 let needed = self.params.safe_distance
                     + lim.stopping_distance(self.params.v_max.max(speed), latency);
-                let mut free = safety::free_distance(circles, &self.pts, dir, needed);
+                let mut free = safety::free_distance(circles, self.safety_points(), dir, needed);
                 if let Some(s) = scan {
                     // nothing is known beyond the sensor's range
                     let front = circles
@@ -472,9 +482,12 @@ impl Controller {
             u = lim.window(v0, u);
         }
         if sf.governor {
-            let g = self
-                .governor
-                .govern_prepared(scan, &self.pts, u, Some(v0))?;
+            let g = self.governor.govern_prepared(
+                scan,
+                safety_points(&self.pts, &self.raw_pts, self.raw_pts_in_use),
+                u,
+                Some(v0),
+            )?;
             u = [g.vx, g.vy, g.omega];
             report.scale = g.scale;
             report.intervention = g.intervention;
@@ -497,10 +510,27 @@ impl Controller {
     }
 
     /// `scan.points_into(&mut self.pts)` with the beams' sines and cosines kept from one call to
-    /// the next while the layout stays (see [`BeamTrig`]).
+    /// the next while the layout stays (see [`BeamTrig`]). With D11, `pts` gets the points of
+    /// the median-filtered ranges and `raw_pts` those of the scan.
     #[inline(never)]
     fn scan_points(&mut self, scan: &LaserScan) {
-        self.beam_trig.points(scan, &mut self.pts);
+        self.raw_pts_in_use = self.params.active_departures().range_median;
+        if !self.raw_pts_in_use {
+            self.beam_trig.points(scan, &mut self.pts);
+            return;
+        }
+        self.beam_trig.points(scan, &mut self.raw_pts);
+        scan.median_ranges_into(&mut self.median_ranges);
+        let filtered = LaserScan {
+            ranges: &self.median_ranges,
+            ..*scan
+        };
+        self.beam_trig.points(&filtered, &mut self.pts);
+    }
+
+    /// The points the safety layer reads: the raw scan's (see [`Controller::scan_points`]).
+    fn safety_points(&self) -> &[[f64; 2]] {
+        safety_points(&self.pts, &self.raw_pts, self.raw_pts_in_use)
     }
 
     /// The inference proper on `self.pts` (angular order).
@@ -626,6 +656,15 @@ fn governor_config(safety: &SafetyConfig, params: &Params) -> safety::GovernorCo
     safety::GovernorConfig {
         safe_distance: params.safe_distance,
         ..safety.settings
+    }
+}
+
+/// The safety layer's points: `raw` when this cycle's fuzzy part read filtered ones (D11).
+fn safety_points<'a>(pts: &'a [[f64; 2]], raw: &'a [[f64; 2]], raw_in_use: bool) -> &'a [[f64; 2]] {
+    if raw_in_use {
+        raw
+    } else {
+        pts
     }
 }
 

@@ -148,7 +148,8 @@ fn point_order_is_the_atan2_order() {
 }
 
 /// `step_scan` keeps exactly the returns of `LaserScan::points_into` (NaN, +-inf, ranges
-/// outside `[range_min, range_max]` dropped, both bounds included), and `select_points`
+/// outside `[range_min, range_max]` dropped, both bounds included) of the median-filtered
+/// ranges (D11) for the fuzzy part and of the raw ones for the safety layer, and `select_points`
 /// splits them as its definition says, for equal and unequal thresholds and scans whose
 /// beam count and returns change from one step to the next.
 #[test]
@@ -212,10 +213,22 @@ fn scan_points_and_lists_follow_their_definitions() {
                 scan.range_max = 3.0;
                 scan.mount = Some([0.1, -0.05, 0.3]);
             }
+            // the fuzzy part reads the points of the median-filtered ranges (D11), the safety
+            // layer those of the scan
+            let mut raw = Vec::new();
+            scan.points_into(&mut raw);
+            let mut filtered = Vec::new();
+            scan.median_ranges_into(&mut filtered);
             let mut want = Vec::new();
-            scan.points_into(&mut want);
+            LaserScan {
+                ranges: &filtered,
+                ..scan
+            }
+            .points_into(&mut want);
             ctrl.step_scan(&scan, [3.0, 0.5]).unwrap();
             assert_eq!(bits(&ctrl.pts), bits(&want), "step {step}");
+            assert!(ctrl.raw_pts_in_use);
+            assert_eq!(bits(ctrl.safety_points()), bits(&raw), "step {step}");
             // the ranges; +inf may stand for one beyond both thresholds
             let d: Vec<f64> = want.iter().map(|q| hypot(q[0], q[1])).collect();
             assert_eq!(ctrl.pts_d.len(), d.len());
@@ -247,4 +260,56 @@ fn scan_points_and_lists_follow_their_definitions() {
             }
         }
     }
+}
+
+/// D11: a lone beam's return moves no point the fuzzy part reads, while the safety layer
+/// still reads it: straight ahead, 5 cm in front of the body, it stops the robot with the
+/// governor on; without D11, or in paper mode, the fuzzy part itself sees it.
+#[test]
+fn range_median_filters_the_fuzzy_part_not_the_safety_layer() {
+    use crate::footprint::Circle;
+    use crate::params::Mode;
+    let fp = Footprint::from_circles(vec![Circle::new([0.0, 0.0], 0.25).unwrap()]).unwrap();
+    let n = 720;
+    let mut ranges = vec![3.0; n];
+    // beam 0 faces +x: a speckle 0.3 m out
+    ranges[0] = 0.3;
+    let scan = LaserScan::new(&ranges, 0.0, std::f64::consts::TAU / n as f64);
+    let goal = [3.0, 0.0];
+    let speed = |c: &Command| c.vx.hypot(c.vy);
+    let run = |mode: Mode, median: bool, safety: SafetyConfig| {
+        let mut params = Params {
+            mode,
+            ..Params::default()
+        };
+        params.departures.range_median = median;
+        let mut c = Controller::new(fp.clone(), params).unwrap();
+        c.set_safety(safety).unwrap();
+        c.step_scan_moving(&scan, goal, Some([0.0; 3])).unwrap()
+    };
+    // the fuzzy part alone (safety off): with D11 the robot heads for the goal at full speed,
+    // without it (and in paper mode, where D11 is off) the point in front turns it or slows it
+    let free = run(Mode::Default, true, SafetyConfig::OFF);
+    assert!(free.vx > 0.45 && free.vy.abs() < 1e-9, "{free:?}");
+    for (mode, median) in [(Mode::Default, false), (Mode::Paper, true)] {
+        let seen = run(mode, median, SafetyConfig::OFF);
+        assert!(
+            seen.vx < 0.5 * free.vx || seen.vy.abs() > 0.1 * speed(&seen),
+            "{mode:?} D11 {median}: {seen:?}"
+        );
+    }
+    // with the safety layer on, the raw beam stops any motion towards it: the braking bound
+    // (it reads the raw points) leaves no speed towards it
+    let governed = run(Mode::Default, true, SafetyConfig::default());
+    assert!(governed.vx <= 1e-9, "{governed:?}");
+    assert!(governed.safety.speed_limit < 1e-9, "{governed:?}");
+    // and the governor alone does the same
+    let only_governor = SafetyConfig {
+        braking: false,
+        window: false,
+        ..SafetyConfig::default()
+    };
+    let governed = run(Mode::Default, true, only_governor);
+    assert!(governed.vx <= 1e-9, "{governed:?}");
+    assert_ne!(governed.safety.intervention, safety::Intervention::None);
 }

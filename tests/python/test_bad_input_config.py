@@ -60,6 +60,7 @@ BOOL_FIELDS = [
     "close_gaps",
     "dead_band",
     "just_in_time",
+    "range_median",
 ]
 REAL_FIELDS = [
     "safe_distance",

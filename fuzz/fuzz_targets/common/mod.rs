@@ -189,6 +189,7 @@ pub fn params(u: &mut Unstructured) -> Result<Params> {
         &mut d.close_gaps,
         &mut d.dead_band,
         &mut d.just_in_time,
+        &mut d.range_median,
     ] {
         if u.ratio(1u8, 6u8)? {
             *flag = !*flag;
