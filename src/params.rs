@@ -68,7 +68,8 @@ pub struct Departures {
     pub commit: bool,
     /// D8: gaps the robot cannot pass read as walls for the translation and the gate.
     pub close_gaps: bool,
-    /// D9: with the gate open, turns smaller than `dead_band` towards the goal are not made.
+    /// D9: with the gate open, turns smaller than `dead_band` towards the goal are not made
+    /// while the translation runs at least half the speed the goal MF allows.
     pub dead_band: bool,
     /// D10: just-in-time rotation: the gate ignores points the goal-facing footprint only
     /// grazes (within 3 cm of `d_s`), and a turn waits until the goal-facing footprint is within

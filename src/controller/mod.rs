@@ -35,6 +35,11 @@ const LEAD_MARGIN: f64 = 0.1;
 /// (D5) only when it lies within this of the direction the path goes on \[rad\] (20 deg).
 const SUBGOAL_AGREEMENT: f64 = 20.0 * PI / 180.0;
 
+/// D9: the dead band holds while the translation runs at least this share of the speed the goal
+/// MF allows (`v_max min(1, |P_G| / t_l_th)`, eq. 6); slower, the obstacles hold the robot back
+/// and a small alignment turn may be what lets it through.
+const DEAD_BAND_PACE: f64 = 0.5;
+
 /// D5: a gap at most this much \[m\] wider than the robot needs is led through on its line.
 const TIGHT_SLACK: f64 = 0.3;
 
@@ -610,8 +615,14 @@ impl Controller {
         if p.rotation {
             let saturation = if dep.fast_turn { p.turn_saturation } else { PI };
             omega = rotational::turn_rate(turn, p.omega_max, saturation);
-            if deferred || (dep.dead_band && open && turn.abs() < p.dead_band) {
-                // D9: nothing to avoid and the front nearly faces the goal: do not turn
+            if deferred
+                || (dep.dead_band
+                    && open
+                    && turn.abs() < p.dead_band
+                    && v_out >= DEAD_BAND_PACE * p.v_max * (height_dist / p.t_threshold).min(1.0))
+            {
+                // D9: nothing to avoid, the translation free to run and the front nearly facing
+                // the goal: do not turn
                 omega = 0.0;
             }
             if dep.rotation_check && omega != 0.0 {

@@ -313,3 +313,65 @@ fn range_median_filters_the_fuzzy_part_not_the_safety_layer() {
     assert!(governed.vx <= 1e-9, "{governed:?}");
     assert_ne!(governed.safety.intervention, safety::Intervention::None);
 }
+
+/// D9's dead band holds in free space, not where the obstacles hold the robot back: a
+/// two-circle footprint 12 deg off the axis of a passage 4 cm wider than `w + 2 d_s` (the goal
+/// ahead along it, 11 deg of turn to make) turns to align; the same pose in the open does not.
+#[test]
+fn dead_band_holds_only_while_the_translation_runs() {
+    use crate::sim::{Lidar, LidarConfig, Obstacle, ObstacleShape, World};
+    let c = |x| Circle::new([x, 0.0], 0.25).unwrap();
+    let fp = Footprint::from_circles(vec![c(-0.127), c(0.127)]).unwrap();
+    let d_s = 0.1;
+    let half = 0.25 + d_s + 0.02;
+    let seg = |name: &str, a, b| Obstacle::new(name, ObstacleShape::Segment { a, b }).unwrap();
+    let passage = World::new(vec![
+        seg("left", [-3.0, half], [6.0, half]),
+        seg("right", [-3.0, -half], [6.0, -half]),
+    ])
+    .unwrap();
+    let open = World::new(vec![seg("far", [-3.0, 3.5], [6.0, 3.5])]).unwrap();
+    let yaw = 12f64.to_radians();
+    let goal_world = [5.0, 0.0];
+    let (s, co) = yaw.sin_cos();
+    let goal = [
+        co * goal_world[0] + s * goal_world[1],
+        -s * goal_world[0] + co * goal_world[1],
+    ];
+    let mut lidar = Lidar::new(LidarConfig {
+        beams: 1440,
+        fov: std::f64::consts::TAU,
+        range_max: 4.0,
+        ..LidarConfig::default()
+    })
+    .unwrap();
+    let (angle_min, inc) = lidar.angles();
+    let params = Params {
+        safe_distance: d_s,
+        ..Params::default()
+    };
+    let mut turns = Vec::new();
+    for world in [&passage, &open] {
+        let ranges = lidar.scan(world, [0.0, 0.0, yaw], 0.0).to_vec();
+        let scan = LaserScan::new(&ranges, angle_min, inc);
+        let mut ctrl = Controller::new(fp.clone(), params).unwrap();
+        ctrl.set_safety(SafetyConfig::OFF).unwrap();
+        let cmd = ctrl.step_scan(&scan, goal).unwrap();
+        assert!(
+            cmd.gate_open && cmd.turn.abs() < params.dead_band,
+            "{cmd:?}"
+        );
+        turns.push((cmd.omega, hypot(cmd.vx, cmd.vy)));
+    }
+    let (passage_turn, passage_speed) = turns[0];
+    let (open_turn, open_speed) = turns[1];
+    assert!(passage_speed < 0.5 * params.v_max, "{turns:?}");
+    assert!(
+        passage_turn < -1e-3,
+        "turns to align (clockwise): {turns:?}"
+    );
+    assert!(
+        open_speed >= 0.5 * params.v_max && open_turn == 0.0,
+        "{turns:?}"
+    );
+}
