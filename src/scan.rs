@@ -323,14 +323,14 @@ impl<'a> LaserScan<'a> {
     }
 
     /// The ranges with each return nearer by more than [`MEDIAN_TOLERANCE`] than both of its
-    /// neighbours (returns too; a full circle wraps) raised to the nearer neighbour: the median
-    /// of the three. Every other beam (a dropout, a clear beam, an end of a partial scan, a
+    /// neighbours (returns too; a full circle wraps) raised to the nearer neighbour (the median
+    /// of the three), by at most `max_raise` \[m\] (`f64::INFINITY`: no bound). Every other beam (a dropout, a clear beam, an end of a partial scan, a
     /// return beside a non-return, one within the tolerance, one farther than its neighbours)
     /// stays as it is; `-inf` reads as [`LaserScan::too_close`]. Into `out` (cleared; no
     /// allocation once warm). A lone short beam (noise, speckle) then closes no direction,
     /// while an object two beams wide keeps its nearest range and a clean surface its exact
     /// points (departure D11 of `docs/ALGORITHM.md`).
-    pub fn median_ranges_into(&self, out: &mut Vec<f64>) {
+    pub fn median_ranges_into(&self, max_raise: f64, out: &mut Vec<f64>) {
         let r = self.ranges;
         let n = r.len();
         out.clear();
@@ -347,10 +347,11 @@ impl<'a> LaserScan<'a> {
                 f64::NAN
             }
         };
-        // a lone near beam is raised to the nearer of its neighbours
+        // a lone near beam is raised to the nearer of its neighbours, by at most `max_raise`
         let raised = |before: f64, here: f64, after: f64| {
             let lo = if before < after { before } else { after };
-            (here < lo - MEDIAN_TOLERANCE && !(before + after).is_nan()).then_some(lo)
+            (here < lo - MEDIAN_TOLERANCE && !(before + after).is_nan())
+                .then_some(lo.min(here + max_raise))
         };
         let (mut before, mut here) = (ret(r[0]), ret(r[1]));
         for (k, &next) in r.iter().enumerate().skip(2) {
@@ -636,16 +637,16 @@ mod tests {
         ];
         let s = LaserScan::new(&r, 0.0, 0.01);
         let mut out = vec![9.0; 40];
-        s.median_ranges_into(&mut out);
+        s.median_ranges_into(f64::INFINITY, &mut out);
         let want = [
             0.5, 2.0, 2.0, 2.0, 2.0, 2.0, 1.0, 1.0, 2.0, nan, 0.3, 2.0, inf, 2.0,
         ];
         // (a lone far beam stays: it closes nothing)
         let r2 = [1.0, 1.0, 3.0, 1.0, 1.0];
-        LaserScan::new(&r2, 0.0, 0.01).median_ranges_into(&mut out);
+        LaserScan::new(&r2, 0.0, 0.01).median_ranges_into(f64::INFINITY, &mut out);
         assert_eq!(out, r2.to_vec());
         let mut out = vec![9.0; 40];
-        s.median_ranges_into(&mut out);
+        s.median_ranges_into(f64::INFINITY, &mut out);
         assert_eq!(out.len(), r.len());
         for (k, (o, w)) in out.iter().zip(want).enumerate() {
             assert!(
@@ -659,15 +660,15 @@ mod tests {
         r[0] = 0.2;
         r[n - 1] = 3.0;
         let s = LaserScan::new(&r, 0.0, TAU / n as f64);
-        s.median_ranges_into(&mut out);
+        s.median_ranges_into(f64::INFINITY, &mut out);
         assert_eq!(out[0], 1.0);
         assert_eq!(out[n - 1], 3.0);
         r[0] = 1.0;
         r[n - 1] = 0.4;
-        LaserScan::new(&r, 0.0, TAU / n as f64).median_ranges_into(&mut out);
+        LaserScan::new(&r, 0.0, TAU / n as f64).median_ranges_into(f64::INFINITY, &mut out);
         assert_eq!(out, vec![1.0; n]);
         // not a full circle: the ends stay
-        LaserScan::new(&r, 0.0, 0.01).median_ranges_into(&mut out);
+        LaserScan::new(&r, 0.0, 0.01).median_ranges_into(f64::INFINITY, &mut out);
         assert_eq!(out, r);
         // -inf is a return at too_close (here range_min): two of them stay, a lone one moves
         let r = [
@@ -681,7 +682,7 @@ mod tests {
         ];
         let mut s = LaserScan::new(&r, 0.0, 0.01);
         s.range_min = 0.1;
-        s.median_ranges_into(&mut out);
+        s.median_ranges_into(f64::INFINITY, &mut out);
         assert_eq!(out[1], f64::NEG_INFINITY);
         assert_eq!(out[2], f64::NEG_INFINITY);
         assert_eq!(out[3], 1.0);
@@ -696,12 +697,16 @@ mod tests {
             2.0 - 1.5 * MEDIAN_TOLERANCE,
             2.0,
         ];
-        LaserScan::new(&r, 0.0, 0.01).median_ranges_into(&mut out);
+        LaserScan::new(&r, 0.0, 0.01).median_ranges_into(f64::INFINITY, &mut out);
         assert_eq!(out[1], r[1]);
         assert_eq!(out[4], 2.0);
+        // raised by at most max_raise
+        let r = [1.0, 0.9, 1.0];
+        LaserScan::new(&r, 0.0, 0.01).median_ranges_into(0.04, &mut out);
+        assert_eq!(out, vec![1.0, 0.9 + 0.04, 1.0]);
         // fewer than three beams: as they are
         let r = [0.3, 0.9];
-        LaserScan::new(&r, 0.0, 0.01).median_ranges_into(&mut out);
+        LaserScan::new(&r, 0.0, 0.01).median_ranges_into(f64::INFINITY, &mut out);
         assert_eq!(out, vec![0.3, 0.9]);
     }
 
@@ -720,7 +725,7 @@ mod tests {
                 *v = near + 0.01 * rnd();
             }
             let s = LaserScan::new(&r, 0.0, 0.01);
-            s.median_ranges_into(&mut out);
+            s.median_ranges_into(f64::INFINITY, &mut out);
             let least = |v: &[f64]| v.iter().copied().fold(f64::INFINITY, f64::min);
             let lo = start.saturating_sub(1);
             let hi = (start + width + 1).min(n);

@@ -525,12 +525,20 @@ impl Controller {
             return;
         }
         self.beam_trig.points(scan, &mut self.raw_pts);
-        scan.median_ranges_into(&mut self.median_ranges);
+        let raise = self.median_raise();
+        scan.median_ranges_into(raise, &mut self.median_ranges);
         let filtered = LaserScan {
             ranges: &self.median_ranges,
             ..*scan
         };
         self.beam_trig.points(&filtered, &mut self.pts);
+    }
+
+    /// D11: how far \[m\] a lone short beam may be raised: `d_s / 2 - margin` (the governor's),
+    /// so that the fuzzy part's `d_s` from the filtered points still keeps the governor's
+    /// `d_s / 2 + margin` from the raw ones, and the two never disagree about a passage.
+    pub(crate) fn median_raise(&self) -> f64 {
+        (0.5 * self.params.safe_distance - self.safety.settings.margin).max(0.0)
     }
 
     /// The points the safety layer reads: the raw scan's (see [`Controller::scan_points`]).

@@ -218,7 +218,7 @@ fn scan_points_and_lists_follow_their_definitions() {
             let mut raw = Vec::new();
             scan.points_into(&mut raw);
             let mut filtered = Vec::new();
-            scan.median_ranges_into(&mut filtered);
+            scan.median_ranges_into(ctrl.median_raise(), &mut filtered);
             let mut want = Vec::new();
             LaserScan {
                 ranges: &filtered,
@@ -262,54 +262,71 @@ fn scan_points_and_lists_follow_their_definitions() {
     }
 }
 
-/// D11: a lone beam's return moves no point the fuzzy part reads, while the safety layer
-/// still reads it: straight ahead, 5 cm in front of the body, it stops the robot with the
-/// governor on; without D11, or in paper mode, the fuzzy part itself sees it.
+/// D11: a lone beam 4 cm short (within `d_s / 2 - margin`) moves no point the fuzzy part reads: its
+/// obstacle MF is the one of the scan without it; without D11 it is not. A lone beam
+/// far shorter is raised by that much only, and the safety layer, which reads the raw scan,
+/// stops the robot for it.
 #[test]
 fn range_median_filters_the_fuzzy_part_not_the_safety_layer() {
-    use crate::footprint::Circle;
     use crate::params::Mode;
     let fp = Footprint::from_circles(vec![Circle::new([0.0, 0.0], 0.25).unwrap()]).unwrap();
     let n = 720;
-    let mut ranges = vec![3.0; n];
-    // beam 0 faces +x: a speckle 0.3 m out
-    ranges[0] = 0.3;
-    let scan = LaserScan::new(&ranges, 0.0, std::f64::consts::TAU / n as f64);
-    let goal = [3.0, 0.0];
-    let speed = |c: &Command| c.vx.hypot(c.vy);
-    let run = |mode: Mode, median: bool, safety: SafetyConfig| {
+    let inc = std::f64::consts::TAU / n as f64;
+    // a wall across the way 0.75 m ahead (beam 0 faces +x), open behind
+    let wall: Vec<f64> = (0..n)
+        .map(|k| {
+            let c = (k as f64 * inc).cos();
+            if c > 0.3 {
+                0.75 / c
+            } else {
+                3.0
+            }
+        })
+        .collect();
+    let mut noisy = wall.clone();
+    noisy[0] -= 0.04;
+    let goal = [3.0, 0.3];
+    let run = |ranges: &[f64], median: bool, safety: SafetyConfig| {
         let mut params = Params {
-            mode,
+            mode: Mode::Default,
             ..Params::default()
         };
         params.departures.range_median = median;
         let mut c = Controller::new(fp.clone(), params).unwrap();
         c.set_safety(safety).unwrap();
-        c.step_scan_moving(&scan, goal, Some([0.0; 3])).unwrap()
+        let scan = LaserScan::new(ranges, 0.0, inc);
+        let cmd = c.step_scan_moving(&scan, goal, Some([0.0; 3])).unwrap();
+        (cmd, c.memberships().t_mu_o.clone())
     };
-    // the fuzzy part alone (safety off): with D11 the robot heads for the goal at full speed,
-    // without it (and in paper mode, where D11 is off) the point in front turns it or slows it
-    let free = run(Mode::Default, true, SafetyConfig::OFF);
-    assert!(free.vx > 0.45 && free.vy.abs() < 1e-9, "{free:?}");
-    for (mode, median) in [(Mode::Default, false), (Mode::Paper, true)] {
-        let seen = run(mode, median, SafetyConfig::OFF);
-        assert!(
-            seen.vx < 0.5 * free.vx || seen.vy.abs() > 0.1 * speed(&seen),
-            "{mode:?} D11 {median}: {seen:?}"
+    // the obstacle MF (eq. 3) of every direction, against the scan without the short beam
+    // (whose own nearest beam, the wall's foot, the filter may move by micrometres)
+    let off_by = |median: bool| {
+        let (a, b) = (
+            run(&noisy, median, SafetyConfig::OFF).1,
+            run(&wall, median, SafetyConfig::OFF).1,
         );
-    }
-    // with the safety layer on, the raw beam stops any motion towards it: the braking bound
-    // (it reads the raw points) leaves no speed towards it
-    let governed = run(Mode::Default, true, SafetyConfig::default());
+        a.iter()
+            .zip(&b)
+            .map(|(x, y)| (x - y).abs())
+            .fold(0.0, f64::max)
+    };
+    let (with, without) = (off_by(true), off_by(false));
+    assert!(
+        with < 1e-4 && without > 1e-2,
+        "with D11 {with}, without {without}"
+    );
+    // a lone beam 5 cm in front of the body: raised by 9.5 cm only (still in the way), and
+    // the safety layer stops any motion towards it
+    let mut speckle = vec![3.0; n];
+    speckle[0] = 0.3;
+    let governed = run(&speckle, true, SafetyConfig::default()).0;
     assert!(governed.vx <= 1e-9, "{governed:?}");
-    assert!(governed.safety.speed_limit < 1e-9, "{governed:?}");
-    // and the governor alone does the same
     let only_governor = SafetyConfig {
         braking: false,
         window: false,
         ..SafetyConfig::default()
     };
-    let governed = run(Mode::Default, true, only_governor);
+    let governed = run(&speckle, true, only_governor).0;
     assert!(governed.vx <= 1e-9, "{governed:?}");
     assert_ne!(governed.safety.intervention, safety::Intervention::None);
 }
