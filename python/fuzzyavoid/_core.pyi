@@ -166,6 +166,8 @@ class Footprint:
         """The arms (empty for a footprint built from circles)."""
     def with_arm_angle(self, index: int, angle: float) -> Footprint:
         """A copy with arm ``index`` at joint angle ``angle`` [rad]."""
+    def with_arm_angle_deg(self, index: int, angle_deg: float) -> Footprint:
+        """As ``with_arm_angle``, the angle in degrees."""
     def __len__(self) -> int:
         """The number of circles."""
 
@@ -508,6 +510,8 @@ class Controller:
         """Replace the footprint."""
     def set_arm_angle(self, index: int, angle: float) -> None:
         """Move arm ``index`` to joint angle ``angle`` [rad]."""
+    def set_arm_angle_deg(self, index: int, angle_deg: float) -> None:
+        """As ``set_arm_angle``, the angle in degrees."""
     @property
     def footprint(self) -> Footprint:
         """The footprint in use."""

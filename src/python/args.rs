@@ -156,6 +156,7 @@ named_args! {
     a_range_min: real_arg -> f64 = "range_min";
     a_range_max: real_arg -> f64 = "range_max";
     a_arm_angle: real_arg -> f64 = "angle";
+    a_arm_angle_deg: real_arg -> f64 = "angle_deg";
     a_time: real_arg -> f64 = "time";
 }
 

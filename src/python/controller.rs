@@ -358,6 +358,16 @@ impl PyController {
         self.inner.set_arm_angle(index, angle).map_err(value_error)
     }
 
+    /// As `set_arm_angle`, the angle in degrees.
+    fn set_arm_angle_deg(
+        &mut self,
+        #[pyo3(from_py_with = index_arg)] index: usize,
+        #[pyo3(from_py_with = a_arm_angle_deg)] angle_deg: f64,
+    ) -> PyResult<()> {
+        crate::error::finite("angle_deg", angle_deg).map_err(value_error)?;
+        self.set_arm_angle(index, angle_deg.to_radians())
+    }
+
     /// The footprint in use.
     #[getter]
     fn footprint(&self) -> PyFootprint {

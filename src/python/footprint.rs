@@ -244,6 +244,16 @@ impl PyFootprint {
         Ok(PyFootprint { inner: fp })
     }
 
+    /// As `with_arm_angle`, the angle in degrees.
+    fn with_arm_angle_deg(
+        &self,
+        #[pyo3(from_py_with = index_arg)] index: usize,
+        #[pyo3(from_py_with = a_arm_angle_deg)] angle_deg: f64,
+    ) -> PyResult<Self> {
+        crate::error::finite("angle_deg", angle_deg).map_err(value_error)?;
+        self.with_arm_angle(index, angle_deg.to_radians())
+    }
+
     fn __len__(&self) -> usize {
         self.inner.circles().len()
     }

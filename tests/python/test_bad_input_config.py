@@ -235,6 +235,10 @@ def test_e12_arm_index() -> None:
     raises(TypeError, "index:", lambda: fp.with_arm_angle(0.5, 0.0))
     raises(ValueError, "angle:", lambda: c.set_arm_angle(0, math.nan))
     raises(TypeError, "angle:", lambda: c.set_arm_angle(0, "up"))
+    raises(ValueError, "angle_deg:", lambda: c.set_arm_angle_deg(0, math.inf))
+    raises(ValueError, "angle_deg:", lambda: fp.with_arm_angle_deg(0, math.nan))
+    raises(TypeError, "angle_deg:", lambda: c.set_arm_angle_deg(0, "up"))
+    raises(ValueError, "index:", lambda: fp.with_arm_angle_deg(7, 10.0))
 
 
 def test_e13_width_and_contour_of_a_non_finite_direction() -> None:

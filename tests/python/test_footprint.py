@@ -90,3 +90,20 @@ def test_wrong_types_raise_type_error() -> None:
         fa.Footprint.circles([(0.0, 0.0)])
     with pytest.raises(TypeError, match="axis"):
         fa.Arm("left", "abc", 0.2, 0.2)
+
+
+def test_arm_angles_in_degrees_agree_with_radians() -> None:
+    """Radians under bare names, degrees under ``_deg``: both forms give the same footprint."""
+    fp = arm_robot(45, 45)
+    a = fp.with_arm_angle(1, math.radians(30.0))
+    b = fp.with_arm_angle_deg(1, 30.0)
+    np.testing.assert_allclose(a.circle_array(), b.circle_array(), rtol=0, atol=1e-12)
+    assert b.arms[1].angle_deg == pytest.approx(30.0)
+    c = fa.Controller(fp)
+    c.set_arm_angle_deg(0, -20.0)
+    np.testing.assert_allclose(
+        c.footprint.circle_array(),
+        fp.with_arm_angle(0, math.radians(-20.0)).circle_array(),
+        rtol=0,
+        atol=1e-12,
+    )
