@@ -584,6 +584,9 @@ def _parser(prog: str) -> argparse.ArgumentParser:
         help="with --grid: the modes, comma separated (default: default)",
     )
     b.add_argument("--quiet", action="store_true", help="no progress or summary on stderr")
+    from fuzzyavoid.people import add_parser as _people_parser
+
+    _people_parser(sub)
     return p
 
 
@@ -735,6 +738,10 @@ def main(
     try:
         if args.benchmark == "barn":
             return _cmd_barn(args, stdout, stderr)
+        if args.benchmark == "people":
+            from fuzzyavoid.people import main_people
+
+            return main_people(args, stdout, stderr)
         parser.print_help(stdout)
         return EXIT_BAD_INPUT
     except _Failure as e:
