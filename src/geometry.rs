@@ -67,6 +67,13 @@ pub fn point_distance(shape: &SharedShape, iso: &Isometry2<f64>, p: [f64; 2]) ->
     shape.distance_to_point(iso, &point(p), true)
 }
 
+/// The point of `shape` placed at `iso` nearest to `p`, and whether `p` lies inside the solid
+/// shape (the point is then `p` itself).
+pub fn project_point(shape: &SharedShape, iso: &Isometry2<f64>, p: [f64; 2]) -> ([f64; 2], bool) {
+    let q = shape.project_point(iso, &point(p), true);
+    ([q.point.x, q.point.y], q.is_inside)
+}
+
 /// Whether `p` lies inside (or on) the solid `shape` placed at `iso`.
 pub fn contains_point(shape: &SharedShape, iso: &Isometry2<f64>, p: [f64; 2]) -> bool {
     shape.contains_point(iso, &point(p))

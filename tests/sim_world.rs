@@ -4,7 +4,7 @@
 mod common;
 use common::worlds::*;
 use common::*;
-use fuzzyavoid::sim::{Lidar, LidarConfig, Obstacle, ObstacleShape, World};
+use fuzzyavoid::sim::{Behavior, Lidar, LidarConfig, Obstacle, ObstacleShape, World};
 use std::f64::consts::{FRAC_PI_2, PI};
 
 #[test]
@@ -492,6 +492,7 @@ fn obstacle_validation_names_the_field() {
         },
         velocity: [0.0, 0.0],
         route: None,
+        behavior: Behavior::Route,
     };
     let ok = segment("ok", [0.0, 0.0], [1.0, 0.0]);
     assert_eq!(

@@ -2,7 +2,7 @@
 
 use super::table::{as_string, err, pair, positive, type_name, Res, Table};
 use super::ScenarioError;
-use crate::sim::{Obstacle, ObstacleShape, Route};
+use crate::sim::{Behavior, Obstacle, ObstacleShape, Route};
 use toml::Value;
 
 /// The obstacle kinds of `[[obstacles]]`, and the keys each takes besides `name` and `kind`.
@@ -206,6 +206,7 @@ fn obstacle(mut t: Table) -> Res<Obstacle> {
         shape,
         velocity,
         route,
+        behavior: Behavior::Route,
     };
     o.validate().map_err(|e| native(&t, e))?;
     Ok(o)

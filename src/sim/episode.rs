@@ -167,4 +167,8 @@ pub struct EpisodeResult {
     pub carrots: Vec<[f64; 2]>,
     /// The trajectory, from the start pose (t = 0) to the last cycle.
     pub trajectory: Vec<Sample>,
+    /// The centre of each social walker ([`super::Behavior::Social`]) at each sample of the
+    /// trajectory (world frame \[m\]), by obstacle name, in obstacle order; empty without
+    /// social walkers.
+    pub walkers: Vec<(String, Vec<[f64; 2]>)>,
 }

@@ -30,7 +30,8 @@ mod world;
 pub use builder::SimulationBuilder;
 pub use episode::{EpisodeConfig, EpisodeResult, Outcome, Sample, STUCK_EXCURSION};
 pub use lidar::{Gaussian, Lidar, LidarConfig, SplitMix64, MAX_BEAMS};
-pub use world::{Obstacle, ObstacleShape, Route, World};
+pub use world::social;
+pub use world::{Behavior, Obstacle, ObstacleShape, Route, World};
 
 use crate::angle::wrap;
 use crate::controller::{Command, Controller};
@@ -76,6 +77,8 @@ pub struct Simulation {
     last_command: Command,
     min_speed_limit: f64,
     trajectory: Vec<Sample>,
+    /// The centres of the social walkers at each sample of the trajectory, walker by walker.
+    walker_track: Vec<[f64; 2]>,
     path_length: f64,
     rotation: f64,
     max_abs_yaw: f64,
@@ -196,6 +199,9 @@ impl Simulation {
             yaw: pose[2],
             ..Sample::default()
         });
+        let walkers = world.walkers().count();
+        let mut walker_track = Vec::with_capacity(trajectory.capacity() * walkers);
+        walker_track.extend(world.walkers().map(|(_, p)| p));
         Ok(Simulation {
             footprint,
             controller,
@@ -213,6 +219,7 @@ impl Simulation {
             last_command: Command::default(),
             min_speed_limit: f64::INFINITY,
             trajectory,
+            walker_track,
             path_length: 0.0,
             rotation: 0.0,
             max_abs_yaw: pose[2].abs(),
@@ -403,6 +410,9 @@ impl Simulation {
         let t0 = self.time;
         self.cycles += 1;
         let mut t1 = self.cycles as f64 * dt;
+        // the social walkers take their step over the cycle, seeing the robot where it is now
+        self.world
+            .step_walkers(t0, t1 - t0, &self.footprint, self.pose, self.velocity);
         let mut new_pose = [x + step[0], y + step[1], wrap(yaw + turn)];
 
         // collision between the two poses
@@ -462,6 +472,8 @@ impl Simulation {
             vy: -s1 * self.velocity[0] + c1 * self.velocity[1],
             omega: self.omega,
         });
+        self.walker_track
+            .extend(self.world.walkers_at(t1).map(|(_, p)| p));
 
         // waypoints passed, endings
         let tol = self.episode.goal_tolerance;
@@ -535,6 +547,17 @@ impl Simulation {
                 None => clearance.push((o.name.clone(), d)),
             }
         }
+        let names: Vec<&str> = self
+            .world
+            .walkers()
+            .map(|(i, _)| self.world.obstacles()[i].name.as_str())
+            .collect();
+        let walkers = (names.iter().enumerate())
+            .map(|(k, name)| {
+                let track = self.walker_track.iter().skip(k).step_by(names.len());
+                (name.to_string(), track.copied().collect())
+            })
+            .collect();
         EpisodeResult {
             outcome: self.outcome,
             reached: self.outcome == Outcome::Reached,
@@ -552,6 +575,7 @@ impl Simulation {
             recoveries: self.navigator.as_ref().map_or(0, Navigator::recoveries),
             carrots: self.carrots.clone(),
             trajectory: self.trajectory.clone(),
+            walkers,
         }
     }
 

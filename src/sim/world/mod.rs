@@ -1,7 +1,8 @@
 //! Obstacles and the world of the simulator (`docs/ALGORITHM.md`, "Simulator").
 //!
 //! Solid circles, boxes and polygons, open segments and polylines (walls), and circles that
-//! move at a constant velocity. Every obstacle is turned once into a parry shape (for the
+//! move at a constant velocity, walk a route, or walk their waypoints as social walkers (the
+//! social force model, `social.rs`). Every obstacle is turned once into a parry shape (for the
 //! distance and containment queries of [`World::distances`] and [`World::collides`]) and into
 //! a list of boundary edges (for the lidar's ray casting, which is analytic and prefiltered by
 //! the angular extent of each edge as seen from the sensor).
@@ -20,11 +21,14 @@ mod obstacle;
 mod outline;
 mod rays;
 mod route;
+pub mod social;
 
 pub use obstacle::{Obstacle, ObstacleShape};
 use outline::*;
 use rays::*;
 pub use route::Route;
+pub use social::Behavior;
+use social::{Scratch as SocialScratch, Track, Walker};
 
 /// Points closer than this to an open obstacle (segment, polyline) count as lying on it.
 const ON_LINE: f64 = 1e-9;
@@ -56,23 +60,27 @@ struct Body {
     bound_center: [f64; 2],
     bound_radius: f64,
     velocity: [f64; 2],
+    /// The route of a walker of [`Behavior::Route`].
     route: Option<Route>,
+    /// The step of a social walker (its place is the world's state).
+    track: Option<Track>,
 }
 
 impl Body {
     /// How far the body has moved from its place at time 0 by time `t`.
     fn offset(&self, t: f64) -> [f64; 2] {
-        match &self.route {
-            Some(r) => {
+        match (&self.track, &self.route) {
+            (Some(k), _) => k.at(t),
+            (None, Some(r)) => {
                 let (p, p0) = (r.position(t), r.waypoints()[0]);
                 [p[0] - p0[0], p[1] - p0[1]]
             }
-            None => [self.velocity[0] * t, self.velocity[1] * t],
+            (None, None) => [self.velocity[0] * t, self.velocity[1] * t],
         }
     }
 
     fn still(&self) -> bool {
-        self.velocity == [0.0, 0.0] && self.route.is_none()
+        self.velocity == [0.0, 0.0] && self.route.is_none() && self.track.is_none()
     }
 
     fn bound_center_at(&self, t: f64) -> [f64; 2] {
@@ -133,7 +141,9 @@ impl Body {
 
 /// The obstacles of a simulation, with their shapes built once.
 ///
-/// Queries take a time `t` \[s\] for the moving circles (position `center + velocity * t`).
+/// Queries take a time `t` \[s\] for the moving circles (position `center + velocity * t`, or
+/// on the route); a social walker is where [`World::step_walkers`] put it (on the straight
+/// line of its last step for a `t` within it).
 #[derive(Debug, Clone)]
 pub struct World {
     obstacles: Vec<Obstacle>,
@@ -142,6 +152,10 @@ pub struct World {
     verts: Vec<[f64; 2]>,
     /// Boundary edges as vertex indices.
     edges: Vec<[u32; 2]>,
+    /// The social walkers, in obstacle order.
+    walkers: Vec<Walker>,
+    /// Buffers of [`World::step_walkers`].
+    social: SocialScratch,
 }
 
 /// Per-scan buffers of [`World::scan_into`], reused from scan to scan.
@@ -162,6 +176,8 @@ impl World {
             bodies: Vec::with_capacity(obstacles.len()),
             verts: Vec::new(),
             edges: Vec::new(),
+            walkers: Vec::new(),
+            social: SocialScratch::default(),
         };
         for (i, o) in obstacles.iter().enumerate() {
             o.validate().map_err(|e| {
@@ -172,6 +188,7 @@ impl World {
             })?;
             w.bodies.push(body);
         }
+        w.add_walkers(&obstacles)?;
         w.obstacles = obstacles;
         Ok(w)
     }
@@ -246,7 +263,8 @@ impl World {
             bound_center,
             bound_radius,
             velocity: o.velocity,
-            route: o.route.clone(),
+            route: o.route.clone().filter(|_| o.behavior == Behavior::Route),
+            track: (o.behavior == Behavior::Social && o.route.is_some()).then_some(Track::STILL),
         })
     }
 
@@ -491,9 +509,10 @@ impl World {
     /// Speed \[m/s\] of obstacle `i` (0 for static ones).
     pub(crate) fn speed(&self, i: usize) -> f64 {
         let b = &self.bodies[i];
-        match &b.route {
-            Some(r) => r.speed(),
-            None => hypot(b.velocity[0], b.velocity[1]),
+        match (&b.track, &b.route) {
+            (Some(k), _) => k.speed(),
+            (None, Some(r)) => r.speed(),
+            (None, None) => hypot(b.velocity[0], b.velocity[1]),
         }
     }
 

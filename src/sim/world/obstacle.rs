@@ -1,7 +1,7 @@
 //! [`ObstacleShape`] and [`Obstacle`]: what a scenario or a caller puts in the world, checked.
 
 use super::outline::*;
-use super::Route;
+use super::{Behavior, Route};
 use crate::error::{finite, positive, Error, Result};
 
 /// The geometry of an obstacle, world frame, metres and radians.
@@ -112,8 +112,8 @@ impl ObstacleShape {
     }
 }
 
-/// A named obstacle. Only circles may move: at a constant `velocity` (world frame, m/s) or
-/// along a [`Route`].
+/// A named obstacle. Only circles may move: at a constant `velocity` (world frame, m/s), along
+/// a [`Route`], or toward its waypoints as a social walker ([`Behavior::Social`]).
 #[derive(Debug, Clone, PartialEq)]
 pub struct Obstacle {
     /// Name used in the per-obstacle clearance of an episode (need not be unique).
@@ -125,6 +125,9 @@ pub struct Obstacle {
     /// A path walked at a constant speed (only for a circle, whose centre is then its first
     /// waypoint; not with a velocity).
     pub route: Option<Route>,
+    /// How a circle with a route walks it ([`Behavior::Route`] unless it is a social walker;
+    /// `Social` needs a route).
+    pub behavior: Behavior,
 }
 
 impl Obstacle {
@@ -135,6 +138,7 @@ impl Obstacle {
             shape,
             velocity: [0.0, 0.0],
             route: None,
+            behavior: Behavior::Route,
         };
         o.validate()?;
         Ok(o)
@@ -142,14 +146,26 @@ impl Obstacle {
 
     /// A circle of `radius` walking `route` (its centre at time 0 is the first waypoint).
     pub fn walking(name: impl Into<String>, radius: f64, route: Route) -> Result<Self> {
+        Obstacle::walker(name.into(), radius, route, Behavior::Route)
+    }
+
+    /// A social walker of `radius`: from the first waypoint of `route` toward each next in
+    /// turn at the route's speed as its preferred speed, moved by the social force model
+    /// ([`World::step_walkers`](super::World::step_walkers)).
+    pub fn social(name: impl Into<String>, radius: f64, route: Route) -> Result<Self> {
+        Obstacle::walker(name.into(), radius, route, Behavior::Social)
+    }
+
+    fn walker(name: String, radius: f64, route: Route, behavior: Behavior) -> Result<Self> {
         let o = Obstacle {
-            name: name.into(),
+            name,
             shape: ObstacleShape::Circle {
                 center: route.waypoints()[0],
                 radius,
             },
             velocity: [0.0, 0.0],
             route: Some(route),
+            behavior,
         };
         o.validate()?;
         Ok(o)
@@ -167,13 +183,15 @@ impl Obstacle {
             shape: ObstacleShape::Circle { center, radius },
             velocity,
             route: None,
+            behavior: Behavior::Route,
         };
         o.validate()?;
         Ok(o)
     }
 
-    /// Check the shape, the velocity (finite; zero unless the shape is a circle) and the
-    /// route (only for a circle centred on its first waypoint, and not with a velocity).
+    /// Check the shape, the velocity (finite; zero unless the shape is a circle), the route
+    /// (only for a circle centred on its first waypoint, and not with a velocity) and the
+    /// behaviour (social only with a route).
     pub fn validate(&self) -> Result<()> {
         self.shape.validate()?;
         finite_point("velocity", self.velocity)?;
@@ -185,6 +203,12 @@ impl Obstacle {
             return Err(Error::invalid(
                 "velocity",
                 format!("only circles may move, this is a {}", self.shape.kind()),
+            ));
+        }
+        if self.behavior == Behavior::Social && self.route.is_none() {
+            return Err(Error::invalid(
+                "behavior",
+                "a social walker needs waypoints (a route)",
             ));
         }
         if let Some(r) = &self.route {
@@ -216,8 +240,12 @@ impl Obstacle {
     }
 
     /// The centre of a circle at time `t` (on its route, or `center + velocity * t`); `None`
-    /// for other shapes.
+    /// for other shapes, and for a social walker, whose place is state of the world
+    /// ([`World::walkers`](super::World::walkers)).
     pub fn center_at(&self, t: f64) -> Option<[f64; 2]> {
+        if self.behavior == Behavior::Social {
+            return None;
+        }
         match (&self.shape, &self.route) {
             (ObstacleShape::Circle { .. }, Some(r)) => Some(r.position(t)),
             (ObstacleShape::Circle { center, .. }, None) => Some([
