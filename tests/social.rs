@@ -124,18 +124,7 @@ fn clutter() -> Vec<Obstacle> {
         )
     };
     vec![
-        obstacle(
-            "room",
-            ObstacleShape::Polyline {
-                points: vec![
-                    [0.0, 0.0],
-                    [10.0, 0.0],
-                    [10.0, 10.0],
-                    [0.0, 10.0],
-                    [0.0, 0.0],
-                ],
-            },
-        ),
+        room("room", 10.0),
         rect("box a", [2.0, 3.0], [2.0, 3.5]),
         rect("box b", [6.0, 8.0], [6.5, 7.0]),
         obstacle(

@@ -27,6 +27,7 @@ __all__ = [
     "Track",
     "Tracker",
     "NAVIGATION_DEFAULTS",
+    "CROWD_DEFAULTS",
     "SCENARIO_TOP_KEYS",
     "SCENARIO_KIND_KEYS",
     "SCENARIO_DEPARTURES",
@@ -39,6 +40,8 @@ __version__: str
 #: NavConfig::DEFAULT: resolution [m], size [m], replan_period [s], lookahead [m],
 #: inflation [m] (None: the controller's safe_distance).
 NAVIGATION_DEFAULTS: dict[str, float | None]
+#: Crowd::new's defaults of ``[crowd]``: radius [m], seed, waypoints, loop.
+CROWD_DEFAULTS: dict[str, Any]
 #: The scenario format's top-level keys, in the parser's order.
 SCENARIO_TOP_KEYS: tuple[str, ...]
 #: Obstacle kind -> the keys it takes besides ``name`` and ``kind``.
@@ -597,12 +600,15 @@ class Simulator:
         navigation: dict[str, float | bool | None] | None = None,
         waypoints: Sequence[_Pair] | None = None,
         predict: bool = False,
+        crowd: dict[str, Any] | None = None,
     ) -> Self:
         """start (x, y [m], yaw [rad]); dropout in [0, 1); blackout (t_start, t_end) [s];
         navigation: None (off) or a dict of resolution [m], size [m], replan_period [s],
         lookahead [m], inflation [m] (None: the controller's safe_distance), recovery (bool);
         waypoints: points [m] to pass in order (within goal_tolerance) before the goal;
-        predict: a tracker on the scans, the governor keeping clear of its moving tracks."""
+        predict: a tracker on the scans, the governor keeping clear of its moving tracks;
+        crowd: None or a ``[crowd]`` dict (count, area, speed, radius, seed, waypoints, loop),
+        social walkers spawned among the obstacles."""
     def run(self) -> dict[str, Any]:
         """Run the episode to its end (GIL released); the result dict (SI units)."""
     def step(self) -> str:
@@ -642,6 +648,8 @@ class Simulator:
         """The navigator's map: ``states`` (int8 (n, n), row = y, column = x; -1 unknown,
         0 free, 100 occupied), ``origin`` (lower corner [m]) and ``resolution`` [m]; None with
         navigation off."""
+    def walkers(self) -> dict[str, tuple[float, float]]:
+        """The social walkers where they are now: name -> (x, y) [m]."""
     def memberships(self) -> dict[str, Any]:
         """The membership functions of the last cycle."""
 

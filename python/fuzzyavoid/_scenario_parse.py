@@ -14,6 +14,7 @@ from .scenario import (
     ArmSpec,
     CircleSpec,
     ControllerSpec,
+    CrowdSpec,
     MotionSpec,
     NavigationSpec,
     Obstacle,
@@ -46,6 +47,15 @@ def _parse_scenario(d: Mapping[str, Any], source: str) -> Scenario:
     return scenario_of_view(v, source)
 
 
+def obstacle_of_view(o: dict[str, Any]) -> Obstacle:
+    """The typed obstacle of one of the native parser's obstacle dicts."""
+    o = dict(o)
+    for k in ("points", "waypoints"):
+        if k in o:
+            o[k] = tuple(tuple(p) for p in o[k])
+    return Obstacle(**o)
+
+
 def scenario_of_view(v: dict[str, Any], source: str) -> Scenario:
     """The typed scenario of the native parser's dict."""
     r = v["robot"]
@@ -59,14 +69,8 @@ def scenario_of_view(v: dict[str, Any], source: str) -> Scenario:
         )
     c = dict(v["controller"])
     c["departures"] = tuple((k, on) for k, on in c["departures"])
-    obstacles = []
-    for o in v["obstacles"]:
-        o = dict(o)
-        if "points" in o:
-            o["points"] = tuple(tuple(p) for p in o["points"])
-        if "waypoints" in o:
-            o["waypoints"] = tuple(tuple(p) for p in o["waypoints"])
-        obstacles.append(Obstacle(**o))
+    obstacles = [obstacle_of_view(o) for o in v["obstacles"]]
+    crowd = None if v["crowd"] is None else CrowdSpec.from_view(v["crowd"])
     return Scenario(
         name=v["name"],
         description=v["description"],
@@ -81,6 +85,7 @@ def scenario_of_view(v: dict[str, Any], source: str) -> Scenario:
         goal=tuple(v["goal"]),
         tolerance=v["tolerance"],
         waypoints=tuple(tuple(w) for w in v["waypoints"]),
+        crowd=crowd,
         max_time=v["max_time"],
         stuck_window=v["stuck_window"],
         stuck_distance=v["stuck_distance"],

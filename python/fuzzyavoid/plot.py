@@ -13,6 +13,7 @@ turn rate; the minimum clearances are written in the title and legend.
 
 from __future__ import annotations
 
+import dataclasses
 import math
 from collections.abc import Sequence
 from pathlib import Path
@@ -146,6 +147,28 @@ def _draw_obstacle(ax: Axes, o: Obstacle, *, alpha: float = 1.0, color: Any = No
         ax.plot(
             pts[:, 0], pts[:, 1], color=_WALL, lw=2.5, alpha=alpha, zorder=2, solid_capstyle="butt"
         )
+
+
+def moving_obstacles(
+    scenario: Scenario, result: Result
+) -> list[tuple[Obstacle, np.ndarray | None]]:
+    """The obstacles that move in ``result``'s run of ``scenario`` (its crowd's walkers too),
+    each with its track: the rows of ``result.walkers`` for a social walker, None for one the
+    time places (:meth:`~fuzzyavoid.scenario.Obstacle.at`)."""
+    return [
+        (o, result.walkers.get(o.name) if o.behavior == "social" else None)
+        for o in (*scenario.obstacles, *scenario.crowd_walkers())
+        if o.moving
+    ]
+
+
+def placed(o: Obstacle, track: np.ndarray | None, row: int, t: float) -> Obstacle:
+    """``o`` where it is at trajectory row ``row`` (time ``t`` [s]): on its ``track`` when it
+    has one (:func:`moving_obstacles`), else at ``o.at(t)``."""
+    if track is None or not len(track):
+        return o.at(t)
+    x, y = track[min(row, len(track) - 1)]
+    return dataclasses.replace(o, center=(float(x), float(y)))
 
 
 #: Worlds with more obstacles than this get labels only on the closest ones ...
@@ -358,13 +381,13 @@ def plot_trajectory(
     norm = Normalize(vmin=0.0, vmax=max(t_end, 1e-6))
     cmap = colormaps["viridis"]
     rows = _snapshot_rows(traj, every)
+    movers = moving_obstacles(scenario, result)
     for i in rows:
         t = float(traj[i, 0])
         color = cmap(norm(t))
         draw_robot(ax, circles, traj[i, 1:4], color=color, lw=1.0, alpha=0.9)
-        for o in scenario.obstacles:
-            if o.moving:
-                _draw_obstacle(ax, o.at(t), alpha=0.45, color=color)
+        for o, track in movers:
+            _draw_obstacle(ax, placed(o, track, i, t), alpha=0.45, color=color)
     drew_rays = bool(traj.size) and want_rays(rays, scenario.sensor.beams)
     if drew_rays:
         last = ScanReplay(scenario, mode=result.mode).at(len(traj) - 1)

@@ -79,6 +79,7 @@ from ._core import (
     parse_scenario,
 )
 from ._polygons import Point, _inside_polygon, _segment_distance
+from ._scenario_crowd import CrowdSpec
 from ._scenario_table import ScenarioError, _deg, _dump_toml
 
 if sys.version_info >= (3, 11):
@@ -90,6 +91,7 @@ __all__ = [
     "ArmSpec",
     "CircleSpec",
     "ControllerSpec",
+    "CrowdSpec",
     "MotionSpec",
     "OBSTACLE_KINDS",
     "Obstacle",
@@ -324,7 +326,10 @@ class Obstacle:
     """One obstacle, world frame, metres and radians.
 
     ``circle``: ``center``, ``radius``, optional constant ``velocity`` [m/s], or ``waypoints``
-    walked at ``speed`` [m/s] from the first (its ``center``), round again with ``loop``;
+    walked at ``speed`` [m/s] from the first (its ``center``), round again with ``loop``: along
+    the legs blind to everything (``behavior = "route"``) or, ``"social"``, toward each in turn
+    moved by the social force model (its place is then the simulator's state:
+    ``Result.walkers``);
     ``box``: ``center``, ``size`` (full extents), ``angle``;
     ``polygon`` (closed, simple), ``polyline`` (open chain) and ``segment``: ``points``.
     """
@@ -340,6 +345,7 @@ class Obstacle:
     waypoints: tuple[Point, ...] = ()
     speed: float | None = None
     loop: bool = False
+    behavior: str = "route"
 
     @property
     def moving(self) -> bool:
@@ -355,7 +361,9 @@ class Obstacle:
 
     def at(self, t: float) -> Obstacle:
         """The obstacle at time ``t`` [s] (moved by its velocity or along its route; itself
-        when static)."""
+        when static, and for a social walker, whose place only the simulation knows)."""
+        if self.behavior == "social":
+            return self
         if self.waypoints and self.speed is not None:
             from ._core import route_position
 
@@ -408,6 +416,7 @@ class Obstacle:
                 d["waypoints"] = [list(p) for p in self.waypoints]
                 d["speed"] = self.speed
                 d["loop"] = self.loop
+                d["behavior"] = self.behavior
         elif self.kind == "box":
             d["center"] = self.center
             d["size"] = self.size
@@ -443,6 +452,8 @@ class Scenario:
     tolerance: float = _D["tolerance"]
     #: Points to pass, in order, before the goal (world frame [m]; ``[goal] waypoints``).
     waypoints: tuple[Point, ...] = ()
+    #: Social walkers spawned at random (``[crowd]``; :meth:`crowd_walkers`); None: none.
+    crowd: CrowdSpec | None = None
     max_time: float = _D["max_time"]
     stuck_window: float = _D["stuck_window"]
     stuck_distance: float = _D["stuck_distance"]
@@ -536,7 +547,18 @@ class Scenario:
             "navigation": self.navigation.simulator_arg(self.controller.mode),
             "waypoints": [list(w) for w in self.waypoints] or None,
             "predict": self.controller.predict,
+            "crowd": None if self.crowd is None else self.crowd.to_dict(),
         }
+
+    def crowd_walkers(self) -> tuple[Obstacle, ...]:
+        """The social walkers of ``[crowd]`` at their start, named ``crowd <n>`` (none without
+        a crowd): the native parser spawns them as the simulator does, the same every time."""
+        if self.crowd is None:
+            return ()
+        from ._scenario_parse import _plain, obstacle_of_view
+
+        v = parse_scenario(_plain(self.to_dict()), self.source or "<scenario>")
+        return tuple(obstacle_of_view(o) for o in v["crowd_walkers"])
 
     # ---- writing
 
@@ -577,6 +599,8 @@ class Scenario:
                     od["speed"] = o.speed
                     if o.loop:
                         od["loop"] = True
+                    if o.behavior != "route":
+                        od["behavior"] = o.behavior
                 elif o.velocity is not None:
                     od["velocity"] = list(o.velocity)
             elif o.kind == "box":
@@ -651,6 +675,7 @@ class Scenario:
                 "recovery": self.navigation.recovery,
             },
             "obstacles": obstacles,
+            **({"crowd": self.crowd.to_dict()} if self.crowd is not None else {}),
             "start": {
                 "position": [self.start[0], self.start[1]],
                 "yaw_deg": _deg(self.start[2]),

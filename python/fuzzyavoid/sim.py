@@ -13,19 +13,24 @@ driven directly::
     sim = _core.Simulator(footprint, params, obstacles, start, goal, *, goal_tolerance=0.1,
                           max_time=120.0, dt=0.1, a_max=0.5, alpha_max=math.radians(60),
                           beams=1440, fov=2 * math.pi, range_max=4.0, noise_std=0.0, seed=0,
-                          stuck_window=10.0, stuck_distance=0.05)
+                          stuck_window=10.0, stuck_distance=0.05, crowd=None)
     sim.run() -> dict        # the keys of Result (trajectory as a (T, 7) array)
     sim.step() -> str        # one cycle: "running", "reached", "collided", "stuck", "timeout",
                              # "unreachable"
     sim.pose, sim.time, sim.outcome, sim.last_command, sim.scan(), sim.scan_angles(),
     sim.memberships()        # the last cycle's membership functions
 
-``start`` is ``(x, y, yaw)`` (radians), ``goal`` ``(x, y)``, both world frame. ``obstacles`` is
+``start`` is ``(x, y, yaw)`` (radians), ``goal`` ``(x, y)``, both world frame. ``crowd`` is
+None or the dict of a ``[crowd]`` table (:class:`~fuzzyavoid.scenario.CrowdSpec`), whose
+social walkers join the obstacles. ``obstacles`` is
 a list of dicts (world frame, metres, radians), each with ``"kind"`` and an optional
 ``"name"`` (the key of the per-obstacle clearance):
 
 - ``{"kind": "circle", "center": (x, y), "radius": r}``, optionally ``"velocity": (vx, vy)``
   (a moving circle, constant velocity; ``center`` is its position at t = 0);
+- ``{"kind": "circle", "radius": r, "waypoints": [(x, y), ...], "speed": v, "loop": False,
+  "behavior": "route"}``: a walker from the first waypoint to each next (``"social"``: moved by
+  the social force model; ``sim.walkers()`` gives where the social walkers are);
 - ``{"kind": "box", "center": (x, y), "size": (sx, sy), "angle": a}`` (full extents, rotated
   by ``a`` about its centre);
 - ``{"kind": "polygon", "points": [(x, y), ...]}`` (closed, simple; convex or not);
@@ -106,6 +111,7 @@ _SIM_ARG_KEYS: dict[str, str] = {
     "safety": "safety",
     "navigation": "navigation",
     "waypoints": "goal.waypoints",
+    "crowd": "crowd",
     "stuck_window": "run.stuck_window",
     "stuck_distance": "run.stuck_distance",
 }
@@ -151,6 +157,8 @@ class Result:
     #: at the end, as ``Simulator.navigation_grid()``) and ``carrots`` (the point steered to
     #: in each cycle, (T, 2) [m]); None without it.
     navigation: dict[str, Any] | None = field(default=None, repr=False)
+    #: Each social walker's centre at each row of the trajectory, by name ((T, 2) [m]).
+    walkers: dict[str, np.ndarray] = field(default_factory=dict, repr=False)
 
     @classmethod
     def from_sim(
@@ -185,6 +193,10 @@ class Result:
             min_speed_limit=float(d.get("min_speed_limit", math.inf)),
             recoveries=int(d.get("recoveries", 0)),
             navigation=navigation,
+            walkers={
+                str(k): np.asarray(v, dtype=float).reshape(-1, 2)
+                for k, v in dict(d.get("walkers", {})).items()
+            },
         )
 
     def column(self, name: str) -> np.ndarray:

@@ -29,6 +29,8 @@ from .plot import (
     draw_navigation,
     draw_robot,
     draw_world,
+    moving_obstacles,
+    placed,
 )
 from .rays import ScanReplay, draw_rays, want_rays
 from .scenario import Scenario
@@ -101,7 +103,7 @@ def _frames(
     fig = _figure(9.0, min(max(9.0 * aspect + 0.8, 2.5), 8.0))
     ax = fig.add_subplot()
     static = [o for o in scenario.obstacles if not o.moving]
-    moving = [o for o in scenario.obstacles if o.moving]
+    moving = moving_obstacles(scenario, result)
     nav = result.navigation
     carrots = _no_points() if nav is None else np.asarray(nav.get("carrots", _no_points()))
     if nav is not None:
@@ -131,9 +133,9 @@ def _frames(
         if scans is not None:
             dynamic += draw_rays(ax, scans.at(i), scenario.sensor.range_max)
         dynamic += draw_robot(ax, circles, traj[i, 1:4], color=_PATH, lw=1.5)
-        for o in moving:
+        for o, track in moving:
             before = len(ax.patches)
-            _draw_obstacle(ax, o.at(t), color="#e08030")
+            _draw_obstacle(ax, placed(o, track, i, t), color="#e08030")
             dynamic += list(ax.patches[before:])
         speed = math.hypot(float(traj[i, 4]), float(traj[i, 5]))
         title.set_text(

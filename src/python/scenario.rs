@@ -6,7 +6,7 @@
 use super::nav::nav_dict;
 use super::safety::safety_dict;
 use crate::scenario::{Robot, Scenario, ScenarioError, DEPARTURES, KINDS, TOP_KEYS};
-use crate::sim::ObstacleShape;
+use crate::sim::{Obstacle, ObstacleShape};
 use crate::Side;
 use pyo3::exceptions::PyValueError;
 use pyo3::prelude::*;
@@ -81,6 +81,46 @@ fn to_toml(obj: &Bound<'_, PyAny>, path: &str) -> PyResult<Value> {
 
 fn pair<'py>(py: Python<'py>, p: [f64; 2]) -> PyResult<Bound<'py, PyTuple>> {
     PyTuple::new(py, p)
+}
+
+/// One obstacle as the dict that `fuzzyavoid.scenario.Obstacle` is built from.
+fn obstacle_dict<'py>(py: Python<'py>, o: &Obstacle) -> PyResult<Bound<'py, PyDict>> {
+    let od = PyDict::new(py);
+    od.set_item("name", &o.name)?;
+    od.set_item("kind", o.shape.kind())?;
+    match &o.shape {
+        ObstacleShape::Circle { center, radius } => {
+            od.set_item("center", pair(py, *center)?)?;
+            od.set_item("radius", radius)?;
+            if o.velocity != [0.0, 0.0] {
+                od.set_item("velocity", pair(py, o.velocity)?)?;
+            }
+            if let Some(r) = &o.route {
+                let pts: Vec<_> = r.waypoints().iter().map(|p| (p[0], p[1])).collect();
+                od.set_item("waypoints", pts)?;
+                od.set_item("speed", r.speed())?;
+                od.set_item("loop", r.looped())?;
+                od.set_item("behavior", o.behavior.as_str())?;
+            }
+        }
+        ObstacleShape::Box {
+            center,
+            size,
+            angle,
+        } => {
+            od.set_item("center", pair(py, *center)?)?;
+            od.set_item("size", pair(py, *size)?)?;
+            od.set_item("angle", angle)?;
+        }
+        ObstacleShape::Polygon { points } | ObstacleShape::Polyline { points } => {
+            let pts: Vec<_> = points.iter().map(|p| (p[0], p[1])).collect();
+            od.set_item("points", pts)?;
+        }
+        ObstacleShape::Segment { a, b } => {
+            od.set_item("points", vec![(a[0], a[1]), (b[0], b[1])])?;
+        }
+    }
+    Ok(od)
 }
 
 /// The scenario as the dict that `fuzzyavoid.Scenario` is built from (SI units, radians).
@@ -163,43 +203,29 @@ fn view<'py>(py: Python<'py>, s: &Scenario) -> PyResult<Bound<'py, PyDict>> {
     d.set_item("navigation", nav)?;
     let obstacles = PyList::empty(py);
     for o in &s.obstacles {
-        let od = PyDict::new(py);
-        od.set_item("name", &o.name)?;
-        od.set_item("kind", o.shape.kind())?;
-        match &o.shape {
-            ObstacleShape::Circle { center, radius } => {
-                od.set_item("center", pair(py, *center)?)?;
-                od.set_item("radius", radius)?;
-                if o.velocity != [0.0, 0.0] {
-                    od.set_item("velocity", pair(py, o.velocity)?)?;
-                }
-                if let Some(r) = &o.route {
-                    let pts: Vec<_> = r.waypoints().iter().map(|p| (p[0], p[1])).collect();
-                    od.set_item("waypoints", pts)?;
-                    od.set_item("speed", r.speed())?;
-                    od.set_item("loop", r.looped())?;
-                }
-            }
-            ObstacleShape::Box {
-                center,
-                size,
-                angle,
-            } => {
-                od.set_item("center", pair(py, *center)?)?;
-                od.set_item("size", pair(py, *size)?)?;
-                od.set_item("angle", angle)?;
-            }
-            ObstacleShape::Polygon { points } | ObstacleShape::Polyline { points } => {
-                let pts: Vec<_> = points.iter().map(|p| (p[0], p[1])).collect();
-                od.set_item("points", pts)?;
-            }
-            ObstacleShape::Segment { a, b } => {
-                od.set_item("points", vec![(a[0], a[1]), (b[0], b[1])])?;
-            }
-        }
-        obstacles.append(od)?;
+        obstacles.append(obstacle_dict(py, o)?)?;
     }
     d.set_item("obstacles", obstacles)?;
+    let crowd = match &s.crowd {
+        None => None,
+        Some(c) => {
+            let cd = PyDict::new(py);
+            cd.set_item("count", c.count)?;
+            cd.set_item("area", PyTuple::new(py, c.area)?)?;
+            cd.set_item("speed", pair(py, c.speed)?)?;
+            cd.set_item("radius", c.radius)?;
+            cd.set_item("seed", c.seed)?;
+            cd.set_item("waypoints", c.waypoints)?;
+            cd.set_item("loop", c.looped)?;
+            Some(cd)
+        }
+    };
+    d.set_item("crowd", crowd)?;
+    let walkers = PyList::empty(py);
+    for o in s.crowd_walkers().map_err(scenario_error)? {
+        walkers.append(obstacle_dict(py, &o)?)?;
+    }
+    d.set_item("crowd_walkers", walkers)?;
     d.set_item("start", (s.start[0], s.start[1], s.start[2]))?;
     let e = &s.episode;
     d.set_item("goal", (e.goal[0], e.goal[1]))?;

@@ -4,12 +4,13 @@ use super::nav::{grid_dict, nav_config, nav_dict, path_array};
 use super::safety::{interventions_dict, PySafety};
 use super::{
     a_footprint_req, a_params_req, a_safety, bool_arg, int_arg, memberships_dict, named_args, pair,
-    real_arg, triple, u64_arg, value_error, PyCommand, PyFootprint, PyParams,
+    real_arg, str_arg, triple, u64_arg, value_error, PyCommand, PyFootprint, PyParams,
 };
 use crate::nav::NavConfig;
+use crate::scenario::CROWD_KEYS;
 use crate::sim::{
-    EpisodeConfig, EpisodeResult, LidarConfig, MotionConfig, Obstacle, ObstacleShape, Route,
-    Simulation, World,
+    Behavior, Crowd, EpisodeConfig, EpisodeResult, LidarConfig, MotionConfig, Obstacle,
+    ObstacleShape, Route, Simulation, World,
 };
 use crate::{Controller, Error};
 use numpy::{PyArray1, PyArray2};
@@ -88,7 +89,27 @@ fn obstacle(i: usize, item: &Bound<'_, PyAny>) -> PyResult<Obstacle> {
             None => false,
         };
         let route = Route::new(pts, speed, looped).map_err(named)?;
-        return Obstacle::walking(name, radius, route).map_err(named);
+        return match d.get_item("behavior")? {
+            None => Obstacle::walking(name, radius, route),
+            Some(b) => {
+                let b = str_arg(&b, &format!("{at}.behavior"))?;
+                match Behavior::from_name(&b) {
+                    Some(Behavior::Social) => Obstacle::social(name, radius, route),
+                    Some(Behavior::Route) => Obstacle::walking(name, radius, route),
+                    None => {
+                        return Err(PyValueError::new_err(format!(
+                            "{at}.behavior: must be \"route\" or \"social\", got \"{b}\""
+                        )))
+                    }
+                }
+            }
+        }
+        .map_err(named);
+    }
+    if d.contains("behavior")? {
+        return Err(PyValueError::new_err(format!(
+            "{at}.behavior: only with waypoints"
+        )));
     }
     let shape = match kind.as_str() {
         "circle" => ObstacleShape::Circle {
@@ -141,6 +162,63 @@ fn obstacle(i: usize, item: &Bound<'_, PyAny>) -> PyResult<Obstacle> {
     }
 }
 
+/// The `crowd` argument: a dict of the keys of `[crowd]` (`count`, `area`, `speed` required);
+/// errors name `crowd.<key>`.
+fn crowd_arg(obj: Option<&Bound<'_, PyAny>>) -> PyResult<Option<Crowd>> {
+    let Some(obj) = obj.filter(|o| !o.is_none()) else {
+        return Ok(None);
+    };
+    let d = obj
+        .cast::<PyDict>()
+        .map_err(|_| PyTypeError::new_err("crowd: expected a dict or None"))?;
+    let mut c = Crowd::new(0, [0.0; 4], [0.0; 2]);
+    for k in ["count", "area", "speed"] {
+        key(d, k, "crowd")?;
+    }
+    for (k, v) in d.iter() {
+        let k: String = k
+            .extract()
+            .map_err(|_| PyTypeError::new_err("crowd: keys must be str"))?;
+        let name = format!("crowd.{k}");
+        let count = |v: &Bound<'_, PyAny>| -> PyResult<usize> {
+            let n = int_arg(v, &name)?;
+            let check = if k == "count" {
+                Crowd::check_count(n)
+            } else {
+                Crowd::check_waypoints(n)
+            };
+            check.map_err(|e| PyValueError::new_err(format!("crowd.{e}")))?;
+            Ok(n as usize)
+        };
+        match k.as_str() {
+            "count" => c.count = count(&v)?,
+            "waypoints" => c.waypoints = count(&v)?,
+            "area" => {
+                c.area = v.extract::<[f64; 4]>().map_err(|_| {
+                    PyTypeError::new_err(format!(
+                        "{name}: expected (xmin, ymin, xmax, ymax) numbers"
+                    ))
+                })?
+            }
+            "speed" => c.speed = pair(&v, &name)?,
+            "radius" => c.radius = real_arg(&v, &name)?,
+            "seed" => c.seed = u64_arg(&v, &name)?,
+            "loop" => c.looped = bool_arg(&v, &name)?,
+            _ => {
+                let mut ok = CROWD_KEYS.to_vec();
+                ok.sort_unstable();
+                return Err(PyValueError::new_err(format!(
+                    "{name}: unknown key; allowed keys: {}",
+                    ok.join(", ")
+                )));
+            }
+        }
+    }
+    c.validate()
+        .map_err(|e| PyValueError::new_err(format!("crowd.{e}")))?;
+    Ok(Some(c))
+}
+
 fn result_dict<'py>(py: Python<'py>, r: &EpisodeResult) -> PyResult<Bound<'py, PyDict>> {
     let d = PyDict::new(py);
     d.set_item("outcome", r.outcome.as_str())?;
@@ -179,6 +257,17 @@ fn result_dict<'py>(py: Python<'py>, r: &EpisodeResult) -> PyResult<Bound<'py, P
         PyArray2::from_vec2(py, &rows).expect("rows have 7 columns")
     };
     d.set_item("trajectory", traj)?;
+    let walkers = PyDict::new(py);
+    for (name, track) in &r.walkers {
+        let rows: Vec<Vec<f64>> = track.iter().map(|p| p.to_vec()).collect();
+        let a = if rows.is_empty() {
+            PyArray2::<f64>::zeros(py, [0, 2], false)
+        } else {
+            PyArray2::from_vec2(py, &rows).expect("rows have 2 columns")
+        };
+        walkers.set_item(name, a)?;
+    }
+    d.set_item("walkers", walkers)?;
     Ok(d)
 }
 
@@ -199,7 +288,7 @@ impl PySimulator {
                         beams=1440, fov=std::f64::consts::TAU, range_max=4.0, noise_std=0.0,
                         seed=0, stuck_window=10.0, stuck_distance=0.05, dropout=0.0,
                         blackout=None, safety=None, navigation=None, waypoints=None,
-                        predict=false))]
+                        predict=false, crowd=None))]
     #[allow(clippy::too_many_arguments)]
     fn new(
         #[pyo3(from_py_with = a_footprint_req)] footprint: PyRef<'_, PyFootprint>,
@@ -225,6 +314,7 @@ impl PySimulator {
         navigation: Option<&Bound<'_, PyAny>>,
         waypoints: Option<&Bound<'_, PyAny>>,
         #[pyo3(from_py_with = s_predict)] predict: bool,
+        crowd: Option<&Bound<'_, PyAny>>,
     ) -> PyResult<Self> {
         let navigation = nav_config(navigation)?;
         let mut route = Vec::new();
@@ -252,10 +342,16 @@ impl PySimulator {
                 "beams: must be >= 1, got {beams}"
             )));
         }
-        let world = World::new(obs).map_err(value_error)?;
         let start = triple(start, "start")?;
         let goal = pair(goal, "goal")?;
         let fp = footprint.inner.clone();
+        if let Some(c) = crowd_arg(crowd)? {
+            let walkers = c
+                .spawn(&obs, &fp, start, goal)
+                .map_err(|e| PyValueError::new_err(format!("crowd.{e}")))?;
+            obs.extend(walkers);
+        }
+        let world = World::new(obs).map_err(value_error)?;
         let safety = safety.map(|s| s.inner).unwrap_or_default();
         let ctrl =
             Controller::with_safety(fp.clone(), params.inner, safety).map_err(value_error)?;
@@ -383,6 +479,16 @@ impl PySimulator {
             .transpose()
     }
 
+    /// The social walkers where they are now: name -> (x, y) \[m\], world frame.
+    fn walkers<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyDict>> {
+        let w = self.inner.world();
+        let d = PyDict::new(py);
+        for (i, p) in w.walkers() {
+            d.set_item(&w.obstacles()[i].name, (p[0], p[1]))?;
+        }
+        Ok(d)
+    }
+
     /// The membership functions of the last cycle (as `Controller.memberships()`).
     fn memberships<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyDict>> {
         let c = self.inner.controller();
@@ -415,5 +521,13 @@ pub(crate) fn register(m: &Bound<'_, PyModule>) -> PyResult<()> {
         "NAVIGATION_DEFAULTS",
         nav_dict(m.py(), &NavConfig::DEFAULT)?,
     )?;
+    // and the crowd's
+    let c = Crowd::new(1, [0.0; 4], [1.0; 2]);
+    let crowd = PyDict::new(m.py());
+    crowd.set_item("radius", c.radius)?;
+    crowd.set_item("seed", c.seed)?;
+    crowd.set_item("waypoints", c.waypoints)?;
+    crowd.set_item("loop", c.looped)?;
+    m.add("CROWD_DEFAULTS", crowd)?;
     Ok(())
 }

@@ -31,7 +31,7 @@ mod obstacles;
 mod parse;
 mod table;
 
-pub use obstacles::KINDS;
+pub use obstacles::{CROWD_KEYS, KINDS};
 pub use parse::{DEPARTURES, TOP_KEYS};
 
 use crate::controller::Controller;
@@ -40,7 +40,7 @@ use crate::footprint::{Arm, Circle, Footprint, Side};
 use crate::nav::NavConfig;
 use crate::params::{Mode, Params};
 use crate::safety::{MotionLimits, SafetyConfig};
-use crate::sim::{EpisodeConfig, LidarConfig, Obstacle, Simulation, World};
+use crate::sim::{Crowd, EpisodeConfig, LidarConfig, Obstacle, Simulation, World};
 use std::path::Path;
 
 /// A scenario that cannot be used: a file that cannot be read, text that is not TOML, a missing,
@@ -71,6 +71,12 @@ impl ScenarioError {
     pub fn with_source(mut self, source: impl Into<String>) -> Self {
         self.source = source.into();
         self
+    }
+
+    /// An error of [`World::new`], at the key path it names (`obstacles[2].waypoints`).
+    fn world(e: Error) -> Self {
+        let Error::InvalidArgument { name, reason } = e;
+        ScenarioError::new(name, reason)
     }
 
     /// The error of a crate call, at `key` (its argument name, prefixed by `section.` unless
@@ -222,6 +228,9 @@ pub struct Scenario {
     pub navigation: NavConfig,
     /// The world, each obstacle named (`"<kind> <n>"` when the file names none).
     pub obstacles: Vec<Obstacle>,
+    /// `[crowd]`: social walkers spawned at random among the obstacles
+    /// ([`Scenario::crowd_walkers`]); none without it.
+    pub crowd: Option<Crowd>,
     /// Start pose `(x, y, yaw)`, world frame, yaw in radians.
     pub start: [f64; 3],
     /// Goal, tolerance, time limit and stuck rule (`[goal]`, `[run]`).
@@ -296,9 +305,30 @@ impl Scenario {
             .map_err(|e| ScenarioError::native(e, "robot"))
     }
 
-    /// The world of the obstacles.
+    /// The world of the obstacles and the crowd's walkers.
     pub fn world(&self) -> Result<World, ScenarioError> {
-        World::new(self.obstacles.clone()).map_err(|e| ScenarioError::native(e, "obstacles"))
+        let mut all = self.obstacles.clone();
+        all.extend(self.crowd_walkers()?);
+        World::new(all).map_err(ScenarioError::world)
+    }
+
+    /// The social walkers of `[crowd]` (none without it), spawned among the obstacles for the
+    /// footprint's start and the goal ([`Crowd::spawn`]); the same every time. Errors name the
+    /// key of `[crowd]` (`crowd.count: found no start point ...`).
+    pub fn crowd_walkers(&self) -> Result<Vec<Obstacle>, ScenarioError> {
+        let Some(c) = &self.crowd else {
+            return Ok(Vec::new());
+        };
+        c.spawn(
+            &self.obstacles,
+            &self.footprint()?,
+            self.start,
+            self.episode.goal,
+        )
+        .map_err(|e| {
+            let Error::InvalidArgument { name, reason } = e;
+            ScenarioError::new(format!("crowd.{name}"), reason)
+        })
     }
 
     /// The controller of the scenario (footprint, parameters, safety layer); `mode` overrides

@@ -1,15 +1,24 @@
-//! `[[obstacles]]`: each table to a named, checked [`Obstacle`] of the simulator's world.
+//! `[[obstacles]]`: each table to a named, checked [`Obstacle`] of the simulator's world; and
+//! `[crowd]`, the social walkers spawned at random ([`Crowd`]).
 
-use super::table::{as_string, err, pair, positive, type_name, Res, Table};
+use super::table::{as_string, err, numbers, pair, positive, type_name, Res, Table};
 use super::ScenarioError;
-use crate::sim::{Behavior, Obstacle, ObstacleShape, Route};
+use crate::sim::{Behavior, Crowd, Obstacle, ObstacleShape, Route};
 use toml::Value;
 
 /// The obstacle kinds of `[[obstacles]]`, and the keys each takes besides `name` and `kind`.
 pub const KINDS: [(&str, &[&str]); 5] = [
     (
         "circle",
-        &["center", "radius", "velocity", "waypoints", "speed", "loop"],
+        &[
+            "center",
+            "radius",
+            "velocity",
+            "waypoints",
+            "speed",
+            "loop",
+            "behavior",
+        ],
     ),
     ("box", &["center", "size", "angle", "angle_deg"]),
     ("polygon", &["points"]),
@@ -86,6 +95,7 @@ fn obstacle(mut t: Table) -> Res<Obstacle> {
         ScenarioError::new(t.key(key), reason)
     };
     let mut route = None;
+    let mut behavior = Behavior::Route;
     let (shape, velocity) = match *kind {
         "circle" if t.has("waypoints") => {
             // a walker: from its first waypoint, at `speed`, round again with `loop`
@@ -110,13 +120,20 @@ fn obstacle(mut t: Table) -> Res<Obstacle> {
             }
             let speed = t.number_req("speed")?;
             let looped = t.boolean("loop", false)?;
+            let b = t.string("behavior", Behavior::Route.as_str())?;
+            behavior = Behavior::from_name(&b).ok_or_else(|| {
+                err(
+                    t.key("behavior"),
+                    format!("must be \"route\" or \"social\", got \"{b}\""),
+                )
+            })?;
             let r = Route::new(pts, speed, looped).map_err(|e| native(&t, e))?;
             let center = r.waypoints()[0];
             route = Some(r);
             (ObstacleShape::Circle { center, radius }, [0.0, 0.0])
         }
         "circle" => {
-            for k in ["speed", "loop"] {
+            for k in ["speed", "loop", "behavior"] {
                 if t.has(k) {
                     return Err(err(t.key(k), "only with waypoints"));
                 }
@@ -206,8 +223,66 @@ fn obstacle(mut t: Table) -> Res<Obstacle> {
         shape,
         velocity,
         route,
-        behavior: Behavior::Route,
+        behavior,
     };
     o.validate().map_err(|e| native(&t, e))?;
     Ok(o)
+}
+
+/// The keys of `[crowd]`.
+pub const CROWD_KEYS: [&str; 7] = [
+    "count",
+    "area",
+    "speed",
+    "radius",
+    "seed",
+    "waypoints",
+    "loop",
+];
+
+/// `[crowd]`: `count`, `area` and `speed` required, the rest [`Crowd::new`]'s defaults; checked
+/// by [`Crowd::validate`] (whether the walkers find their places is checked across the tables,
+/// once the start and the goal are known).
+pub(super) fn crowd(mut t: Table) -> Res<Crowd> {
+    let d = Crowd::new(1, [0.0, 0.0, 1.0, 1.0], [1.0, 1.0]);
+    let named = |t: &Table, e: crate::Error| {
+        let crate::Error::InvalidArgument { name, reason } = e;
+        ScenarioError::new(t.key(&name), reason)
+    };
+    for k in ["count", "area", "speed"] {
+        if !t.has(k) {
+            return Err(err(t.key(k), "missing"));
+        }
+    }
+    let count = t.integer("count", 0)?;
+    Crowd::check_count(count).map_err(|e| named(&t, e))?;
+    let area = numbers(
+        t.required("area")?,
+        &t.key("area"),
+        "[xmin, ymin, xmax, ymax]",
+    )?;
+    let speed = numbers(t.required("speed")?, &t.key("speed"), "[lo, hi]")?;
+    let radius = t.number("radius", d.radius)?;
+    let seed = t.integer("seed", d.seed as i64)?;
+    if seed < 0 {
+        return Err(err(
+            t.key("seed"),
+            format!("must be in 0..2**63-1, got {seed}"),
+        ));
+    }
+    let waypoints = t.integer("waypoints", d.waypoints as i64)?;
+    Crowd::check_waypoints(waypoints).map_err(|e| named(&t, e))?;
+    let looped = t.boolean("loop", d.looped)?;
+    t.finish_with(&CROWD_KEYS, "")?;
+    let c = Crowd {
+        count: count as usize,
+        area,
+        speed,
+        radius,
+        seed: seed as u64,
+        waypoints: waypoints as usize,
+        looped,
+    };
+    c.validate().map_err(|e| named(&t, e))?;
+    Ok(c)
 }

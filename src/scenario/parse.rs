@@ -2,7 +2,7 @@
 //! `docs/scenario-format.md`, then the checks across tables (the parameters against the
 //! footprint, the start and the goal against the obstacles).
 
-use super::obstacles::obstacles;
+use super::obstacles::{crowd, obstacles};
 use super::table::{
     as_string, check, err, fmt_f, fmt_g, non_negative, pair, positive, type_name, Res, Table,
 };
@@ -12,12 +12,12 @@ use crate::footprint::{Arm, Circle, Side};
 use crate::nav::{NavConfig, Navigator};
 use crate::params::{Departures, Mode, Params};
 use crate::safety::{GovernorConfig, MotionLimits, SafetyConfig};
-use crate::sim::{EpisodeConfig, LidarConfig};
+use crate::sim::{EpisodeConfig, LidarConfig, World};
 use std::f64::consts::TAU;
 use toml::Value;
 
 /// The top-level keys of a scenario file.
-pub const TOP_KEYS: [&str; 12] = [
+pub const TOP_KEYS: [&str; 13] = [
     "name",
     "description",
     "robot",
@@ -27,6 +27,7 @@ pub const TOP_KEYS: [&str; 12] = [
     "safety",
     "navigation",
     "obstacles",
+    "crowd",
     "start",
     "goal",
     "run",
@@ -65,6 +66,11 @@ pub(super) fn scenario(d: &toml::Table, source: &str) -> Res<Scenario> {
     }
     let items = top.array("obstacles")?;
     let obstacles = obstacles(items)?;
+    let crowd = if top.has("crowd") {
+        Some(crowd(top.table("crowd")?)?)
+    } else {
+        None
+    };
     if !top.has("start") {
         return Err(err("start", "missing"));
     }
@@ -106,6 +112,7 @@ pub(super) fn scenario(d: &toml::Table, source: &str) -> Res<Scenario> {
         planner,
         navigation,
         obstacles,
+        crowd,
         start,
         episode,
         waypoints,
@@ -113,6 +120,8 @@ pub(super) fn scenario(d: &toml::Table, source: &str) -> Res<Scenario> {
     };
     check_native(&s)?;
     check_start_goal(&s)?;
+    // the crowd finds its places among the obstacles, clear of the start and the goal
+    s.crowd_walkers()?;
     Ok(s)
 }
 
@@ -533,9 +542,9 @@ fn check_native(s: &Scenario) -> Res<()> {
 }
 
 /// The start footprint must not overlap an obstacle; the goal and the waypoints must not lie
-/// inside one (or on a wall).
+/// inside one (or on a wall). (The crowd's walkers keep clear of them by construction.)
 fn check_start_goal(s: &Scenario) -> Res<()> {
-    let world = s.world()?;
+    let world = World::new(s.obstacles.clone()).map_err(ScenarioError::world)?;
     let fp = s.footprint()?;
     let [x, y, yaw] = s.start;
     let (si, c) = yaw.sin_cos();

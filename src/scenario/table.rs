@@ -98,31 +98,37 @@ pub(super) fn number(v: &Value, key: &str) -> Res<f64> {
 
 /// An `[x, y]` array of two finite numbers.
 pub(super) fn pair(v: &Value, key: &str) -> Res<[f64; 2]> {
+    numbers(v, key, "[x, y]")
+}
+
+/// An array of `N` finite numbers; `shape` names them in the error (`[lo, hi]`).
+pub(super) fn numbers<const N: usize>(v: &Value, key: &str, shape: &str) -> Res<[f64; N]> {
     let a = match v {
         Value::Array(a) => a,
         other => {
             return Err(err(
                 key,
                 format!(
-                    "expected an array [x, y] of 2 numbers, got {}",
+                    "expected an array {shape} of {N} numbers, got {}",
                     type_name(other)
                 ),
             ))
         }
     };
-    if a.len() != 2 {
+    if a.len() != N {
         return Err(err(
             key,
             format!(
-                "expected an array [x, y] of 2 numbers, got {} elements",
+                "expected an array {shape} of {N} numbers, got {} elements",
                 a.len()
             ),
         ));
     }
-    Ok([
-        number(&a[0], &format!("{key}[0]"))?,
-        number(&a[1], &format!("{key}[1]"))?,
-    ])
+    let mut out = [0.0; N];
+    for (j, x) in out.iter_mut().enumerate() {
+        *x = number(&a[j], &format!("{key}[{j}]"))?;
+    }
+    Ok(out)
 }
 
 /// `value` if `ok(value)`, else `<key>: must be <rule>, got <value>`. An angle (in radians) is

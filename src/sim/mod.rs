@@ -23,11 +23,13 @@
 //! ```
 
 mod builder;
+mod crowd;
 mod episode;
 mod lidar;
 mod world;
 
 pub use builder::SimulationBuilder;
+pub use crowd::{Crowd, KEEP_CLEAR, MAX_FILL, MAX_WALKERS, PLACEMENT_TRIES};
 pub use episode::{EpisodeConfig, EpisodeResult, Outcome, Sample, STUCK_EXCURSION};
 pub use lidar::{Gaussian, Lidar, LidarConfig, SplitMix64, MAX_BEAMS};
 pub use world::social;

@@ -23,6 +23,18 @@ pub fn rect(name: &str, x: [f64; 2], y: [f64; 2]) -> Obstacle {
     obstacle(name, ObstacleShape::from_ranges(x, y))
 }
 
+/// The walls of a square room, x and y in 0..`side`, as one closed polyline.
+pub fn room(name: &str, side: f64) -> Obstacle {
+    let points = vec![
+        [0.0, 0.0],
+        [side, 0.0],
+        [side, side],
+        [0.0, side],
+        [0.0, 0.0],
+    ];
+    obstacle(name, ObstacleShape::Polyline { points })
+}
+
 /// The paper-4.2 layout (`docs/ALGORITHM.md`, "Built-in scenarios").
 pub fn paper_42_world() -> World {
     World::new(vec![

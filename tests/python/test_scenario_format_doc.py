@@ -142,6 +142,7 @@ FULL: dict[str, Any] = {
     "safety": {"margin": 0.01},
     "navigation": {"planner": "grid"},
     "obstacles": [{"name": k, "kind": k, **v} for k, v in OBSTACLES.items()],
+    "crowd": {"count": 2, "area": [-8.0, -8.0, -5.0, -5.0], "speed": [0.5, 1.0]},
     "start": {"position": [0.0, 0.0], "yaw_deg": 0.0},
     "goal": {"position": [2.0, 0.0]},
     "run": {"max_time": 10.0},
@@ -191,6 +192,7 @@ TABLES: list[tuple[str, str, Path_, dict[str, Any]]] = [
         ("`[[obstacles]]`", f"obstacles, kind {k}", ("obstacles", i), FULL)
         for i, k in enumerate(OBSTACLES)
     ),
+    ("`[crowd]`", "crowd", ("crowd",), FULL),
     ("`[start]`", "start", ("start",), FULL),
     ("`[goal]`", "goal", ("goal",), FULL),
     ("`[run]`", "run", ("run",), FULL),
@@ -280,7 +282,8 @@ def test_what_to_dict_writes_is_accepted_and_documented() -> None:
     for base in (FULL, CIRCLES):
         d = Scenario.from_dict(base).to_dict()
         assert set(d) == set(_TOP_KEYS)
-        for table in ("robot", "controller", "motion", "sensor", "safety", "start", "goal", "run"):
+        tables = ("robot", "controller", "motion", "sensor", "safety", "crowd", "start", "goal")
+        for table in (*tables, "run"):
             assert set(d[table]) <= allowed_keys((table,), base), table
         for a in d["robot"].get("arms", []):
             assert set(a) <= arms
