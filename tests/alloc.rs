@@ -1,5 +1,6 @@
 //! A warm controller allocates nothing per step (`docs/ALGORITHM.md`, "Command and explain()"),
-//! proved with a counting global allocator (counting per thread). This file is its own test binary.
+//! nor do warm social walkers (`World::step_walkers`), proved with a counting global allocator
+//! (counting per thread). This file is its own test binary.
 
 mod common;
 use common::*;
@@ -141,4 +142,43 @@ fn warm_default_mode_steps_do_not_allocate() {
         virtual_points,
         "some scene must add the virtual points of D8"
     );
+}
+
+#[test]
+fn warm_social_walkers_do_not_allocate() {
+    use common::worlds::{rect, room};
+    use fuzzyavoid::sim::{Obstacle, Route, World};
+    let walker = |k: usize, pts: &[[f64; 2]]| {
+        let route = Route::new(pts.to_vec(), 1.0, true).unwrap();
+        Obstacle::social(format!("walker {k}"), 0.25, route).unwrap()
+    };
+    let mut world = World::new(vec![
+        room("walls", 10.0),
+        rect("table", [4.0, 6.0], [4.0, 5.0]),
+        walker(0, &[[1.0, 1.0], [9.0, 9.0]]),
+        walker(1, &[[9.0, 9.0], [1.0, 1.0]]),
+        walker(2, &[[1.0, 9.0], [9.0, 1.0], [5.0, 8.0]]),
+    ])
+    .unwrap();
+    let fp = arm_robot(45.0, 45.0);
+    let step = |world: &mut World, k: usize| {
+        let t = k as f64 * 0.1;
+        world.step_walkers(t, 0.1, &fp, [2.0 + 0.05 * t, 5.0, 0.0], [0.05, 0.0, 0.0]);
+    };
+    let start: Vec<[f64; 2]> = world.walkers().map(|(_, p)| p).collect();
+    step(&mut world, 0);
+    let before = allocations();
+    for k in 1..200 {
+        step(&mut world, k);
+    }
+    let after = allocations();
+    assert_eq!(
+        after - before,
+        0,
+        "{} allocations in 199 warm steps",
+        after - before
+    );
+    for ((_, p), q) in world.walkers().zip(&start) {
+        assert!((p[0] - q[0]).hypot(p[1] - q[1]) > 1.0, "the walkers walked");
+    }
 }

@@ -101,7 +101,7 @@ fn a_crowd_is_placed_clear_of_everything_and_walks_its_own_waypoints() {
     let mut world = World::new(all).unwrap();
     let before: Vec<[f64; 2]> = world.walkers().map(|(_, p)| p).collect();
     for k in 0..50 {
-        world.step_walkers(k as f64 * 0.1, 0.1, &fp, START, [0.0, 0.0]);
+        world.step_walkers(k as f64 * 0.1, 0.1, &fp, START, [0.0; 3]);
     }
     let moved = world
         .walkers()

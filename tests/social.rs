@@ -25,7 +25,7 @@ fn hypot(a: [f64; 2], b: [f64; 2]) -> f64 {
 fn walk(world: &mut World, fp: &Footprint, pose: [f64; 3], steps: usize) -> Vec<Vec<[f64; 2]>> {
     (0..steps)
         .map(|k| {
-            world.step_walkers(k as f64 * DT, DT, fp, pose, [0.0, 0.0]);
+            world.step_walkers(k as f64 * DT, DT, fp, pose, [0.0; 3]);
             world.walkers().map(|(_, p)| p).collect()
         })
         .collect()
@@ -191,7 +191,7 @@ fn a_social_walker_is_never_inside_a_static_obstacle() {
         } else {
             (9.0 - 8.0 * (phase - 1.0), -0.4)
         };
-        world.step_walkers(t, DT, &fp, [x, 3.6, 0.0], [vx, 0.0]);
+        world.step_walkers(t, DT, &fp, [x, 3.6, 0.0], [vx, 0.0, 0.0]);
         for (k, (_, q)) in world.walkers().enumerate() {
             let here = [q[0], q[1], 0.0];
             assert!(
@@ -231,7 +231,7 @@ fn a_walker_pressed_against_a_wall_by_the_robot_is_not_pushed_through_it() {
         for step in 0..100 {
             let t = step as f64 * DT;
             let x = 3.0 - 0.5 * t; // through x = 0 at t = 6 s
-            world.step_walkers(t, DT, &fp, [x, 0.0, 0.0], [-0.5, 0.0]);
+            world.step_walkers(t, DT, &fp, [x, 0.0, 0.0], [-0.5, 0.0, 0.0]);
             let (_, q) = world.walkers().next().unwrap();
             assert!(q[0] > 0.0, "pushed through the wall to {q:?} at {t} s");
             let gap = statics.min_distance(&person, [q[0], q[1], 0.0], 0.0);
@@ -319,6 +319,6 @@ fn a_social_walker_needs_a_route_and_a_clear_start() {
     assert_eq!(w.behavior, Behavior::Route);
     let mut world = World::new(vec![w]).unwrap();
     assert!(!world.has_walkers());
-    world.step_walkers(0.0, DT, &disc(0.3), AWAY, [0.0, 0.0]);
+    world.step_walkers(0.0, DT, &disc(0.3), AWAY, [0.0; 3]);
     assert!(close(world.cast([-1.0, 0.0], 0.0, 10.0, 1.0), 1.75, 1e-12));
 }

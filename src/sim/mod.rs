@@ -410,11 +410,13 @@ impl Simulation {
         let step = [self.velocity[0] * dt, self.velocity[1] * dt];
         let turn = self.omega * dt;
         let t0 = self.time;
+        let velocity = [self.velocity[0], self.velocity[1], self.omega];
         self.cycles += 1;
         let mut t1 = self.cycles as f64 * dt;
         // the social walkers take their step over the cycle, seeing the robot where it is now
+        // and how it moves
         self.world
-            .step_walkers(t0, t1 - t0, &self.footprint, self.pose, self.velocity);
+            .step_walkers(t0, t1 - t0, &self.footprint, self.pose, velocity);
         let mut new_pose = [x + step[0], y + step[1], wrap(yaw + turn)];
 
         // collision between the two poses

@@ -42,6 +42,8 @@ OWN_NAMES = [
     "dead-end",
     "person-crossing",
     "wide-gaps",
+    "crowd-5",
+    "crowd-10",
 ]
 
 # Paper Table 2: arms (left, right) in degrees or None for the one-circle robot, yaw psi [deg],

@@ -84,6 +84,12 @@ pub const HORIZON: f64 = 2.0;
 /// A predicted gap below this \[m\] calls for the evasion.
 pub const EVASION_MARGIN: f64 = 0.2;
 
+/// The gap \[m\] a walker's own step keeps from the robot's footprint (now and at the end of
+/// the step): people do not brush against a robot, and the collision check between two cycles
+/// (where the walker and the robot each move in a straight line) never finds one that only
+/// touched it.
+pub const ROBOT_GAP: f64 = 0.05;
+
 /// cos(100 deg): the edge of the field of view.
 const VIEW_EDGE_COS: f64 = -0.173_648_177_666_930_3;
 /// Repulsion of people beyond this gap \[m\] is left out (below 1e-4 m/s^2).
@@ -187,6 +193,9 @@ pub(super) struct Scratch {
     targets: Vec<([f64; 2], bool)>,
     /// The robot's footprint circles, world frame: (centre, radius).
     robot: Vec<([f64; 2], f64)>,
+    /// The robot's footprint circles now and where its velocity takes them by the end of the
+    /// step: what a walker keeps out of.
+    keep_out: Vec<([f64; 2], f64)>,
 }
 
 #[inline]
@@ -279,15 +288,18 @@ impl World {
 
     /// Advance every social walker from time `t` over `dt` \[s\], seeing the others, the other
     /// moving circles and the robot (the circles of `footprint` at `pose`, moving at
-    /// `velocity`, world frame \[m/s\]) where they are at `t`. The social force model
+    /// `velocity` = (vx, vy, omega), world frame \[m/s, rad/s\]) where they are at `t`. The social force model
     /// (Helbing & Molnár 1995): a driving term toward the waypoint at the preferred speed with
     /// the relaxation time [`RELAXATION`], the repulsion of the other moving circles and of the
     /// robot's circles ([`PEOPLE_STRENGTH`], [`PEOPLE_RANGE`]), of the nearest point of each
     /// static obstacle ([`WALL_POTENTIAL`], [`WALL_RANGE`]), and the [`EVASION`]; integrated by
     /// semi-implicit Euler (the velocity first, capped at [`MAX_SPEED_FACTOR`] times the
     /// preferred speed, then the place with the new velocity). A walker is never moved into a
-    /// static obstacle or a footprint circle: its step is cut into parts of at most half its
-    /// radius, each pushed out of what it overlaps along the normal of the nearest point; a
+    /// static obstacle, nor within [`ROBOT_GAP`] of a footprint circle, now or where the
+    /// robot's velocity takes it by `t + dt` (a person gets out of the way of a robot coming
+    /// at it, as far as it can): its
+    /// step is cut into parts of at most half its radius, each pushed out of what it overlaps
+    /// along the normal of the nearest point; a
     /// part that cannot be cleared so ends the step at the last clear place (its velocity is
     /// then what it did move). Deterministic; no allocation once warm. Between `t` and
     /// `t + dt` the world's queries see each walker on the straight line of its step.
@@ -297,7 +309,7 @@ impl World {
         dt: f64,
         footprint: &Footprint,
         pose: [f64; 3],
-        velocity: [f64; 2],
+        velocity: [f64; 3],
     ) {
         if self.walkers.is_empty() || dt.is_nan() || dt <= 0.0 {
             return;
@@ -311,6 +323,20 @@ impl World {
                 .iter()
                 .map(|ci| (to_world(pose, s, c, ci.center), ci.radius)),
         );
+        let next = [
+            pose[0] + velocity[0] * dt,
+            pose[1] + velocity[1] * dt,
+            pose[2] + velocity[2] * dt,
+        ];
+        let (sn, cn) = next[2].sin_cos();
+        sc.keep_out.clear();
+        sc.keep_out.extend_from_slice(&sc.robot);
+        sc.keep_out.extend(
+            footprint
+                .circles()
+                .iter()
+                .map(|ci| (to_world(next, sn, cn, ci.center), ci.radius)),
+        );
         sc.targets.clear();
         sc.targets
             .extend(self.walkers.iter_mut().map(Walker::target));
@@ -319,7 +345,7 @@ impl World {
             .iter()
             .map(|ci| hypot(ci.center[0], ci.center[1]) + ci.radius)
             .fold(0.0, f64::max);
-        let robot = ([pose[0], pose[1]], reach, velocity);
+        let robot = ([pose[0], pose[1]], reach, [velocity[0], velocity[1]]);
         // the velocities, all from the places at t
         for k in 0..self.walkers.len() {
             let a = self.walker_acceleration(k, sc.targets[k], t, &sc.robot, robot);
@@ -338,7 +364,7 @@ impl World {
                 let w = &self.walkers[k];
                 (w.pos, w.vel, w.radius)
             };
-            let to = self.settle(from, [v[0] * dt, v[1] * dt], r, &sc.robot);
+            let to = self.settle(from, [v[0] * dt, v[1] * dt], r, &sc.keep_out);
             let w = &mut self.walkers[k];
             let moved = [(to[0] - from[0]) / dt, (to[1] - from[1]) / dt];
             let top = MAX_SPEED_FACTOR * w.speed;
@@ -496,7 +522,7 @@ impl World {
     }
 
     /// `p` pushed along the normal of the nearest point out of every static obstacle and
-    /// robot circle a disc of radius `r` there overlaps; `None` when `p` lies inside or on one,
+    /// robot circle (grown by [`ROBOT_GAP`]) a disc of radius `r` there overlaps; `None` when `p` lies inside or on one,
     /// when overlaps remain after a few passes, or when the place found lies `r` or more from
     /// `from` (the clear place before): a clear place nearer than `r` to a clear place is
     /// reached without crossing an obstacle (a wall between would lie within `r` of both).
@@ -526,7 +552,7 @@ impl World {
             for &(c, rc) in robot {
                 let d = sub(p, c);
                 let len = hypot(d[0], d[1]);
-                let rij = r + rc;
+                let rij = r + rc + ROBOT_GAP;
                 if len < rij {
                     if len == 0.0 {
                         return None;
