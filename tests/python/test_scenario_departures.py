@@ -47,25 +47,31 @@ def test_an_unknown_switch_is_one_line_exit_2(tmp_path: Path) -> None:
 
 
 def test_range_median_filters_what_the_fuzzy_part_reads() -> None:
-    """D11 from Python: a lone short beam ahead moves the fuzzy command only without D11,
-    and the safety layer still stops the robot for it with D11."""
+    """D11 from Python: a lone beam 4 cm short in front of a wall leaves the obstacle MF of the
+    scan without it (not so without D11); the safety layer still stops the robot for a lone
+    beam 5 cm in front of the body."""
     import fuzzyavoid as fa
     import numpy as np
 
     n = 720
-    ranges = np.full(n, 3.0)
-    ranges[0] = 0.3  # beam 0 faces +x, 5 cm in front of the body
-    inc = 2 * np.pi / n
+    phi = np.arange(n) * (2 * np.pi / n)
+    wall = np.where(np.cos(phi) > 0.3, 0.75 / np.maximum(np.cos(phi), 1e-9), 3.0)
+    noisy = wall.copy()
+    noisy[0] -= 0.04
     fp = fa.Footprint.circles([(0.0, 0.0, 0.25)])
     off = fa.Safety(governor=False, window=False, braking=False)
 
-    def command(median: bool, safety: fa.Safety) -> fa.Command:
+    def run(ranges: np.ndarray, median: bool, safety: fa.Safety) -> tuple[fa.Command, np.ndarray]:
         c = fa.Controller(fp, fa.Params(range_median=median), safety=safety)
-        return c.step_scan(ranges, 0.0, inc, (3.0, 0.0), velocity=(0.0, 0.0, 0.0))
+        cmd = c.step_scan(ranges, 0.0, 2 * np.pi / n, (3.0, 0.3), velocity=(0.0, 0.0, 0.0))
+        return cmd, np.asarray(c.memberships()["t_mu_O"])
 
-    filtered, raw = command(True, off), command(False, off)
-    assert filtered.vx > 0.45 and abs(filtered.vy) < 1e-9
-    assert raw.vx < 0.5 * filtered.vx or abs(raw.vy) > 0.1 * np.hypot(raw.vx, raw.vy)
-    assert command(True, fa.Safety()).vx <= 1e-9
+    def off_by(median: bool) -> float:
+        return float(np.max(np.abs(run(noisy, median, off)[1] - run(wall, median, off)[1])))
+
+    assert off_by(True) < 1e-4 and off_by(False) > 1e-2
+    speckle = np.full(n, 3.0)
+    speckle[0] = 0.3
+    assert run(speckle, True, fa.Safety())[0].vx <= 1e-9
     assert fa.Params().departures["range_median"] is True
     assert fa.Params(mode="paper").departures["range_median"] is False
