@@ -16,7 +16,13 @@ The robot drives from (0, 0) to (8, 0) (goal tolerance 0.3 m, 30 s) in the defau
 - ``head-on``: a 2.5 m corridor, the person walking at 1.0 m/s towards the robot from x = 9 m,
   offset up to 0.4 m across it;
 - ``overtaken``: the same corridor, a person at 1.5 m/s coming from behind (x = -1.5 m),
-  offset up to 0.6 m.
+  offset up to 0.6 m;
+- ``head-on-social`` / ``overtaken-social``: the same two with a person who sees the robot and
+  steps aside as people do (a social walker, ``behavior = "social"``);
+- ``crowd-5`` / ``crowd-10``: a 10 m x 10 m room crossed corner to corner, (1.2, 1.2) to
+  (8.8, 8.8) (60 s), among 5 or 10 social walkers at 0.5-1.2 m/s (``[crowd]``, seeded).
+
+The people of the first eight walk blind, straight through the robot's place.
 
 Each episode is a JSON line: ``family``, ``footprint``, ``seed``, ``predict``, ``outcome``,
 ``time`` [s], ``min_clearance`` [m], and ``hit`` (``"moving"``: the robot was moving when it
@@ -54,6 +60,10 @@ FAMILIES: tuple[str, ...] = (
     *(f"crossing-{s}-{side}" for s in ("0.5", "1.0", "1.5") for side in ("left", "right")),
     "head-on",
     "overtaken",
+    "head-on-social",
+    "overtaken-social",
+    "crowd-5",
+    "crowd-10",
 )
 
 #: The robots: the paper's arm robot (body 0.35 m, arms at 45 deg) and the Jackal-like one.
@@ -107,6 +117,48 @@ def _person(center: Sequence[float], velocity: Sequence[float]) -> dict[str, Any
     }
 
 
+def _social(waypoints: list[list[float]], speed: float) -> dict[str, Any]:
+    return {
+        "name": "person",
+        "kind": "circle",
+        "radius": PERSON_RADIUS,
+        "waypoints": [[float(x), float(y)] for x, y in waypoints],
+        "speed": speed,
+        "behavior": "social",
+    }
+
+
+def _crowd(count: int, footprint: str, seed: int, predict: bool) -> dict[str, Any]:
+    return {
+        "name": f"people-crowd-{count}-{footprint}-{seed}",
+        "robot": dict(FOOTPRINTS[footprint]),
+        "controller": {
+            "mode": "default",
+            "v_max": V_MAX,
+            "safe_distance": SAFE_DISTANCE,
+            "predict": bool(predict),
+        },
+        "sensor": {"beams": 1440, "range_max": 4.0, "noise_std": 0.01, "seed": int(seed)},
+        "obstacles": [
+            {
+                "name": "walls",
+                "kind": "polyline",
+                "points": [[0.0, 0.0], [10.0, 0.0], [10.0, 10.0], [0.0, 10.0], [0.0, 0.0]],
+            }
+        ],
+        "crowd": {
+            "count": count,
+            "area": [0.5, 0.5, 9.5, 9.5],
+            "speed": [0.5, 1.2],
+            "radius": 0.25,
+            "seed": int(seed),
+        },
+        "start": {"position": [1.2, 1.2], "yaw_deg": 45.0},
+        "goal": {"position": [8.8, 8.8], "tolerance": 0.3},
+        "run": {"max_time": 60.0},
+    }
+
+
 def people_scenario_dict(
     family: str, footprint: str, seed: int, predict: bool = False
 ) -> dict[str, Any]:
@@ -128,8 +180,16 @@ def people_scenario_dict(
         obstacles = [_person([4.0, y0], [0.0, -side * speed])]
     elif family == "head-on":
         obstacles = [*_corridor(), _person([9.0, rng.uniform(-0.4, 0.4)], [-1.0, 0.0])]
-    else:
+    elif family == "overtaken":
         obstacles = [*_corridor(), _person([-1.5, rng.uniform(-0.6, 0.6)], [1.5, 0.0])]
+    elif family == "head-on-social":
+        y = rng.uniform(-0.4, 0.4)
+        obstacles = [*_corridor(), _social([[9.0, y], [-3.5, y]], 1.0)]
+    elif family == "overtaken-social":
+        y = rng.uniform(-0.6, 0.6)
+        obstacles = [*_corridor(), _social([[-1.5, y], [13.5, y]], 1.5)]
+    else:
+        return _crowd(int(family.split("-")[1]), footprint, seed, predict)
     return {
         "name": f"people-{family}-{footprint}-{seed}",
         "robot": dict(FOOTPRINTS[footprint]),

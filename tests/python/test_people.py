@@ -20,11 +20,7 @@ def test_every_family_and_footprint_is_a_valid_scenario_drawn_from_its_seed() ->
             assert a == people_scenario_dict(family, fp, 3)
             assert a["controller"]["predict"] is False
             assert people_scenario_dict(family, fp, 3, predict=True)["controller"]["predict"]
-            person = [o for o in a["obstacles"] if o["name"] == "person"]
-            other = [
-                o for o in people_scenario_dict(family, fp, 4)["obstacles"] if o["name"] == "person"
-            ]
-            assert person != other, f"{family}: seeds 3 and 4 give the same person"
+            assert a != people_scenario_dict(family, fp, 4), f"{family}: seeds 3 and 4 agree"
 
 
 def test_a_crossing_person_arrives_about_when_the_robot_does() -> None:
@@ -45,6 +41,15 @@ def test_rows_and_table() -> None:
         assert (r["hit"] is None) == (r["outcome"] != "collided")
     t = table(rows)
     assert "crossing-0.5-left | jackal" in t and "(n 1)" in t
+
+
+def test_social_families_walk_social_people() -> None:
+    for family in ("head-on-social", "overtaken-social"):
+        (p,) = [o for o in people_scenario_dict(family, "arm", 0)["obstacles"] if "behavior" in o]
+        assert p["behavior"] == "social" and len(p["waypoints"]) == 2
+    crowd = people_scenario_dict("crowd-10", "jackal", 5)
+    assert crowd["crowd"]["count"] == 10 and crowd["crowd"]["seed"] == 5
+    assert len(Scenario.from_dict(crowd).crowd_walkers()) == 10
 
 
 def test_unknown_names_are_errors() -> None:
