@@ -128,9 +128,9 @@ def _social(waypoints: list[list[float]], speed: float) -> dict[str, Any]:
     }
 
 
-def _crowd(count: int, footprint: str, seed: int, predict: bool) -> dict[str, Any]:
+def _robot(footprint: str, seed: int, predict: bool) -> dict[str, Any]:
+    """The robot, controller and sensor tables every family shares."""
     return {
-        "name": f"people-crowd-{count}-{footprint}-{seed}",
         "robot": dict(FOOTPRINTS[footprint]),
         "controller": {
             "mode": "default",
@@ -139,6 +139,13 @@ def _crowd(count: int, footprint: str, seed: int, predict: bool) -> dict[str, An
             "predict": bool(predict),
         },
         "sensor": {"beams": 1440, "range_max": 4.0, "noise_std": 0.01, "seed": int(seed)},
+    }
+
+
+def _crowd(count: int, footprint: str, seed: int, predict: bool) -> dict[str, Any]:
+    return {
+        "name": f"people-crowd-{count}-{footprint}-{seed}",
+        **_robot(footprint, seed, predict),
         "obstacles": [
             {
                 "name": "walls",
@@ -192,14 +199,7 @@ def people_scenario_dict(
         return _crowd(int(family.split("-")[1]), footprint, seed, predict)
     return {
         "name": f"people-{family}-{footprint}-{seed}",
-        "robot": dict(FOOTPRINTS[footprint]),
-        "controller": {
-            "mode": "default",
-            "v_max": V_MAX,
-            "safe_distance": SAFE_DISTANCE,
-            "predict": bool(predict),
-        },
-        "sensor": {"beams": 1440, "range_max": 4.0, "noise_std": 0.01, "seed": int(seed)},
+        **_robot(footprint, seed, predict),
         "obstacles": obstacles,
         "start": {"position": [0.0, 0.0], "yaw_deg": 0.0},
         "goal": {"position": [8.0, 0.0], "tolerance": 0.3},
