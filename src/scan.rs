@@ -353,7 +353,8 @@ impl<'a> LaserScan<'a> {
             (here < lo - MEDIAN_TOLERANCE && !(before + after).is_nan())
                 .then_some(lo.min(here + max_raise))
         };
-        let (mut before, mut here) = (ret(r[0]), ret(r[1]));
+        let (first, second) = (ret(r[0]), ret(r[1]));
+        let (mut before, mut here) = (first, second);
         for (k, &next) in r.iter().enumerate().skip(2) {
             let after = ret(next);
             if let Some(lo) = raised(before, here, after) {
@@ -363,7 +364,6 @@ impl<'a> LaserScan<'a> {
             here = after;
         }
         if self.is_full_circle() {
-            let (first, second) = (ret(r[0]), ret(r[1]));
             if let Some(lo) = raised(before, here, first) {
                 out[n - 1] = lo;
             }

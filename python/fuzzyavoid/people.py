@@ -37,19 +37,22 @@ import argparse
 import concurrent.futures
 import json
 import math
+import os
 import sys
 from collections.abc import Iterable, Iterator, Sequence
 from typing import Any, TextIO
 
 import numpy as np
 
-from fuzzyavoid.bench import JACKAL_CIRCLES
+from fuzzyavoid.bench import JACKAL_CIRCLES, _Failure
 from fuzzyavoid.scenario import Scenario
 from fuzzyavoid.sim import run
+from fuzzyavoid.sweep import parse_seeds
 
 __all__ = [
     "FAMILIES",
     "FOOTPRINTS",
+    "check_names",
     "people_scenario_dict",
     "run_people",
     "table",
@@ -166,6 +169,17 @@ def _crowd(count: int, footprint: str, seed: int, predict: bool) -> dict[str, An
     }
 
 
+def check_names(families: Iterable[str], footprints: Iterable[str]) -> None:
+    """Raise ``ValueError`` naming ``family`` or ``footprint`` for one that is not in
+    :data:`FAMILIES` / :data:`FOOTPRINTS`."""
+    for family in families:
+        if family not in FAMILIES:
+            raise ValueError(f"family: unknown {family!r}; one of {', '.join(FAMILIES)}")
+    for footprint in footprints:
+        if footprint not in FOOTPRINTS:
+            raise ValueError(f"footprint: unknown {footprint!r}; one of {', '.join(FOOTPRINTS)}")
+
+
 def people_scenario_dict(
     family: str, footprint: str, seed: int, predict: bool = False
 ) -> dict[str, Any]:
@@ -173,10 +187,7 @@ def people_scenario_dict(
     ``footprint`` of :data:`FOOTPRINTS`, the variant drawn from ``seed`` (which also seeds the
     lidar's noise), ``predict`` the controller's prediction. Raises ``ValueError`` naming
     ``family`` or ``footprint`` for an unknown one."""
-    if family not in FAMILIES:
-        raise ValueError(f"family: unknown {family!r}; one of {', '.join(FAMILIES)}")
-    if footprint not in FOOTPRINTS:
-        raise ValueError(f"footprint: unknown {footprint!r}; one of {', '.join(FOOTPRINTS)}")
+    check_names((family,), (footprint,))
     rng = np.random.default_rng([int(seed), FAMILIES.index(family)])
     if family.startswith("crossing"):
         _, speed_text, side_text = family.split("-")
@@ -241,9 +252,7 @@ def run_people(
     tasks = [
         (f, fp, int(s), p) for f in families for fp in footprints for s in seeds for p in predict
     ]
-    for f in families:  # the names, before any process starts
-        for fp in footprints:
-            people_scenario_dict(f, fp, 0)
+    check_names(families, footprints)  # before any process starts
     if jobs <= 1 or len(tasks) <= 1:
         yield from map(run_episode, tasks)
         return
@@ -295,11 +304,6 @@ def add_parser(sub: Any) -> None:
 
 def main_people(args: argparse.Namespace, stdout: TextIO, stderr: TextIO) -> int:
     """Run ``fuzzyavoid bench people`` with parsed ``args``."""
-    import os
-
-    from fuzzyavoid.bench import _Failure
-    from fuzzyavoid.sweep import parse_seeds
-
     families = tuple(args.families.split(",")) if args.families else FAMILIES
     footprints = tuple(x for x in args.footprints.split(",") if x)
     jobs = args.jobs if args.jobs is not None else (os.cpu_count() or 1)
@@ -307,9 +311,7 @@ def main_people(args: argparse.Namespace, stdout: TextIO, stderr: TextIO) -> int
         seeds = parse_seeds(args.seeds) or [0]
         if not footprints:
             raise ValueError("--footprints: empty")
-        for f in families:
-            for fp in footprints:
-                people_scenario_dict(f, fp, 0)
+        check_names(families, footprints)
         if jobs < 1:
             raise ValueError(f"--jobs: must be >= 1, got {jobs}")
     except ValueError as e:

@@ -627,7 +627,10 @@ impl Controller {
                 || (dep.dead_band
                     && open
                     && turn.abs() < p.dead_band
-                    && v_out >= DEAD_BAND_PACE * p.v_max * (height_dist / p.t_threshold).min(1.0))
+                    && v_out
+                        >= DEAD_BAND_PACE
+                            * p.v_max
+                            * translational::goal_height(height_dist, p.t_threshold))
             {
                 // D9: nothing to avoid, the translation free to run and the front nearly facing
                 // the goal: do not turn

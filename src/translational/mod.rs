@@ -174,6 +174,12 @@ pub fn obstacle_mf_travel(
     }
 }
 
+/// The goal MF's height (eq. 6): `min(1, |P_G| / t_l_th)`.
+#[inline]
+pub(crate) fn goal_height(goal_dist: f64, t_threshold: f64) -> f64 {
+    (goal_dist / t_threshold).min(1.0)
+}
+
 /// Goal MF (eq. 5, 6): a triangle of height `min(1, |P_G| / t_l_th)` at `phi_G` falling to
 /// `t_eta` times that height at the opposite direction.
 #[inline(never)]
@@ -185,7 +191,7 @@ pub fn goal_mf(
     eta: f64,
     out: &mut [f64],
 ) {
-    let gmax = (goal_dist / t_threshold).min(1.0);
+    let gmax = goal_height(goal_dist, t_threshold);
     goal_triangle(grid, gmax, phi_g, eta, out);
 }
 
