@@ -236,18 +236,14 @@ fn a_pocket_whose_exit_is_too_narrow_ends_unreachable_at_once() {
 
 #[test]
 fn a_robot_that_stops_moving_is_recovered_then_given_up_on() {
-    use fuzzyavoid::nav::recovery::{MAX_RECOVERIES, STUCK_TIME};
+    use fuzzyavoid::nav::recovery::{BACKOFF_TIME, MAX_RECOVERIES, NO_PROGRESS_TIME, STUCK_TIME};
     use fuzzyavoid::nav::Navigator;
     // a wall with a gap ahead; the "robot" drives 1 m, then no longer moves whatever it is told
-    let world = World::new(vec![
-        wall("a", [3.0, -3.0], [3.0, -0.4]),
-        wall("b", [3.0, 0.4], [3.0, 3.0]),
-    ])
-    .unwrap();
+    let world = gap_wall();
     let mut nav = Navigator::new(&jackal(), 0.1, NavConfig::DEFAULT).unwrap();
     let mut lidar = new_lidar(LidarConfig::default().range_max);
     let goal = [6.0, 0.0];
-    let (mut first, mut blocks, mut backed) = (None, 0, false);
+    let (mut first, mut blocks, mut backed, mut given_up) = (None, 0, false, None);
     for k in 0..800 {
         let t = k as f64 * 0.1;
         let pose = [(0.05 * k as f64).min(1.0), 0.0, 0.0];
@@ -265,6 +261,7 @@ fn a_robot_that_stops_moving_is_recovered_then_given_up_on() {
         }
         blocks = blocks.max(nav.blocks().len());
         if nav.state().is_final() {
+            given_up = Some(t);
             break;
         }
     }
@@ -276,7 +273,16 @@ fn a_robot_that_stops_moving_is_recovered_then_given_up_on() {
     );
     assert!(backed && blocks > 0);
     assert_eq!(nav.state(), NavState::Stuck);
-    assert_eq!(nav.recoveries(), MAX_RECOVERIES + 1);
+    // each try after a back-off gets STUCK_TIME of its own: it gives up when the goal has come
+    // no nearer for NO_PROGRESS_TIME, before the MAX_RECOVERIES-th recovery
+    let given_up = given_up.expect("given up");
+    assert!(
+        (given_up - (1.0 + NO_PROGRESS_TIME)).abs() <= 1.05,
+        "gave up at {given_up} s"
+    );
+    let per = BACKOFF_TIME + STUCK_TIME;
+    let expected = ((NO_PROGRESS_TIME - STUCK_TIME - 1.0) / per).floor() as u32 + 1;
+    assert_eq!(nav.recoveries(), expected.min(MAX_RECOVERIES + 1));
 }
 
 /// The Jackal-like costs (lethal 0.35 m, band 0.48 m) of `world` mapped from three `poses` in a
@@ -513,4 +519,105 @@ fn with_recovery_on_the_navigator_not_the_episodes_window_says_stuck() {
     assert_eq!(r.outcome, Outcome::Stuck);
     assert!(r.time > 2.0 * episode.stuck_window, "{}", r.time);
     assert_eq!(s.navigator().unwrap().state(), NavState::Stuck);
+}
+
+/// A wall across x = 3 m with a 0.8 m gap at y = 0.
+fn gap_wall() -> World {
+    World::new(vec![
+        wall("a", [3.0, -3.0], [3.0, -0.4]),
+        wall("b", [3.0, 0.4], [3.0, 3.0]),
+    ])
+    .unwrap()
+}
+
+/// The robot of `a_robot_that_stops_moving_is_recovered_then_given_up_on` (1 m, then stopped
+/// in front of a wall with a gap), under `config`: after each recovery, the `d_s` the rules are
+/// to keep and the keep-out discs in force.
+fn recoveries_of(config: NavConfig) -> Vec<(Option<f64>, usize)> {
+    use fuzzyavoid::nav::Navigator;
+    let world = gap_wall();
+    let mut nav = Navigator::new(&jackal(), 0.1, config).unwrap();
+    let mut lidar = new_lidar(LidarConfig::default().range_max);
+    let mut seen = Vec::new();
+    for k in 0..800 {
+        let t = k as f64 * 0.1;
+        let pose = [(0.05 * k as f64).min(1.0), 0.0, 0.0];
+        let ranges = lidar.scan(&world, pose, t).to_vec();
+        nav.goal_for(pose, &scan_of(&lidar, &ranges), t, [6.0, 0.0])
+            .unwrap();
+        if nav.recoveries() as usize > seen.len() {
+            seen.push((nav.rules_safe_distance(), nav.blocks().len()));
+        }
+        if nav.state().is_final() {
+            break;
+        }
+    }
+    seen
+}
+
+#[test]
+fn every_other_recovery_squeezes_the_rules_and_the_next_closes_the_passage() {
+    let seen = recoveries_of(NavConfig::DEFAULT);
+    // the last "recovery" is the one that gives up
+    let tried = &seen[..seen.len() - 1];
+    assert!(tried.len() >= 4, "{seen:?}");
+    for (k, &(rules, blocks)) in tried.iter().enumerate() {
+        if k % 2 == 0 {
+            // the first, third, ...: the same passage once more, the rules keeping 3/4 of d_s
+            let d = rules.unwrap_or_else(|| panic!("recovery {} did not squeeze", k + 1));
+            assert!((d - 0.75 * 0.1).abs() < 1e-12, "{d}");
+            assert_eq!(blocks, k / 2, "recovery {}: {seen:?}", k + 1);
+        } else {
+            // the next closes the passage and the rules keep all of d_s again
+            assert_eq!(rules, None, "recovery {}", k + 1);
+            assert_eq!(blocks, k / 2 + 1, "recovery {}: {seen:?}", k + 1);
+        }
+    }
+    // squeeze = 1: every recovery closes the passage, the rules never change
+    let plain = recoveries_of(NavConfig {
+        squeeze: 1.0,
+        ..NavConfig::DEFAULT
+    });
+    assert!(plain.iter().all(|&(rules, _)| rules.is_none()), "{plain:?}");
+    // (a disc lapses after BLOCK_TIME: the first ones are all in force)
+    let discs: Vec<usize> = plain.iter().take(3).map(|&(_, b)| b).collect();
+    assert_eq!(discs, [1, 2, 3], "{plain:?}");
+}
+
+#[test]
+fn a_squeeze_ends_once_the_robot_has_left_the_place() {
+    use fuzzyavoid::nav::Navigator;
+    let world = gap_wall();
+    let mut nav = Navigator::new(&jackal(), 0.1, NavConfig::DEFAULT).unwrap();
+    let mut lidar = new_lidar(LidarConfig::default().range_max);
+    let (mut squeezed_at, mut ended_at) = (None, None);
+    for k in 0..400 {
+        let t = k as f64 * 0.1;
+        // stopped at x = 1 m until the first recovery, then driven on through the gap
+        let x = match squeezed_at {
+            None => (0.05 * k as f64).min(1.0),
+            Some(t0) => 1.0 + 0.5 * (t - t0),
+        };
+        let pose = [x, 0.0, 0.0];
+        let ranges = lidar.scan(&world, pose, t).to_vec();
+        nav.goal_for(pose, &scan_of(&lidar, &ranges), t, [8.0, 0.0])
+            .unwrap();
+        match (squeezed_at, nav.rules_safe_distance()) {
+            (None, Some(_)) => squeezed_at = Some(t),
+            (Some(_), None) if ended_at.is_none() => ended_at = Some(x),
+            _ => {}
+        }
+    }
+    assert!(squeezed_at.is_some(), "no squeeze");
+    let x = ended_at.expect("the squeeze never ended");
+    // it began at x = 1 m and ends 1.5 m on
+    assert!((x - 2.5).abs() <= 0.06, "ended at x = {x}");
+    assert!(NavConfig {
+        squeeze: 0.4,
+        ..NavConfig::DEFAULT
+    }
+    .validate()
+    .unwrap_err()
+    .to_string()
+    .contains("squeeze"));
 }

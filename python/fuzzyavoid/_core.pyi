@@ -515,6 +515,12 @@ class Controller:
         """Move arm ``index`` to joint angle ``angle`` [rad]."""
     def set_arm_angle_deg(self, index: int, angle_deg: float) -> None:
         """As ``set_arm_angle``, the angle in degrees."""
+    def set_rules_safe_distance(self, safe_distance: float | None) -> None:
+        """Have the fuzzy rules keep ``safe_distance`` [m] (at most the configured ``d_s``;
+        ``None``: the configured one) while the safety layer keeps the configured one."""
+    @property
+    def rules_safe_distance(self) -> float:
+        """The safe distance [m] the fuzzy rules keep."""
     @property
     def footprint(self) -> Footprint:
         """The footprint in use."""
@@ -569,6 +575,10 @@ class Navigator:
     @property
     def recoveries(self) -> int:
         """Recoveries so far."""
+    @property
+    def rules_safe_distance(self) -> float:
+        """The ``d_s`` [m] the controller's fuzzy rules keep now: the configured one, or
+        ``squeeze * d_s`` after every other recovery until the robot has left the place."""
     def grid(self) -> dict[str, Any]:
         """The map: ``states`` (int8 (n, n); -1 unknown, 0 free, 100 occupied), ``origin``
         [m], ``resolution`` [m]."""

@@ -290,8 +290,10 @@ class NavigationSpec:
     ``resolution`` [m] over a ``size`` [m] window; the soft cost reaches ``inflation`` [m]
     beyond the footprint (``None``: the controller's ``safe_distance``). With ``recovery``
     the navigator backs off, closes the passage ahead for a while and replans when the robot
-    stops making progress, and ends the episode ``"stuck"`` when that does not help, or
-    ``"unreachable"`` when the map closes the goal off."""
+    stops making progress (every other time first trying the passage once more with the
+    fuzzy rules keeping ``squeeze`` times ``safe_distance``, the safety layer keeping all of
+    it), and ends the episode ``"stuck"`` when that does not help, or ``"unreachable"`` when
+    the map closes the goal off."""
 
     planner: str | None = _D["navigation"]["planner"]
     resolution: float = _D["navigation"]["resolution"]
@@ -300,6 +302,7 @@ class NavigationSpec:
     lookahead: float = _D["navigation"]["lookahead"]
     inflation: float | None = _D["navigation"]["inflation"]
     recovery: bool = _D["navigation"]["recovery"]
+    squeeze: float = _D["navigation"]["squeeze"]
 
     def planner_in(self, mode: str) -> str:
         """The planner that runs in ``mode``: the one given, else the mode's."""
@@ -318,6 +321,7 @@ class NavigationSpec:
             "lookahead": self.lookahead,
             "inflation": self.inflation,
             "recovery": self.recovery,
+            "squeeze": self.squeeze,
         }
 
 
@@ -673,6 +677,7 @@ class Scenario:
                     else {}
                 ),
                 "recovery": self.navigation.recovery,
+                "squeeze": self.navigation.squeeze,
             },
             "obstacles": obstacles,
             **({"crowd": self.crowd.to_dict()} if self.crowd is not None else {}),

@@ -6,7 +6,7 @@
 
 use crate::angle::{atan2_fast_points, wrap, ATAN2_FAST_ERROR};
 use crate::distance::{self, hypot};
-use crate::error::{finite, Error, Result};
+use crate::error::{finite, non_negative, Error, Result};
 use crate::footprint::{Circle, Footprint, FootprintTables};
 use crate::gaps::{is_movable, Gap, GapFinder, Runs};
 use crate::grid::DirectionGrid;
@@ -120,6 +120,9 @@ impl Memberships {
 #[derive(Debug, Clone)]
 pub struct Controller {
     params: Params,
+    /// The parameters the fuzzy rules read: `params` with the `d_s` of
+    /// [`Controller::set_rules_safe_distance`] (the configured one unless squeezed).
+    rules: Params,
     footprint: Footprint,
     grid: DirectionGrid,
     tables: FootprintTables,
@@ -195,6 +198,7 @@ impl Controller {
         let governor = Governor::new(&footprint, governor_config(&safety, &params))?;
         Ok(Controller {
             params,
+            rules: params,
             footprint,
             grid,
             tables,
@@ -264,6 +268,38 @@ impl Controller {
         self.side = 0;
         self.last_cmd = [0.0; 3];
         self.governor.reset();
+    }
+
+    /// Have the fuzzy rules (eq. 3-21 and the default mode's departures) keep `safe_distance`
+    /// \[m\] instead of the configured `d_s` (`None`: the configured one again), for a robot
+    /// that must squeeze through a passage narrower than `w + 2 d_s` (the navigation layer's
+    /// recovery, [`crate::nav::Navigator::rules_safe_distance`]). The safety layer (braking
+    /// bound, governor) keeps the configured `d_s` whatever this is, and [`Controller::params`]
+    /// still gives it. Errors: `safe_distance` not finite, negative or above the configured
+    /// `d_s` (named).
+    pub fn set_rules_safe_distance(&mut self, safe_distance: Option<f64>) -> Result<()> {
+        let configured = self.params.safe_distance;
+        let d = match safe_distance {
+            None => configured,
+            Some(d) => {
+                finite("safe_distance", d)?;
+                non_negative("safe_distance", d)?;
+                if d > configured {
+                    return Err(Error::invalid(
+                        "safe_distance",
+                        format!("must be at most the configured d_s ({configured} m), got {d}"),
+                    ));
+                }
+                d
+            }
+        };
+        self.rules.safe_distance = d;
+        Ok(())
+    }
+
+    /// The `d_s` the fuzzy rules keep \[m\] (see [`Controller::set_rules_safe_distance`]).
+    pub fn rules_safe_distance(&self) -> f64 {
+        self.rules.safe_distance
     }
 
     /// The parameters.
@@ -538,7 +574,8 @@ impl Controller {
     /// so that the fuzzy part's `d_s` from the filtered points still keeps the governor's
     /// `d_s / 2 + margin` from the raw ones, and the two never disagree about a passage.
     pub(crate) fn median_raise(&self) -> f64 {
-        (0.5 * self.params.safe_distance - self.safety.settings.margin).max(0.0)
+        (self.rules.safe_distance - 0.5 * self.params.safe_distance - self.safety.settings.margin)
+            .max(0.0)
     }
 
     /// The points the safety layer reads: the raw scan's (see [`Controller::scan_points`]).
@@ -562,7 +599,7 @@ impl Controller {
         way: f64,
         cyclic: bool,
     ) -> Command {
-        let p = self.params;
+        let p = self.rules;
         let dep = p.active_departures();
         let goal_dist = hypot(goal[0], goal[1]);
         let height_dist = if goal_dist > 0.0 {

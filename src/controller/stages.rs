@@ -77,7 +77,7 @@ impl Controller {
     /// instead of into it. Virtual points inside the robot's margin are left out.
     #[inline(never)]
     pub(super) fn close_gaps(&mut self) {
-        let p = self.params;
+        let p = self.rules;
         let dep = p.active_departures();
         // (the virtual points go after the scan points of `select_points`)
         self.near_tv.truncate(self.n_real);
@@ -133,7 +133,7 @@ impl Controller {
     /// defuzzification (eq. 8, 9): returns `(phi_out, v_out)`.
     #[inline(never)]
     pub(super) fn translational(&mut self, goal_dist: f64, phi_t: f64, reach_t: f64) -> (f64, f64) {
-        let p = self.params;
+        let p = self.rules;
         let circles = self.footprint.circles();
         let dep = p.active_departures();
         if dep.travel_distance {
@@ -222,7 +222,7 @@ impl Controller {
         goal: [f64; 2],
         phi_g: f64,
     ) -> (bool, f64, Option<[f64; 2]>) {
-        let p = self.params;
+        let p = self.rules;
         let d_s = p.safe_distance;
         let dep = p.active_departures();
         let n = self.grid.len();

@@ -36,6 +36,11 @@ pub struct NavConfig {
     /// while, clear the map near the robot and replan; give up (`stuck`) after
     /// [`MAX_RECOVERIES`] without progress ([`super::recovery`]).
     pub recovery: bool,
+    /// The share of `d_s` the controller's fuzzy rules keep after every other recovery, until
+    /// the robot has left the place ([`Navigator::rules_safe_distance`]): a passage a few
+    /// centimetres narrower than `w + 2 d_s` is tried once more before it is closed. The
+    /// safety layer keeps the configured `d_s` (its `d_s / 2 + margin`). 1: never squeeze.
+    pub squeeze: f64,
 }
 
 impl NavConfig {
@@ -48,6 +53,7 @@ impl NavConfig {
         lookahead: 2.0,
         inflation: None,
         recovery: true,
+        squeeze: 0.75,
     };
 
     /// Checks every field. Errors name the field.
@@ -56,6 +62,12 @@ impl NavConfig {
         positive("size", self.size)?;
         positive("replan_period", self.replan_period)?;
         positive("lookahead", self.lookahead)?;
+        if !(0.5..=1.0).contains(&self.squeeze) {
+            return Err(Error::invalid(
+                "squeeze",
+                format!("must be within [0.5, 1], got {}", self.squeeze),
+            ));
+        }
         if let Some(i) = self.inflation {
             finite("inflation", i)?;
             non_negative("inflation", i)?;
@@ -137,7 +149,14 @@ pub struct Navigator {
     approach: Option<Approach>,
     /// The goal of the last cycle (a new one is planned to at once).
     goal: Option<[f64; 2]>,
+    /// The controller's `d_s` \[m\].
+    safe_distance: f64,
+    /// Where the squeeze of the last recovery began (`None`: not squeezing).
+    squeeze_from: Option<[f64; 2]>,
 }
+
+/// A squeeze ends once the robot is this far from where it began \[m\].
+const SQUEEZE_LEAVE: f64 = 1.5;
 
 /// The controller's speed law: eq. 6 makes its speed `v_max * min(1, distance / t_l_th)`,
 /// which near the goal decays exponentially (the last metre took 9 s at 0.5 m/s). The
@@ -231,6 +250,8 @@ impl Navigator {
 
             approach: None,
             goal: None,
+            safe_distance,
+            squeeze_from: None,
         })
     }
 
@@ -296,6 +317,15 @@ impl Navigator {
         self.recoveries
     }
 
+    /// The `d_s` \[m\] the controller's fuzzy rules should keep this cycle
+    /// ([`crate::controller::Controller::set_rules_safe_distance`]): `squeeze * d_s` from every
+    /// other recovery until the robot is [`SQUEEZE_LEAVE`] from where it began, else `None`
+    /// (the configured `d_s`). [`Navigator::step`] applies it.
+    pub fn rules_safe_distance(&self) -> Option<f64> {
+        self.squeeze_from
+            .map(|_| self.config.squeeze * self.safe_distance)
+    }
+
     /// The keep-out discs in force.
     pub fn blocks(&self) -> &[Block] {
         &self.blocks
@@ -315,6 +345,7 @@ impl Navigator {
         self.failed_plans = 0;
         self.recoveries = 0;
         self.goal = None;
+        self.squeeze_from = None;
         Ok(())
     }
 
@@ -354,8 +385,15 @@ impl Navigator {
             self.goal = Some(goal);
             self.failed_plans = 0;
             self.backoff = None;
+            self.squeeze_from = None;
             self.monitor.new_goal();
             replan = true;
+        }
+        if self
+            .squeeze_from
+            .is_some_and(|p| (p[0] - here[0]).hypot(p[1] - here[1]) > SQUEEZE_LEAVE)
+        {
+            self.squeeze_from = None;
         }
         // (a recovery clears the map near the robot before this scan goes in)
         if !self.state.is_final()
@@ -396,6 +434,8 @@ impl Navigator {
             }
             self.backoff = None;
             self.state = NavState::Following;
+            // the try after the back-off gets its own time to make headway
+            self.monitor.restart(here, time);
             // from where it stopped backing off, a fresh plan
             self.replan(here, pose[2], goal, time)?;
             if self.state.is_final() {
@@ -447,6 +487,7 @@ impl Navigator {
         velocity: Option<[f64; 3]>,
     ) -> Result<Command> {
         let g = self.goal_for(pose, scan, time, goal)?;
+        controller.set_rules_safe_distance(self.rules_safe_distance())?;
         let (s, c) = pose[2].sin_cos();
         let local = |p: [f64; 2]| {
             let d = [p[0] - pose[0], p[1] - pose[1]];
@@ -500,8 +541,14 @@ impl Navigator {
             self.state = NavState::Stuck;
             return false;
         }
-        if let Some(b) = self.tightest_ahead(here, time) {
-            self.blocks.push(b);
+        // every other recovery tries the passage once more, squeezed; the next closes it
+        if self.config.squeeze < 1.0 && self.monitor.recoveries % 2 == 1 {
+            self.squeeze_from = Some(here);
+        } else {
+            self.squeeze_from = None;
+            if let Some(b) = self.tightest_ahead(here, time) {
+                self.blocks.push(b);
+            }
         }
         // (`here` is finite and the radius positive, so this cannot fail)
         let _ = self.grid.clear_around(here[0], here[1], self.clear_radius);

@@ -113,6 +113,12 @@ impl Monitor {
         }
     }
 
+    /// The robot is at `here` at `time` after a back-off: it has [`STUCK_TIME`] from now before
+    /// it counts as not moving again.
+    pub fn restart(&mut self, here: [f64; 2], time: f64) {
+        self.anchor = Some((here, time));
+    }
+
     /// A new goal: progress and recoveries are counted afresh.
     pub fn new_goal(&mut self) {
         self.best = f64::INFINITY;

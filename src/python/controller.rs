@@ -368,6 +368,22 @@ impl PyController {
         self.set_arm_angle(index, angle_deg.to_radians())
     }
 
+    /// Have the fuzzy rules keep `safe_distance` [m] (at most the configured `d_s`; `None`:
+    /// the configured one again) while the safety layer keeps the configured one: for a
+    /// navigator of one's own that squeezes through a passage narrower than `w + 2 d_s`.
+    #[pyo3(signature = (safe_distance))]
+    fn set_rules_safe_distance(&mut self, safe_distance: Option<f64>) -> PyResult<()> {
+        self.inner
+            .set_rules_safe_distance(safe_distance)
+            .map_err(value_error)
+    }
+
+    /// The safe distance `d_s` [m] the fuzzy rules keep (see `set_rules_safe_distance`).
+    #[getter]
+    fn rules_safe_distance(&self) -> f64 {
+        self.inner.rules_safe_distance()
+    }
+
     /// The footprint in use.
     #[getter]
     fn footprint(&self) -> PyFootprint {

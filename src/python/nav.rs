@@ -25,7 +25,7 @@ pub struct PyNavigator {
 impl PyNavigator {
     /// `Navigator(footprint, params=Params(), safety=Safety(), navigation=None)`;
     /// `navigation` a dict of the `[navigation]` keys (`resolution`, `size`, `replan_period`,
-    /// `lookahead`, `inflation`, `recovery`), the defaults when `None`.
+    /// `lookahead`, `inflation`, `recovery`, `squeeze`), the defaults when `None`.
     #[new]
     #[pyo3(signature = (footprint, params=None, safety=None, navigation=None))]
     fn new(
@@ -104,6 +104,14 @@ impl PyNavigator {
         self.nav.recoveries()
     }
 
+    /// The safe distance `d_s` [m] the controller's fuzzy rules keep now: the configured one,
+    /// or `squeeze * d_s` after every other recovery until the robot has left the place (the
+    /// safety layer keeps the configured one throughout).
+    #[getter]
+    fn rules_safe_distance(&self) -> f64 {
+        self.controller.rules_safe_distance()
+    }
+
     /// The map, as `Simulator.navigation_grid()`.
     fn grid<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyDict>> {
         grid_dict(py, &self.nav)
@@ -112,6 +120,9 @@ impl PyNavigator {
     /// Forget the map, the plan, the recoveries and the controller's state.
     fn reset(&mut self) -> PyResult<()> {
         self.controller.reset();
+        self.controller
+            .set_rules_safe_distance(None)
+            .map_err(value_error)?;
         self.nav.reset().map_err(value_error)
     }
 }
@@ -151,7 +162,7 @@ pub(super) fn grid_dict<'py>(py: Python<'py>, nav: &Navigator) -> PyResult<Bound
 }
 
 /// `navigation`: `None` (off) or a dict of `NavConfig` fields (`resolution`, `size`,
-/// `replan_period`, `lookahead`, `inflation`, `recovery`; each optional, `inflation` may be
+/// `replan_period`, `lookahead`, `inflation`, `recovery`, `squeeze`; each optional, `inflation` may be
 /// `None`: the controller's `d_s`). An unknown key or a wrong type is an error naming it.
 pub(super) fn nav_config(obj: Option<&Bound<'_, PyAny>>) -> PyResult<Option<NavConfig>> {
     let Some(obj) = obj.filter(|o| !o.is_none()) else {
@@ -184,10 +195,11 @@ pub(super) fn nav_config(obj: Option<&Bound<'_, PyAny>>) -> PyResult<Option<NavC
                     .map_err(|_| PyTypeError::new_err(format!("{name}: expected a bool")))?
                     .is_true()
             }
+            "squeeze" => c.squeeze = real_arg(&v, &name)?,
             _ => {
                 return Err(PyValueError::new_err(format!(
                     "navigation.{key}: unknown key; allowed keys: inflation, lookahead, \
-                     recovery, replan_period, resolution, size"
+                     recovery, replan_period, resolution, size, squeeze"
                 )))
             }
         }
@@ -206,5 +218,6 @@ pub(super) fn nav_dict<'py>(py: Python<'py>, c: &NavConfig) -> PyResult<Bound<'p
     nav.set_item("lookahead", c.lookahead)?;
     nav.set_item("inflation", c.inflation)?;
     nav.set_item("recovery", c.recovery)?;
+    nav.set_item("squeeze", c.squeeze)?;
     Ok(nav)
 }

@@ -443,6 +443,14 @@ fn navigation(mut t: Table) -> Res<(Option<Planner>, NavConfig)> {
         )?),
     };
     let recovery = t.boolean("recovery", d.recovery)?;
+    let q = t.number("squeeze", d.squeeze)?;
+    let squeeze = check(
+        &t.key("squeeze"),
+        q,
+        (0.5..=1.0).contains(&q),
+        "within [0.5, 1]",
+        false,
+    )?;
     if size / resolution > 4096.0 {
         return Err(err(
             t.key("size"),
@@ -462,6 +470,7 @@ fn navigation(mut t: Table) -> Res<(Option<Planner>, NavConfig)> {
             lookahead,
             inflation,
             recovery,
+            squeeze,
         },
     ))
 }

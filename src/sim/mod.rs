@@ -373,6 +373,12 @@ impl Simulation {
         let here = [c * v[0] + s * v[1], -s * v[0] + c * v[1], self.omega];
         // the scan is valid by construction, the goal and the velocity finite, so the step
         // cannot fail
+        if let Some(nav) = self.navigator.as_ref() {
+            // (at most the configured d_s by construction)
+            let _ = self
+                .controller
+                .set_rules_safe_distance(nav.rules_safe_distance());
+        }
         let cmd = match guidance {
             Some(gd) => {
                 // the rotational part faces where the path goes on (`Guidance::ahead`)

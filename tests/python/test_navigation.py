@@ -72,6 +72,7 @@ def test_the_table_defaults_and_round_trips() -> None:
         "lookahead": 1.5,
         "inflation": 0.3,
         "recovery": False,
+        "squeeze": 0.6,
     }
     s = Scenario.from_dict(d)
     assert Scenario.from_toml(s.to_toml()) == s
@@ -111,6 +112,11 @@ def test_the_table_defaults_and_round_trips() -> None:
         pytest.param(
             {"recovery": 1}, "navigation.recovery: expected true or false", id="F18-recovery"
         ),
+        pytest.param(
+            {"squeeze": 0.4},
+            "navigation.squeeze: must be within [0.5, 1], got 0.4",
+            id="F18-squeeze",
+        ),
     ],
 )
 def test_bad_navigation_keys_are_named(table: dict[str, Any], message: str) -> None:
@@ -130,6 +136,7 @@ def test_bad_navigation_keys_are_named(table: dict[str, Any], message: str) -> N
             {"size": "big"}, TypeError, "navigation.size: expected a real number", id="G4-type"
         ),
         pytest.param([1, 2], TypeError, "navigation: expected a dict or None", id="G4-not-dict"),
+        pytest.param({"squeeze": 1.5}, ValueError, "navigation.squeeze: must", id="G4-squeeze"),
     ],
 )
 def test_the_binding_names_bad_navigation(navigation: Any, exc: type, message: str) -> None:
@@ -267,6 +274,31 @@ def test_the_navigator_names_bad_input() -> None:
         nav.step(ranges, -np.pi, inc, (0.0, 0.0, 0.0), (5.0, 0.0), 0.5)
     with pytest.raises(ValueError, match="^navigation.lookahead"):
         fa.Navigator(s.footprint(), s.params(), navigation={"lookahead": -1.0})
+
+
+def test_the_rules_safe_distance_is_the_controllers_own_and_bounded() -> None:
+    """E16: the fuzzy rules may keep less than ``d_s`` (a squeeze), never more, and the
+    parameters still give the configured one; a navigator starts with the configured one."""
+    s = u_trap("grid", "default")
+    d_s = s.params().safe_distance
+    c = fa.Controller(s.footprint(), s.params())
+    assert c.rules_safe_distance == d_s
+    c.set_rules_safe_distance(0.75 * d_s)
+    assert c.rules_safe_distance == 0.75 * d_s and c.params.safe_distance == d_s
+    c.set_rules_safe_distance(None)
+    assert c.rules_safe_distance == d_s
+    for bad, message in [
+        (2 * d_s, "^safe_distance: must be at most the configured d_s"),
+        (float("nan"), "^safe_distance: must be finite"),
+        (-0.01, "^safe_distance: must be"),
+    ]:
+        with pytest.raises(ValueError, match=message):
+            c.set_rules_safe_distance(bad)
+    with pytest.raises(TypeError):
+        c.set_rules_safe_distance("near")  # type: ignore[arg-type]
+    assert c.rules_safe_distance == d_s
+    nav = fa.Navigator(s.footprint(), s.params(), navigation={"squeeze": 0.6})
+    assert nav.rules_safe_distance == d_s
 
 
 @pytest.mark.skipif(
