@@ -2,8 +2,10 @@
 
 Publishes ``/scan`` (a full-circle ``LaserScan``), ``/odom`` and ``/goal`` the way a robot and a
 planner would, records every ``/cmd_vel`` twist the node under test sends back, and prints one
-JSON object: ``{"phases": {name: [start, end]}, "twists": [[t, phase, lx, ly, az], ...]}``
-(times in seconds since the client started). Phases, in order:
+JSON object: ``{"phases": {name: [start, end]}, "twists": [[t, phase, lx, ly, az], ...],
+"plans": [[t, phase, frame, [[x, y], ...]], ...], "footprint": [frame, [[x, y], ...]] or null}``
+(times in seconds since the client started; ``plans`` the ``/plan`` paths received,
+``footprint`` the last ``/footprint`` polygon). Phases, in order:
 
 * ``no_goal``: scans and odometry, no goal yet;
 * ``free``: goal published; nothing in range;
@@ -26,8 +28,8 @@ import threading
 import time
 
 import rospy
-from geometry_msgs.msg import PoseStamped, Twist
-from nav_msgs.msg import Odometry
+from geometry_msgs.msg import PolygonStamped, PoseStamped, Twist
+from nav_msgs.msg import Odometry, Path
 from sensor_msgs.msg import LaserScan
 
 BEAMS = 720
@@ -96,6 +98,20 @@ def main() -> int:
             )
             last[:] = [msg.linear.x, msg.linear.y, msg.angular.z]
 
+    plans: list[list] = []
+    footprint: list = [None]
+
+    def on_plan(msg: Path) -> None:
+        xy = [[p.pose.position.x, p.pose.position.y] for p in msg.poses]
+        with lock:
+            plans.append([time.monotonic() - t0, phase[0], msg.header.frame_id, xy])
+
+    def on_footprint(msg: PolygonStamped) -> None:
+        with lock:
+            footprint[0] = [msg.header.frame_id, [[q.x, q.y] for q in msg.polygon.points]]
+
+    rospy.Subscriber("/plan", Path, on_plan, queue_size=10)
+    rospy.Subscriber("/footprint", PolygonStamped, on_footprint, queue_size=10)
     scan_pub = rospy.Publisher("/scan", LaserScan, queue_size=1)
     odom_pub = rospy.Publisher("/odom", Odometry, queue_size=1)
     goal_pub = rospy.Publisher("/goal", PoseStamped, queue_size=1, latch=True)
@@ -141,7 +157,12 @@ def main() -> int:
             time.sleep(0.1)
         phases[name] = [start, time.monotonic() - t0]
     with lock:
-        out = {"phases": phases, "twists": list(twists)}
+        out = {
+            "phases": phases,
+            "twists": list(twists),
+            "plans": list(plans),
+            "footprint": footprint[0],
+        }
     print(json.dumps(out))
     sys.stdout.flush()
     rospy.signal_shutdown("done")

@@ -32,6 +32,8 @@ import xmlrpc.client
 from pathlib import Path
 
 import fuzzyavoid
+import fuzzyavoid.ros.convert
+import fuzzyavoid.ros.core
 import pytest
 
 HERE = Path(__file__).resolve().parent
@@ -40,6 +42,7 @@ ROS_PYTHON = os.environ.get("FUZZYAVOID_ROS1_PYTHON", "/usr/bin/python3")
 SYSTEM_PATH = "/usr/bin:/bin:/usr/sbin:/sbin"
 SCAN_TIMEOUT = 0.5
 PHASE_TIME = 3.0
+PHASES = ("no_goal", "free", "wall", "stale")
 
 
 def _unavailable(reason: str) -> None:
@@ -223,6 +226,27 @@ def test_node_drives_stops_and_avoids(master):
     for _, _, lx, ly, _ in _window(data, "wall", 0.5):
         speed, heading = math.hypot(lx, ly), math.atan2(ly, lx)
         assert speed < 0.5 - 1e-3 or abs(heading) > math.radians(5.0), (lx, ly)
+    # the default mode plans: /plan in the odometry frame from the robot (1, 1) to the goal
+    # (1, 4), straight in free space and round the wall once it is seen
+    plans = {phase: [p for p in data["plans"] if p[1] == phase and p[3]] for phase in PHASES}
+    assert plans["free"] and plans["wall"], [(p[1], len(p[3])) for p in data["plans"]]
+    for _, _, frame, xy in plans["free"] + plans["wall"]:
+        assert frame == "odom"
+        assert math.dist(xy[0], (1.0, 1.0)) < 0.1 and math.dist(xy[-1], (1.0, 4.0)) < 0.1, xy
+    last = plans["wall"][-1][3]
+    assert max(abs(x - 1.0) for x, _ in last) > 0.5, f"the plan goes through the wall: {last}"
+    _check_footprint(data, [tuple(c) for c in fuzzyavoid.ros.core.ARM_ROBOT_45])
+
+
+def _check_footprint(data: dict, circles: list[tuple[float, float, float]]) -> None:
+    """The latched /footprint: the outline of ``circles`` in base_link."""
+    assert data["footprint"] is not None, "no /footprint received"
+    frame, points = data["footprint"]
+    assert frame == "base_link" and len(points) >= 3
+    want = fuzzyavoid.ros.convert.footprint_outline(circles)
+    assert points == [list(p) for p in want] or all(
+        math.dist(p, q) < 1e-6 for p, q in zip(points, want)
+    )
 
 
 def test_node_parameters_paper_mode_one_circle(master):
@@ -236,3 +260,6 @@ def test_node_parameters_paper_mode_one_circle(master):
     for _, _, lx, ly, _ in _window(data, "wall", 0.5):
         speed, heading = math.hypot(lx, ly), math.atan2(ly, lx)
         assert speed < 0.4 - 1e-3 or abs(heading) > math.radians(5.0), (lx, ly)
+    # the paper mode has no planner: no /plan; the footprint is the one circle
+    assert data["plans"] == []
+    _check_footprint(data, [(0.0, 0.0, 0.3)])

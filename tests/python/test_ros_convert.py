@@ -11,7 +11,13 @@ import fuzzyavoid as fa
 import numpy as np
 import pytest
 from fuzzyavoid.ros import convert
-from fuzzyavoid.ros.core import ARM_ROBOT_45, AvoidCore, CoreConfig, parse_footprint
+from fuzzyavoid.ros.core import (
+    ARM_ROBOT_45,
+    AvoidCore,
+    CoreConfig,
+    parse_footprint,
+    parse_planner,
+)
 from helpers import arm_robot
 
 
@@ -223,7 +229,10 @@ def test_core_stops_until_everything_is_there():
 
 
 def test_core_goal_frame_and_mount():
-    core = AvoidCore(CoreConfig(footprint=[(0.0, 0.0, 0.3)], laser_mount=(0.2, 0.0, math.pi)))
+    # (the controller alone: the navigator's carrot would move the command by a few mm/s)
+    core = AvoidCore(
+        CoreConfig(footprint=[(0.0, 0.0, 0.3)], laser_mount=(0.2, 0.0, math.pi), planner="none")
+    )
     core.on_odom(odometry(0.0, 0.0, 0.0, frame="odom"), now=0.0)
     problem = core.on_goal(pose_stamped(3.0, 0.0, frame="map"))
     assert problem is not None and "map" in problem and core.goal is None
@@ -236,7 +245,7 @@ def test_core_goal_frame_and_mount():
     core.on_scan(laser_scan(behind_in_laser), now=0.0)
     cmd, status = core.command(0.0)
     assert status == "ok" and cmd.vx == pytest.approx(0.5)  # the obstacle is behind: free ahead
-    ahead = AvoidCore(CoreConfig(footprint=[(0.0, 0.0, 0.3)]))
+    ahead = AvoidCore(CoreConfig(footprint=[(0.0, 0.0, 0.3)], planner="none"))
     ahead.on_odom(odometry(0.0, 0.0, 0.0), now=0.0)
     ahead.on_goal(pose_stamped(3.0, 0.0))
     ahead.on_scan(laser_scan(behind_in_laser), now=0.0)
@@ -259,5 +268,100 @@ def test_node1_config_from_params():
     assert rate == 20.0
     cfg, rate = config_from_params(lambda name, default: default)
     assert len(cfg.footprint) == 3 and cfg.mode == "default" and rate == 10.0
+    assert cfg.planner is None and cfg.planner_in_use() == "grid" and cfg.base_frame == "base_link"
+    more = {"~planner": "none", "~base_frame": "base_footprint"}
+    cfg, _ = config_from_params(lambda name, default: more.get(name, default))
+    assert cfg.planner == "none" and cfg.base_frame == "base_footprint"
+    with pytest.raises(ValueError, match="planner"):
+        config_from_params(lambda name, default: "x" if name == "~planner" else default)
     with pytest.raises(ValueError, match="rate"):
         config_from_params(lambda name, default: 0.0 if name == "~rate" else default)
+
+
+def _inside(poly: list[tuple[float, float]], q: tuple[float, float], slack: float) -> bool:
+    """Whether ``q`` lies within the counter-clockwise convex ``poly`` grown by ``slack``."""
+    for (ax, ay), (bx, by) in zip(poly, poly[1:] + poly[:1]):
+        ex, ey = bx - ax, by - ay
+        if (ex * (q[1] - ay) - ey * (q[0] - ax)) / math.hypot(ex, ey) < -slack:
+            return False
+    return True
+
+
+@pytest.mark.parametrize("seed", range(5))
+def test_the_footprint_outline_is_the_hull_of_its_circles(seed):
+    rng = np.random.default_rng(seed)
+    circles = [
+        tuple(float(v) for v in rng.uniform((-0.5, -0.5, 0.05), (0.5, 0.5, 0.4)))
+        for _ in range(int(rng.integers(1, 5)))
+    ]
+    poly = convert.footprint_outline(circles)
+    # counter-clockwise, convex
+    area = 0.5 * sum(ax * by - bx * ay for (ax, ay), (bx, by) in zip(poly, poly[1:] + poly[:1]))
+    assert area > 0
+    for a, b, c in zip(poly, poly[1:] + poly[:1], poly[2:] + poly[:2]):
+        assert (b[0] - a[0]) * (c[1] - b[1]) - (b[1] - a[1]) * (c[0] - b[0]) > 0
+    # every circle inside, to the polygon's chord error r (1 - cos(pi / 16))
+    for x, y, r in circles:
+        for t in np.linspace(0, 2 * math.pi, 97):
+            q = (x + r * math.cos(t), y + r * math.sin(t))
+            assert _inside(poly, q, r * (1 - math.cos(math.pi / 16)) + 1e-9), (q, circles)
+    # and nothing more: every vertex on a circle
+    for vx, vy in poly:
+        assert min(abs(math.hypot(vx - x, vy - y) - r) for x, y, r in circles) < 1e-9
+
+
+def test_the_path_and_the_polygon_fill_messages():
+    def pose_msg():
+        return NS(header=NS(frame_id="", stamp=None), pose=NS(position=NS(), orientation=NS()))
+
+    path = convert.fill_path(
+        NS(header=NS(frame_id="", stamp=None), poses=[]),
+        np.array([[0.0, 0.0], [1.0, 0.0], [1.0, 1.0]]),
+        pose_msg,
+        "odom",
+        7,
+    )
+    assert path.header.frame_id == "odom" and path.header.stamp == 7
+    assert [(p.pose.position.x, p.pose.position.y) for p in path.poses] == [
+        (0.0, 0.0),
+        (1.0, 0.0),
+        (1.0, 1.0),
+    ]
+    yaws = [2 * math.atan2(p.pose.orientation.z, p.pose.orientation.w) for p in path.poses]
+    assert yaws == pytest.approx([0.0, math.pi / 2, math.pi / 2])
+    assert all(p.header.frame_id == "odom" for p in path.poses)
+    empty = convert.fill_path(NS(header=NS(), poses=[1]), np.zeros((0, 2)), pose_msg, "odom", 0)
+    assert empty.poses == []
+    poly = convert.fill_polygon(NS(points=[]), [(1.0, 2.0), (3.0, 4.0)], NS)
+    assert [(q.x, q.y, q.z) for q in poly.points] == [(1.0, 2.0, 0.0), (3.0, 4.0, 0.0)]
+
+
+def test_the_core_plans_a_path_in_the_default_mode_and_not_in_the_papers():
+    assert parse_planner("") is None and parse_planner("grid") == "grid"
+    with pytest.raises(ValueError, match="^planner"):
+        parse_planner("astar")
+    with pytest.raises(ValueError, match="^planner"):
+        AvoidCore(CoreConfig(planner="astar"))
+    assert AvoidCore(CoreConfig(mode="paper")).navigator is None
+    assert AvoidCore(CoreConfig(planner="none")).navigator is None
+    core = AvoidCore(CoreConfig())
+    assert core.navigator is not None and core.path().shape == (0, 2)
+    # a wall 1.5 m ahead, 2 m wide, the goal 3 m ahead behind it
+    n = 720
+    a = -math.pi + 2 * math.pi * np.arange(n) / n
+    with np.errstate(divide="ignore"):
+        r = np.where(np.abs(np.tan(a)) * 1.5 < 1.0, 1.5 / np.cos(a), np.inf)
+    r = np.where(np.cos(a) > 0, r, np.inf)
+    core.on_odom(odometry(1.0, 1.0, 0.0), now=0.0)
+    assert core.on_goal(pose_stamped(4.0, 1.0)) is None
+    for k in range(3):
+        core.on_scan(laser_scan(r), now=0.1 * k)
+        core.on_odom(odometry(1.0, 1.0, 0.0), now=0.1 * k)
+        cmd, status = core.command(0.1 * k)
+        assert status == "ok"
+    path = core.path()
+    assert path.shape[0] >= 2
+    assert np.hypot(*(path[0] - (1.0, 1.0))) < 0.1 and np.hypot(*(path[-1] - (4.0, 1.0))) < 0.1
+    # round the wall's end, not through it: the path leaves y = 1 by more than the wall's half
+    assert np.abs(path[:, 1] - 1.0).max() > 1.0
+    assert core.odom_frame == "odom"

@@ -28,6 +28,9 @@ import numpy as np
 
 __all__ = [
     "duplicate_last_beam",
+    "fill_path",
+    "fill_polygon",
+    "footprint_outline",
     "goal_in_robot_frame",
     "goal_xy",
     "odom_pose",
@@ -200,3 +203,75 @@ def fill_twist(twist: Any, cmd: Any | None) -> Any:
     twist.angular.y = 0.0
     twist.angular.z = f["angular_z"]
     return twist
+
+
+def footprint_outline(
+    circles: Sequence[Sequence[float]], per_circle: int = 16
+) -> list[tuple[float, float]]:
+    """The footprint's outline for a ``geometry_msgs/PolygonStamped`` (robot frame [m]): the
+    convex hull, counter-clockwise, of ``per_circle`` points on each circle ``(x, y, r)``
+    (the polygon through them reaches at least ``r cos(pi / per_circle)`` from each centre,
+    and contains every circle's points; a footprint with arms is drawn with the room between
+    the arms filled, as a costmap's footprint polygon is)."""
+    pts = sorted(
+        {
+            (
+                float(x) + float(r) * math.cos(2 * math.pi * k / per_circle),
+                float(y) + float(r) * math.sin(2 * math.pi * k / per_circle),
+            )
+            for x, y, r in circles
+            for k in range(per_circle)
+        }
+    )
+    if len(pts) < 3:
+        return pts
+
+    def cross(o: tuple[float, float], a: tuple[float, float], b: tuple[float, float]) -> float:
+        return (a[0] - o[0]) * (b[1] - o[1]) - (a[1] - o[1]) * (b[0] - o[0])
+
+    # Andrew's monotone chain
+    lower: list[tuple[float, float]] = []
+    for p in pts:
+        while len(lower) >= 2 and cross(lower[-2], lower[-1], p) <= 0:
+            lower.pop()
+        lower.append(p)
+    upper: list[tuple[float, float]] = []
+    for p in reversed(pts):
+        while len(upper) >= 2 and cross(upper[-2], upper[-1], p) <= 0:
+            upper.pop()
+        upper.append(p)
+    return lower[:-1] + upper[:-1]
+
+
+def fill_polygon(polygon: Any, points: Sequence[Sequence[float]], point_type: Any) -> Any:
+    """Write ``points`` (x, y) into a ``geometry_msgs/Polygon``-like object (``polygon.points``
+    of ``point_type()``: ``geometry_msgs/Point32``) and return it."""
+    out = []
+    for x, y in points:
+        q = point_type()
+        q.x, q.y, q.z = float(x), float(y), 0.0
+        out.append(q)
+    polygon.points = out
+    return polygon
+
+
+def fill_path(path: Any, xy: Any, pose_type: Any, frame_id: str, stamp: Any) -> Any:
+    """Write the planned path ``xy`` ((N, 2) [m], odometry frame) into a ``nav_msgs/Path``-like
+    object: one ``pose_type()`` (``geometry_msgs/PoseStamped``) per point, stamped
+    ``frame_id`` / ``stamp``, each facing the next point (the last the one before); returns it."""
+    pts = np.asarray(xy, dtype=float).reshape(-1, 2)
+    path.header.frame_id = frame_id
+    path.header.stamp = stamp
+    poses = []
+    for i, (x, y) in enumerate(pts):
+        j, k = (i, i + 1) if i + 1 < len(pts) else (i - 1, i)
+        yaw = math.atan2(pts[k][1] - pts[j][1], pts[k][0] - pts[j][0]) if len(pts) > 1 else 0.0
+        ps = pose_type()
+        ps.header.frame_id = frame_id
+        ps.header.stamp = stamp
+        ps.pose.position.x, ps.pose.position.y, ps.pose.position.z = float(x), float(y), 0.0
+        ps.pose.orientation.x, ps.pose.orientation.y = 0.0, 0.0
+        ps.pose.orientation.z, ps.pose.orientation.w = math.sin(yaw / 2), math.cos(yaw / 2)
+        poses.append(ps)
+    path.poses = poses
+    return path

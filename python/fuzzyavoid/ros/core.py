@@ -15,14 +15,24 @@ from collections.abc import Sequence
 from dataclasses import dataclass
 from typing import Any
 
-from .._core import Command, Controller, Footprint, Params
-from .convert import goal_in_robot_frame, goal_xy, odom_pose, odom_velocity, scan_kwargs
+import numpy as np
+
+from .._core import Command, Controller, Footprint, Navigator, Params
+from .convert import (
+    footprint_outline,
+    goal_in_robot_frame,
+    goal_xy,
+    odom_pose,
+    odom_velocity,
+    scan_kwargs,
+)
 
 __all__ = [
     "ARM_ROBOT_45",
     "AvoidCore",
     "CoreConfig",
     "parse_footprint",
+    "parse_planner",
 ]
 
 #: Default footprint: the paper's arm robot with both arms at 45 deg, as (x, y, r) circles.
@@ -60,6 +70,20 @@ def parse_footprint(value: Any) -> list[tuple[float, float, float]]:
     return circles
 
 
+def parse_planner(value: Any) -> str | None:
+    """Read the ``planner`` parameter: ``""`` (not given: the mode's), ``"grid"`` or ``"none"``.
+
+    Raises:
+        ValueError: for another value, naming the parameter.
+    """
+    text = str(value)
+    if text == "":
+        return None
+    if text not in ("grid", "none"):
+        raise ValueError(f'planner must be "grid" or "none", got {text!r}')
+    return text
+
+
 @dataclass
 class CoreConfig:
     """Settings of the nodes (ROS parameter names in brackets).
@@ -73,6 +97,11 @@ class CoreConfig:
         goal_tolerance: within this distance (m) of the goal the robot stops
             (``goal_tolerance``).
         laser_mount: laser pose ``(x, y, yaw)`` in the robot frame (``laser_mount``).
+        planner: ``"grid"`` (a map from the scans, a path planned on it, the controller steered
+            to a carrot on the path: ``fuzzyavoid.Navigator``), ``"none"`` (the controller
+            alone, steered to the goal), or ``None``: the mode's, ``"grid"`` in the default
+            mode and ``"none"`` in the paper mode (``planner``).
+        base_frame: the robot frame the footprint polygon is stamped with (``base_frame``).
     """
 
     footprint: Sequence[tuple[float, float, float]] = ARM_ROBOT_45
@@ -85,6 +114,14 @@ class CoreConfig:
     odom_timeout: float = 0.5
     goal_tolerance: float = 0.1
     laser_mount: tuple[float, float, float] = (0.0, 0.0, 0.0)
+    planner: str | None = None
+    base_frame: str = "base_link"
+
+    def planner_in_use(self) -> str:
+        """The planner that runs: the one given, else the mode's."""
+        if self.planner is not None:
+            return self.planner
+        return "grid" if self.mode == "default" else "none"
 
     def params(self) -> Params:
         """The controller parameters of this configuration."""
@@ -104,8 +141,15 @@ class AvoidCore:
         self.config = config if config is not None else CoreConfig()
         if self.config.scan_timeout <= 0 or self.config.odom_timeout <= 0:
             raise ValueError("scan_timeout and odom_timeout must be > 0")
+        if self.config.planner not in (None, "grid", "none"):
+            raise ValueError(f'planner must be "grid" or "none", got {self.config.planner!r}')
         footprint = Footprint.circles([tuple(c) for c in self.config.footprint])
         self.controller = Controller(footprint, self.config.params())
+        self.navigator: Navigator | None = None
+        if self.config.planner_in_use() == "grid":
+            self.navigator = Navigator(footprint, self.config.params())
+        #: The footprint's outline, robot frame [m] (``footprint_outline``).
+        self.outline = footprint_outline(self.config.footprint)
         self._lock = threading.Lock()
         self._scan: dict[str, Any] | None = None
         self._scan_time = -math.inf
@@ -168,7 +212,9 @@ class AvoidCore:
 
         ``None`` means "publish a zero twist"; ``reason`` is one of ``"no goal"``,
         ``"no odometry"``, ``"stale odometry"``, ``"no scan"``, ``"stale scan"``,
-        ``"goal reached"``.
+        ``"goal reached"``, and with the planner ``"navigation unreachable"`` (the map closes
+        the goal off) and ``"navigation stuck"`` (recovery did not help), both until a new
+        goal.
         """
         cfg = self.config
         with self._lock:
@@ -185,8 +231,31 @@ class AvoidCore:
             goal = goal_in_robot_frame(self._pose, self._goal)
             if math.hypot(goal[0], goal[1]) <= cfg.goal_tolerance:
                 return None, "goal reached"
-            cmd = self.controller.step_scan(goal=goal, velocity=self._velocity, **self._scan)
+            if self.navigator is None:
+                cmd = self.controller.step_scan(goal=goal, velocity=self._velocity, **self._scan)
+                return cmd, "ok"
+            cmd = self.navigator.step(
+                pose=self._pose, goal=self._goal, time=now, velocity=self._velocity, **self._scan
+            )
+            state = self.navigator.state
+        if state in ("unreachable", "stuck"):
+            # the map closes the goal off, or recovery did not help: stand still until a new goal
+            return None, f"navigation {state}"
         return cmd, "ok"
+
+    def path(self) -> np.ndarray:
+        """The planned path, odometry frame [m], shape (N, 2); empty without the planner or
+        before the first plan."""
+        with self._lock:
+            if self.navigator is None:
+                return np.zeros((0, 2))
+            return self.navigator.path()
+
+    @property
+    def odom_frame(self) -> str:
+        """The odometry's ``header.frame_id`` (``""`` before the first odometry)."""
+        with self._lock:
+            return self._odom_frame
 
 
 def _frame_id(msg: Any) -> str:

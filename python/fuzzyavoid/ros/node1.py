@@ -12,7 +12,10 @@ Topics (relative names, so they can be remapped):
   (``geometry_msgs/PoseStamped``, a position in the odometry frame; a goal stamped with another
   frame is ignored with a warning, as the node does no tf lookup);
 * publishes ``cmd_vel`` (``geometry_msgs/Twist``, robot frame: ``linear.x`` forward,
-  ``linear.y`` left, ``angular.z`` counter-clockwise) at ``~rate`` Hz.
+  ``linear.y`` left, ``angular.z`` counter-clockwise) at ``~rate`` Hz; ``footprint``
+  (``geometry_msgs/PolygonStamped``, the outline of the footprint's circles in ``~base_frame``,
+  latched, again with every twist) and, with the planner, ``plan`` (``nav_msgs/Path``, the
+  planned path in the odometry frame, with every twist).
 
 The twist is zero while there is no goal, no odometry or no scan, when the last scan or
 odometry is older than ``~scan_timeout`` / ``~odom_timeout``, within ``~goal_tolerance`` of the
@@ -23,7 +26,9 @@ Private parameters (defaults): ``~footprint`` circles ``[[x, y, r], ...]`` or fl
 (``default``), ``~v_max`` (0.5), ``~omega_max`` (rad/s, 60 deg/s), ``~safe_distance`` (0.2),
 ``~rotation`` (true), ``~rate`` (10.0), ``~scan_timeout`` (0.5), ``~odom_timeout`` (0.5),
 ``~goal_tolerance`` (0.1), ``~laser_mount`` (``[x, y, yaw]`` of the laser in the robot frame,
-``[0, 0, 0]``; not read from tf).
+``[0, 0, 0]``; not read from tf), ``~planner`` (``grid``: a map from the scans and a path planned
+on it, the controller steered to a carrot on the path; ``none``: the controller alone; default:
+``grid`` in the default mode, ``none`` in the paper mode), ``~base_frame`` (``base_link``).
 """
 
 from __future__ import annotations
@@ -32,8 +37,8 @@ import sys
 from collections.abc import Sequence
 from typing import Any
 
-from .convert import fill_twist
-from .core import AvoidCore, CoreConfig, parse_footprint
+from .convert import fill_path, fill_polygon, fill_twist
+from .core import AvoidCore, CoreConfig, parse_footprint, parse_planner
 
 __all__ = ["AvoidNode1", "main"]
 
@@ -52,6 +57,8 @@ def config_from_params(get_param: Any) -> tuple[CoreConfig, float]:
         odom_timeout=float(get_param("~odom_timeout", d.odom_timeout)),
         goal_tolerance=float(get_param("~goal_tolerance", d.goal_tolerance)),
         laser_mount=tuple(float(v) for v in get_param("~laser_mount", list(d.laser_mount))),
+        planner=parse_planner(get_param("~planner", "")),
+        base_frame=str(get_param("~base_frame", d.base_frame)),
     )
     if len(cfg.laser_mount) != 3:
         raise ValueError(f"~laser_mount must be [x, y, yaw], got {cfg.laser_mount!r}")
@@ -66,16 +73,22 @@ class AvoidNode1:
 
     def __init__(self) -> None:
         import rospy
-        from geometry_msgs.msg import PoseStamped, Twist
-        from nav_msgs.msg import Odometry
+        from geometry_msgs.msg import Point32, PolygonStamped, PoseStamped, Twist
+        from nav_msgs.msg import Odometry, Path
         from sensor_msgs.msg import LaserScan
 
         self._rospy = rospy
         self._twist_type = Twist
+        self._msg = {"path": Path, "pose": PoseStamped, "polygon": PolygonStamped, "point": Point32}
         cfg, rate = config_from_params(rospy.get_param)
         self.core = AvoidCore(cfg)
         self._status = ""
         self.pub = rospy.Publisher("cmd_vel", Twist, queue_size=1)
+        self.footprint_pub = rospy.Publisher("footprint", PolygonStamped, queue_size=1, latch=True)
+        self.plan_pub = (
+            rospy.Publisher("plan", Path, queue_size=1) if self.core.navigator is not None else None
+        )
+        self._publish_footprint()
         self._subs = [
             rospy.Subscriber("scan", LaserScan, self._on_scan, queue_size=1),
             rospy.Subscriber("odom", Odometry, self._on_odom, queue_size=1),
@@ -121,6 +134,23 @@ class AvoidNode1:
             self._rospy.loginfo(f"fuzzyavoid: {status}")
             self._status = status
         self.pub.publish(fill_twist(self._twist_type(), cmd))
+        self._publish_footprint()
+        if self.plan_pub is not None:
+            path = fill_path(
+                self._msg["path"](),
+                self.core.path(),
+                self._msg["pose"],
+                self.core.odom_frame or "odom",
+                self._rospy.Time.now(),
+            )
+            self.plan_pub.publish(path)
+
+    def _publish_footprint(self) -> None:
+        msg = self._msg["polygon"]()
+        msg.header.frame_id = self.core.config.base_frame
+        msg.header.stamp = self._rospy.Time.now()
+        fill_polygon(msg.polygon, self.core.outline, self._msg["point"])
+        self.footprint_pub.publish(msg)
 
     def _on_shutdown(self) -> None:
         try:

@@ -13,7 +13,9 @@ Topics (relative names, remappable): subscribes ``scan`` (``sensor_msgs/msg/Lase
 sensor-data QoS), ``odom`` (``nav_msgs/msg/Odometry``), ``goal``
 (``geometry_msgs/msg/PoseStamped``, a position in the odometry frame); publishes ``cmd_vel``
 (``geometry_msgs/msg/Twist``, robot frame) at ``rate`` Hz, zero while there is no goal, no or
-stale scan / odometry, at the goal and once on shutdown, exactly as the ROS 1 node.
+stale scan / odometry, at the goal and once on shutdown, exactly as the ROS 1 node; with every
+twist ``footprint`` (``geometry_msgs/msg/PolygonStamped``, transient-local) and, with the
+planner, ``plan`` (``nav_msgs/msg/Path``).
 
 Parameters as in :mod:`fuzzyavoid.ros.node1`, without the ``~``; ``footprint`` is a flat
 ``double[]`` ``[x0, y0, r0, x1, y1, r1, ...]`` (ROS 2 parameters hold no nested lists).
@@ -25,18 +27,18 @@ import sys
 from collections.abc import Sequence
 from typing import Any
 
-from .convert import fill_twist
-from .core import AvoidCore, CoreConfig, parse_footprint
+from .convert import fill_path, fill_polygon, fill_twist
+from .core import AvoidCore, CoreConfig, parse_footprint, parse_planner
 
 __all__ = ["main", "make_node"]
 
 
 def make_node() -> Any:
     """Create the node (``rclpy.init()`` must have been called)."""
-    from geometry_msgs.msg import PoseStamped, Twist
-    from nav_msgs.msg import Odometry
+    from geometry_msgs.msg import Point32, PolygonStamped, PoseStamped, Twist
+    from nav_msgs.msg import Odometry, Path
     from rclpy.node import Node
-    from rclpy.qos import qos_profile_sensor_data
+    from rclpy.qos import DurabilityPolicy, QoSProfile, qos_profile_sensor_data
     from sensor_msgs.msg import LaserScan
 
     class AvoidNode2(Node):
@@ -58,6 +60,8 @@ def make_node() -> Any:
                 odom_timeout=float(p("odom_timeout", d.odom_timeout).value),
                 goal_tolerance=float(p("goal_tolerance", d.goal_tolerance).value),
                 laser_mount=tuple(float(v) for v in p("laser_mount", list(d.laser_mount)).value),
+                planner=parse_planner(p("planner", "").value),
+                base_frame=str(p("base_frame", d.base_frame).value),
             )
             rate = float(p("rate", 10.0).value)
             if not rate > 0:
@@ -65,6 +69,11 @@ def make_node() -> Any:
             self.core = AvoidCore(cfg)
             self._status = ""
             self.pub = self.create_publisher(Twist, "cmd_vel", 10)
+            latched = QoSProfile(depth=1, durability=DurabilityPolicy.TRANSIENT_LOCAL)
+            self.footprint_pub = self.create_publisher(PolygonStamped, "footprint", latched)
+            self.plan_pub = (
+                self.create_publisher(Path, "plan", 10) if self.core.navigator is not None else None
+            )
             self.create_subscription(LaserScan, "scan", self._on_scan, qos_profile_sensor_data)
             self.create_subscription(Odometry, "odom", self._on_odom, 10)
             self.create_subscription(PoseStamped, "goal", self._on_goal, 10)
@@ -104,6 +113,16 @@ def make_node() -> Any:
                 self.get_logger().info(f"fuzzyavoid: {status}")
                 self._status = status
             self.pub.publish(fill_twist(self._twist_type(), cmd))
+            stamp = self.get_clock().now().to_msg()
+            fp = PolygonStamped()
+            fp.header.frame_id = self.core.config.base_frame
+            fp.header.stamp = stamp
+            fill_polygon(fp.polygon, self.core.outline, Point32)
+            self.footprint_pub.publish(fp)
+            if self.plan_pub is not None:
+                frame = self.core.odom_frame or "odom"
+                path = fill_path(Path(), self.core.path(), PoseStamped, frame, stamp)
+                self.plan_pub.publish(path)
 
         def stop(self) -> None:
             """Publish one zero twist."""
@@ -119,7 +138,11 @@ def main(argv: Sequence[str] | None = None) -> int:
     rclpy.init(args=list(sys.argv if argv is None else argv))
     node = None
     try:
-        node = make_node()
+        try:
+            node = make_node()
+        except ValueError as exc:
+            print(f"fuzzyavoid: bad parameter: {exc}", file=sys.stderr)
+            return 2
         rclpy.spin(node)
     except KeyboardInterrupt:
         pass
