@@ -482,7 +482,16 @@ fn a_window_smaller_than_the_footprint_is_refused() {
         size: 2.0 * (jackal().reach() + 0.1) + 0.1 + 1e-9,
         ..NavConfig::DEFAULT
     };
-    assert!(Navigator::new(&jackal(), 0.1, fits).is_ok());
+    let mut nav = Navigator::new(&jackal(), 0.1, fits).unwrap();
+    // a footprint that grew (an arm out) must still fit the window: refused, nothing changed
+    let wide = Footprint::from_circles(vec![
+        Circle::new([0.127, 0.0], 0.25).unwrap(),
+        Circle::new([-0.127, 0.0], 0.25).unwrap(),
+        Circle::new([0.0, 0.4], 0.1).unwrap(),
+    ])
+    .unwrap();
+    assert_eq!(nav.set_footprint(&wide).unwrap_err().argument(), "size");
+    assert!(nav.set_footprint(&jackal()).is_ok());
 }
 
 #[test]

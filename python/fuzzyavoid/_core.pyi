@@ -579,6 +579,11 @@ class Navigator:
     def rules_safe_distance(self) -> float:
         """The ``d_s`` [m] the controller's fuzzy rules keep now: the configured one, or
         ``squeeze * d_s`` after every other recovery until the robot has left the place."""
+    def set_arm_angle(self, index: int, angle: float) -> None:
+        """Move arm ``index`` to ``angle`` [rad]: the controller and the map's costs follow."""
+    @property
+    def footprint(self) -> Footprint:
+        """The footprint in use."""
     def grid(self) -> dict[str, Any]:
         """The map: ``states`` (int8 (n, n); -1 unknown, 0 free, 100 occupied), ``origin``
         [m], ``resolution`` [m]."""

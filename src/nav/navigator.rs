@@ -155,6 +155,37 @@ pub struct Navigator {
     squeeze_from: Option<[f64; 2]>,
 }
 
+/// A recovery clears the map within the footprint's reach plus the soft band and this \[m\].
+const CLEAR_MARGIN: f64 = 0.5;
+
+/// The window must hold the footprint with `d_s` round it, and a cell of room to move.
+fn check_window(footprint: &Footprint, safe_distance: f64, config: &NavConfig) -> Result<()> {
+    let least = 2.0 * (footprint.reach() + safe_distance) + 2.0 * config.resolution;
+    if config.size < least {
+        return Err(Error::invalid(
+            "size",
+            format!(
+                "the map's window ({} m) must hold the footprint with d_s round it: at least \
+                 {least:.3} m",
+                config.size
+            ),
+        ));
+    }
+    Ok(())
+}
+
+/// The costs of `footprint` keeping `safe_distance` \[m\] (see [`Navigator::new`]).
+fn cost_config(footprint: &Footprint, safe_distance: f64, config: &NavConfig) -> CostConfig {
+    let inscribed = 0.5 * footprint.min_width() + safe_distance;
+    let band = footprint.reach() + config.inflation.unwrap_or(safe_distance);
+    CostConfig {
+        inscribed,
+        band: band.max(inscribed),
+        weight: 3.0,
+        unknown: 0.1,
+    }
+}
+
 /// A squeeze ends once the robot is this far from where it began \[m\].
 const SQUEEZE_LEAVE: f64 = 1.5;
 
@@ -211,26 +242,9 @@ impl Navigator {
     pub fn new(footprint: &Footprint, safe_distance: f64, config: NavConfig) -> Result<Self> {
         config.validate()?;
         non_negative("safe_distance", safe_distance)?;
-        // the window must hold the footprint with its soft band round it, and room to move
-        let least = 2.0 * (footprint.reach() + safe_distance) + 2.0 * config.resolution;
-        if config.size < least {
-            return Err(Error::invalid(
-                "size",
-                format!(
-                    "the map's window ({} m) must hold the footprint with d_s round it: at \
-                     least {least:.3} m",
-                    config.size
-                ),
-            ));
-        }
-        let inscribed = 0.5 * footprint.min_width() + safe_distance;
-        let band = footprint.reach() + config.inflation.unwrap_or(safe_distance);
-        let costs = Costmap::new(CostConfig {
-            inscribed,
-            band: band.max(inscribed),
-            weight: 3.0,
-            unknown: 0.1,
-        })?;
+        check_window(footprint, safe_distance, &config)?;
+        let costs = Costmap::new(cost_config(footprint, safe_distance, &config))?;
+        let band = costs.config().band;
         Ok(Navigator {
             config,
             grid: OccupancyGrid::new(config.grid())?,
@@ -246,7 +260,7 @@ impl Navigator {
             backoff: None,
             failed_plans: 0,
             recoveries: 0,
-            clear_radius: band.max(inscribed) + 0.5,
+            clear_radius: band + CLEAR_MARGIN,
 
             approach: None,
             goal: None,
@@ -277,6 +291,25 @@ impl Navigator {
             }));
         }
         Ok(nav)
+    }
+
+    /// A new footprint (arms that moved): the lethal radius, the soft band and, for a robot
+    /// that does not turn, the held footprint follow it from the next plan on, which comes at
+    /// once. The map stays. Errors: a window (`size`) too small for it, as
+    /// [`Navigator::new`] (nothing changed).
+    pub fn set_footprint(&mut self, footprint: &Footprint) -> Result<()> {
+        check_window(footprint, self.safe_distance, &self.config)?;
+        self.costs
+            .set_config(cost_config(footprint, self.safe_distance, &self.config))?;
+        if let Some(h) = self.costs.held_heading().cloned() {
+            self.costs.set_held_heading(Some(HeldHeading {
+                circles: footprint.circles().to_vec(),
+                ..h
+            }));
+        }
+        self.clear_radius = self.costs.config().band + CLEAR_MARGIN;
+        self.last_plan = None;
+        Ok(())
     }
 
     /// The configuration.

@@ -168,6 +168,19 @@ impl Costmap {
         &self.config
     }
 
+    /// Replace the configuration, from the next [`Costmap::update`] on (a footprint whose
+    /// arms moved). Errors: as [`Costmap::new`] (nothing changed).
+    pub fn set_config(&mut self, config: CostConfig) -> Result<()> {
+        config.validate()?;
+        self.config = config;
+        Ok(())
+    }
+
+    /// The held footprint in force ([`Costmap::set_held_heading`]).
+    pub fn held_heading(&self) -> Option<&HeldHeading> {
+        self.held.as_ref()
+    }
+
     /// For a robot that does not turn: from the next [`Costmap::update`] on, a cell is also
     /// lethal where the footprint, held at its heading, would come within `d_s` of an occupied
     /// cell (the inscribed rule assumes the robot can turn its narrow side to a gap). `None`:

@@ -112,6 +112,41 @@ impl PyNavigator {
         self.controller.rules_safe_distance()
     }
 
+    /// Move arm `index` of the footprint to `angle` [rad] (as `Controller.set_arm_angle`): the
+    /// controller and the map's costs (its lethal radius, half the narrowest width plus `d_s`)
+    /// follow it, the path is planned again at the next step. Errors: a bad index or angle, a
+    /// footprint the map's window cannot hold (nothing changed).
+    fn set_arm_angle(
+        &mut self,
+        #[pyo3(from_py_with = index_arg)] index: usize,
+        #[pyo3(from_py_with = a_arm_angle)] angle: f64,
+    ) -> PyResult<()> {
+        let old = self
+            .controller
+            .footprint()
+            .arms()
+            .get(index)
+            .map(|a| a.angle);
+        self.controller
+            .set_arm_angle(index, angle)
+            .map_err(value_error)?;
+        if let Err(e) = self.nav.set_footprint(self.controller.footprint()) {
+            if let Some(a) = old {
+                let _ = self.controller.set_arm_angle(index, a);
+            }
+            return Err(PyValueError::new_err(format!("navigation.{e}")));
+        }
+        Ok(())
+    }
+
+    /// The footprint in use (with its arms where they are now).
+    #[getter]
+    fn footprint(&self) -> PyFootprint {
+        PyFootprint {
+            inner: self.controller.footprint().clone(),
+        }
+    }
+
     /// The map, as `Simulator.navigation_grid()`.
     fn grid<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyDict>> {
         grid_dict(py, &self.nav)

@@ -3,9 +3,10 @@
 Publishes ``/scan`` (a full-circle ``LaserScan``), ``/odom`` and ``/goal`` the way a robot and a
 planner would, records every ``/cmd_vel`` twist the node under test sends back, and prints one
 JSON object: ``{"phases": {name: [start, end]}, "twists": [[t, phase, lx, ly, az], ...],
-"plans": [[t, phase, frame, [[x, y], ...]], ...], "footprint": [frame, [[x, y], ...]] or null}``
+"plans": [[t, phase, frame, [[x, y], ...]], ...], "footprints": {phase: [frame, [[x, y], ...]]}}``
 (times in seconds since the client started; ``plans`` the ``/plan`` paths received,
-``footprint`` the last ``/footprint`` polygon). Phases, in order:
+``footprints`` the last ``/footprint`` polygon of each phase). At the start of the ``wall``
+phase it publishes ``/joint_states`` with ``left_arm_joint`` at 90 deg. Phases, in order:
 
 * ``no_goal``: scans and odometry, no goal yet;
 * ``free``: goal published; nothing in range;
@@ -30,7 +31,7 @@ import time
 import rospy
 from geometry_msgs.msg import PolygonStamped, PoseStamped, Twist
 from nav_msgs.msg import Odometry, Path
-from sensor_msgs.msg import LaserScan
+from sensor_msgs.msg import JointState, LaserScan
 
 BEAMS = 720
 RANGE_MAX = 4.0
@@ -99,7 +100,7 @@ def main() -> int:
             last[:] = [msg.linear.x, msg.linear.y, msg.angular.z]
 
     plans: list[list] = []
-    footprint: list = [None]
+    footprints: dict[str, list] = {}
 
     def on_plan(msg: Path) -> None:
         xy = [[p.pose.position.x, p.pose.position.y] for p in msg.poses]
@@ -108,10 +109,11 @@ def main() -> int:
 
     def on_footprint(msg: PolygonStamped) -> None:
         with lock:
-            footprint[0] = [msg.header.frame_id, [[q.x, q.y] for q in msg.polygon.points]]
+            footprints[phase[0]] = [msg.header.frame_id, [[q.x, q.y] for q in msg.polygon.points]]
 
     rospy.Subscriber("/plan", Path, on_plan, queue_size=10)
     rospy.Subscriber("/footprint", PolygonStamped, on_footprint, queue_size=10)
+    joints_pub = rospy.Publisher("/joint_states", JointState, queue_size=1, latch=True)
     scan_pub = rospy.Publisher("/scan", LaserScan, queue_size=1)
     odom_pub = rospy.Publisher("/odom", Odometry, queue_size=1)
     goal_pub = rospy.Publisher("/goal", PoseStamped, queue_size=1, latch=True)
@@ -139,6 +141,11 @@ def main() -> int:
         with lock:
             phase[0] = name
         start = time.monotonic() - t0
+        if name == "wall":
+            joints = JointState()
+            joints.header.stamp = rospy.Time.now()
+            joints.name, joints.position = ["left_arm_joint"], [math.pi / 2]
+            joints_pub.publish(joints)
         if name == "free":
             goal = make_goal()
             goal.header.stamp = rospy.Time.now()
@@ -161,7 +168,7 @@ def main() -> int:
             "phases": phases,
             "twists": list(twists),
             "plans": list(plans),
-            "footprint": footprint[0],
+            "footprints": dict(footprints),
         }
     print(json.dumps(out))
     sys.stdout.flush()

@@ -334,3 +334,29 @@ def test_the_episode_plot_shows_the_map_the_plan_and_the_carrots(tmp_path: Path)
     plot.plot_trajectory(ax, s, plain)
     assert not ax.get_images()
     plt.close(fig)
+
+
+def test_the_navigators_arms_move_with_its_controller() -> None:
+    """``Navigator.set_arm_angle``: the controller's footprint and the map's costs follow; a
+    footprint the map's window cannot hold is refused and nothing moves."""
+    fp = fa.Footprint.with_arms(
+        0.35,
+        [
+            fa.Arm("left", (0.0, 0.25), 0.25, 0.25, angle_deg=45.0),
+            fa.Arm("right", (0.0, -0.25), 0.25, 0.25, angle_deg=45.0),
+        ],
+    )
+    nav = fa.Navigator(fp, fa.Params(safe_distance=0.1), navigation={"size": 2.8})
+    nav.set_arm_angle(0, math.radians(90.0))
+    assert nav.footprint.arms[0].angle_deg == pytest.approx(90.0)
+    assert nav.footprint.arms[1].angle_deg == pytest.approx(45.0)
+    nav.set_arm_angle(1, -math.pi / 2)
+    assert nav.footprint.arms[1].angle == pytest.approx(-math.pi / 2)
+    # at 45 deg an arm reaches 0.712 m, a window of 2 (0.712 + 0.1) + 0.1 = 1.72 m holds it;
+    # straight out sideways 0.75 m, which needs 1.8 m
+    small = fa.Navigator(fp, fa.Params(safe_distance=0.1), navigation={"size": 1.75})
+    with pytest.raises(ValueError, match=r"^navigation\.size: the map's window"):
+        small.set_arm_angle(0, math.radians(90.0))
+    assert small.footprint.arms[0].angle_deg == pytest.approx(45.0)
+    with pytest.raises(ValueError):
+        small.set_arm_angle(5, 0.0)

@@ -235,18 +235,24 @@ def test_node_drives_stops_and_avoids(master):
         assert math.dist(xy[0], (1.0, 1.0)) < 0.1 and math.dist(xy[-1], (1.0, 4.0)) < 0.1, xy
     last = plans["wall"][-1][3]
     assert max(abs(x - 1.0) for x, _ in last) > 0.5, f"the plan goes through the wall: {last}"
-    _check_footprint(data, [tuple(c) for c in fuzzyavoid.ros.core.ARM_ROBOT_45])
+    # /footprint: the arm robot at 45/45 deg, then (the client's /joint_states at the start of
+    # the wall phase) with its left arm at 90 deg
+    arm = fuzzyavoid.ros.core.ARM_ROBOT_45
+    _check_footprint(data, "free", [tuple(c) for c in arm])
+    moved = fuzzyavoid.Footprint.circles([tuple(c) for c in arm])
+    left = fuzzyavoid.ros.core.CoreConfig().make_footprint().with_arm_angle_deg(0, 90.0)
+    assert moved.circle_array().tolist() != left.circle_array().tolist()
+    _check_footprint(data, "stale", [tuple(c) for c in left.circle_array().tolist()])
 
 
-def _check_footprint(data: dict, circles: list[tuple[float, float, float]]) -> None:
-    """The latched /footprint: the outline of ``circles`` in base_link."""
-    assert data["footprint"] is not None, "no /footprint received"
-    frame, points = data["footprint"]
+def _check_footprint(data: dict, phase: str, circles: list[tuple[float, float, float]]) -> None:
+    """The last /footprint of ``phase``: the outline of ``circles`` in base_link."""
+    assert phase in data["footprints"], f"no /footprint in {phase}: {list(data['footprints'])}"
+    frame, points = data["footprints"][phase]
     assert frame == "base_link" and len(points) >= 3
     want = fuzzyavoid.ros.convert.footprint_outline(circles)
-    assert points == [list(p) for p in want] or all(
-        math.dist(p, q) < 1e-6 for p, q in zip(points, want)
-    )
+    assert len(points) == len(want), (points, want)
+    assert all(math.dist(p, q) < 1e-6 for p, q in zip(points, want)), (points, want)
 
 
 def test_node_parameters_paper_mode_one_circle(master):
@@ -260,6 +266,8 @@ def test_node_parameters_paper_mode_one_circle(master):
     for _, _, lx, ly, _ in _window(data, "wall", 0.5):
         speed, heading = math.hypot(lx, ly), math.atan2(ly, lx)
         assert speed < 0.4 - 1e-3 or abs(heading) > math.radians(5.0), (lx, ly)
-    # the paper mode has no planner: no /plan; the footprint is the one circle
+    # the paper mode has no planner: no /plan; the footprint is the one circle (it has no arms:
+    # the client's /joint_states move nothing)
     assert data["plans"] == []
-    _check_footprint(data, [(0.0, 0.0, 0.3)])
+    for phase in ("free", "stale"):
+        _check_footprint(data, phase, [(0.0, 0.0, 0.3)])

@@ -15,6 +15,7 @@ from fuzzyavoid.ros.core import (
     ARM_ROBOT_45,
     AvoidCore,
     CoreConfig,
+    parse_arms,
     parse_footprint,
     parse_planner,
 )
@@ -267,7 +268,8 @@ def test_node1_config_from_params():
     assert cfg.mode == "paper" and cfg.footprint == [(0.0, 0.0, 0.3)] and cfg.v_max == 0.4
     assert rate == 20.0
     cfg, rate = config_from_params(lambda name, default: default)
-    assert len(cfg.footprint) == 3 and cfg.mode == "default" and rate == 10.0
+    assert cfg.footprint is None and cfg.mode == "default" and rate == 10.0
+    assert len(cfg.make_footprint()) == 3 and len(cfg.make_footprint().arms) == 2
     assert cfg.planner is None and cfg.planner_in_use() == "grid" and cfg.base_frame == "base_link"
     more = {"~planner": "none", "~base_frame": "base_footprint"}
     cfg, _ = config_from_params(lambda name, default: more.get(name, default))
@@ -365,3 +367,44 @@ def test_the_core_plans_a_path_in_the_default_mode_and_not_in_the_papers():
     # round the wall's end, not through it: the path leaves y = 1 by more than the wall's half
     assert np.abs(path[:, 1] - 1.0).max() > 1.0
     assert core.odom_frame == "odom"
+
+
+def test_the_default_robot_is_the_arm_robot_with_its_joints():
+    core = AvoidCore(CoreConfig())
+    got = core.controller.footprint.circle_array()
+    np.testing.assert_allclose(got, np.asarray(ARM_ROBOT_45), atol=1e-12)
+    assert parse_arms([0.0, 0.25, 0.25, 0.25, 45.0]) == [(0.0, 0.25, 0.25, 0.25, 45.0)]
+    assert parse_arms([]) == []
+    with pytest.raises(ValueError, match="^arms: a flat list needs 5 numbers"):
+        parse_arms([0.0, 0.25, 0.25])
+    with pytest.raises(ValueError, match="^arms: each arm"):
+        parse_arms([[0.0, 0.25]])
+    with pytest.raises(ValueError, match="^arm_joints: one joint name per arm"):
+        AvoidCore(CoreConfig(arm_joints=("only_one",)))
+
+
+def test_joint_states_move_the_arms_the_map_and_the_outline():
+    core = AvoidCore(CoreConfig())
+    before = list(core.outline)
+    width = core.controller.footprint.max_width()
+    # a partial message: only the left arm's joint (and one the robot does not have)
+    msg = NS(name=["head_pan", "left_arm_joint"], position=[1.0, math.radians(90.0)])
+    assert core.on_joint_states(msg) is None
+    arms = core.controller.footprint.arms
+    assert arms[0].angle == pytest.approx(math.radians(90.0))
+    assert arms[1].angle == pytest.approx(math.radians(45.0))
+    assert core.navigator.footprint.arms[0].angle == pytest.approx(math.radians(90.0))
+    assert core.outline != before
+    assert core.controller.footprint.max_width() != pytest.approx(width)
+    # the outline is the hull of the moved circles
+    assert core.outline == convert.footprint_outline(
+        core.controller.footprint.circle_array().tolist()
+    )
+    # a position that is not finite: refused, nothing moved
+    bad = NS(name=["right_arm_joint"], position=[float("nan")])
+    problem = core.on_joint_states(bad)
+    assert problem is not None and "right_arm_joint" in problem
+    assert core.controller.footprint.arms[1].angle == pytest.approx(math.radians(45.0))
+    # a footprint of circles has no arms to move
+    plain = AvoidCore(CoreConfig(footprint=[(0.0, 0.0, 0.3)]))
+    assert "no arms" in plain.on_joint_states(msg)

@@ -17,7 +17,7 @@ from typing import Any
 
 import numpy as np
 
-from .._core import Command, Controller, Footprint, Navigator, Params
+from .._core import Arm, Command, Controller, Footprint, Navigator, Params
 from .convert import (
     footprint_outline,
     goal_in_robot_frame,
@@ -29,8 +29,10 @@ from .convert import (
 
 __all__ = [
     "ARM_ROBOT_45",
+    "ARMS_45",
     "AvoidCore",
     "CoreConfig",
+    "parse_arms",
     "parse_footprint",
     "parse_planner",
 ]
@@ -41,6 +43,40 @@ ARM_ROBOT_45: tuple[tuple[float, float, float], ...] = (
     (0.25 * math.cos(math.pi / 4), 0.25 + 0.25 * math.sin(math.pi / 4), 0.25),
     (0.25 * math.cos(math.pi / 4), -0.25 - 0.25 * math.sin(math.pi / 4), 0.25),
 )
+
+
+#: The same robot as a body and two arms: ``(axis_x, axis_y, length, radius, angle_deg)`` per
+#: arm (a left arm where ``axis_y >= 0``), with the body radius 0.35 m.
+ARMS_45: tuple[tuple[float, float, float, float, float], ...] = (
+    (0.0, 0.25, 0.25, 0.25, 45.0),
+    (0.0, -0.25, 0.25, 0.25, 45.0),
+)
+
+
+def parse_arms(value: Any) -> list[tuple[float, float, float, float, float]]:
+    """Read arms from a parameter: flat ``[axis_x, axis_y, length, radius, angle_deg, ...]``
+    (5 numbers an arm; ROS 2 parameters hold no nested lists) or ``[[...], ...]``; empty: none.
+
+    Raises:
+        ValueError: for a length that is not a multiple of 5, or an arm not five numbers.
+    """
+    items = list(value)
+    if items and all(isinstance(v, (int, float)) for v in items):
+        if len(items) % 5:
+            raise ValueError(
+                f"arms: a flat list needs 5 numbers per arm (axis_x, axis_y, length, radius, "
+                f"angle_deg), got {len(items)} numbers"
+            )
+        items = [items[i : i + 5] for i in range(0, len(items), 5)]
+    arms = []
+    for a in items:
+        a = list(a)
+        if len(a) != 5 or not all(isinstance(v, (int, float)) for v in a):
+            raise ValueError(
+                f"arms: each arm is [axis_x, axis_y, length, radius, angle_deg], got {a!r}"
+            )
+        arms.append(tuple(float(v) for v in a))
+    return arms  # type: ignore[return-value]
 
 
 def parse_footprint(value: Any) -> list[tuple[float, float, float]]:
@@ -89,7 +125,15 @@ class CoreConfig:
     """Settings of the nodes (ROS parameter names in brackets).
 
     Attributes:
-        footprint: circles ``(x, y, r)`` in the robot frame (``footprint``).
+        footprint: circles ``(x, y, r)`` in the robot frame (``footprint``), or ``None``: a
+            body of ``body_radius`` at the origin with ``arms`` (the default: the paper's arm
+            robot at 45/45 deg).
+        body_radius: the body circle's radius [m] when ``footprint`` is ``None``
+            (``body_radius``).
+        arms: ``(axis_x, axis_y, length, radius, angle_deg)`` per arm when ``footprint`` is
+            ``None`` (``arms``, flat); a left arm where ``axis_y >= 0``.
+        arm_joints: the ``sensor_msgs/JointState`` name of each arm's joint, in order; its
+            position [rad] sets the arm's angle at run time (``arm_joints``).
         mode: controller mode, ``"default"`` or ``"paper"`` (``mode``).
         v_max, omega_max, safe_distance, rotation: controller parameters (same names).
         scan_timeout: a scan older than this (s) stops the robot (``scan_timeout``).
@@ -104,7 +148,10 @@ class CoreConfig:
         base_frame: the robot frame the footprint polygon is stamped with (``base_frame``).
     """
 
-    footprint: Sequence[tuple[float, float, float]] = ARM_ROBOT_45
+    footprint: Sequence[tuple[float, float, float]] | None = None
+    body_radius: float = 0.35
+    arms: Sequence[tuple[float, float, float, float, float]] = ARMS_45
+    arm_joints: Sequence[str] = ("left_arm_joint", "right_arm_joint")
     mode: str = "default"
     v_max: float = 0.5
     omega_max: float = math.radians(60.0)
@@ -116,6 +163,18 @@ class CoreConfig:
     laser_mount: tuple[float, float, float] = (0.0, 0.0, 0.0)
     planner: str | None = None
     base_frame: str = "base_link"
+
+    def make_footprint(self) -> Footprint:
+        """The footprint: the circles of ``footprint``, else the body with its arms."""
+        if self.footprint is not None:
+            return Footprint.circles([tuple(c) for c in self.footprint])
+        return Footprint.with_arms(
+            self.body_radius,
+            [
+                Arm("left" if ay >= 0 else "right", (ax, ay), length, r, angle_deg=deg)
+                for ax, ay, length, r, deg in self.arms
+            ],
+        )
 
     def planner_in_use(self) -> str:
         """The planner that runs: the one given, else the mode's."""
@@ -143,13 +202,18 @@ class AvoidCore:
             raise ValueError("scan_timeout and odom_timeout must be > 0")
         if self.config.planner not in (None, "grid", "none"):
             raise ValueError(f'planner must be "grid" or "none", got {self.config.planner!r}')
-        footprint = Footprint.circles([tuple(c) for c in self.config.footprint])
+        footprint = self.config.make_footprint()
         self.controller = Controller(footprint, self.config.params())
         self.navigator: Navigator | None = None
         if self.config.planner_in_use() == "grid":
             self.navigator = Navigator(footprint, self.config.params())
-        #: The footprint's outline, robot frame [m] (``footprint_outline``).
-        self.outline = footprint_outline(self.config.footprint)
+        #: The footprint's outline, robot frame [m] (``footprint_outline``), as the arms are.
+        self.outline = footprint_outline(footprint.circle_array().tolist())
+        n_arms = len(footprint.arms)
+        if n_arms and len(self.config.arm_joints) != n_arms:
+            raise ValueError(
+                f"arm_joints: one joint name per arm ({n_arms}), got {len(self.config.arm_joints)}"
+            )
         self._lock = threading.Lock()
         self._scan: dict[str, Any] | None = None
         self._scan_time = -math.inf
@@ -194,6 +258,41 @@ class AvoidCore:
                     "(send goals in the odometry frame)"
                 )
             self._goal = xy
+        return None
+
+    def on_joint_states(self, msg: Any) -> str | None:
+        """Move the arms to a ``sensor_msgs/JointState``: each arm whose joint
+        (``arm_joints``) the message names takes its ``position`` [rad]; the others stay (a
+        message may name a few joints). Returns ``None``, or why it was refused (a footprint
+        without arms, a position that is not finite or that the controller or the map refuses;
+        nothing changed then)."""
+        names = list(getattr(msg, "name", []))
+        positions = list(getattr(msg, "position", []))
+        with self._lock:
+            arms = self.controller.footprint.arms
+            if not arms:
+                return "joint states ignored: the footprint has no arms (footprint is set)"
+            updates = []
+            for i, joint in enumerate(self.config.arm_joints):
+                if joint in names and names.index(joint) < len(positions):
+                    angle = float(positions[names.index(joint)])
+                    if not math.isfinite(angle):
+                        return f"joint states ignored: {joint} position is {angle}"
+                    updates.append((i, angle))
+            old = [a.angle for a in arms]
+            try:
+                for i, angle in updates:
+                    self.controller.set_arm_angle(i, angle)
+                    if self.navigator is not None:
+                        self.navigator.set_arm_angle(i, angle)
+            except ValueError as exc:
+                for i, angle in enumerate(old):
+                    self.controller.set_arm_angle(i, angle)
+                    if self.navigator is not None:
+                        self.navigator.set_arm_angle(i, angle)
+                return f"joint states ignored: {exc}"
+            if updates:
+                self.outline = footprint_outline(self.controller.footprint.circle_array().tolist())
         return None
 
     def clear_goal(self) -> None:

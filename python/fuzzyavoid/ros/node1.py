@@ -10,7 +10,9 @@ Topics (relative names, so they can be remapped):
 
 * subscribes ``scan`` (``sensor_msgs/LaserScan``), ``odom`` (``nav_msgs/Odometry``), ``goal``
   (``geometry_msgs/PoseStamped``, a position in the odometry frame; a goal stamped with another
-  frame is ignored with a warning, as the node does no tf lookup);
+  frame is ignored with a warning, as the node does no tf lookup), ``joint_states``
+  (``sensor_msgs/JointState``: the position [rad] of each arm's joint, ``~arm_joints``, moves
+  that arm; the controller, the map's costs and the footprint polygon follow);
 * publishes ``cmd_vel`` (``geometry_msgs/Twist``, robot frame: ``linear.x`` forward,
   ``linear.y`` left, ``angular.z`` counter-clockwise) at ``~rate`` Hz; ``footprint``
   (``geometry_msgs/PolygonStamped``, the outline of the footprint's circles in ``~base_frame``,
@@ -22,7 +24,9 @@ odometry is older than ``~scan_timeout`` / ``~odom_timeout``, within ``~goal_tol
 goal, and once when the node shuts down.
 
 Private parameters (defaults): ``~footprint`` circles ``[[x, y, r], ...]`` or flat
-``[x, y, r, ...]`` in the robot frame (the paper's arm robot at 45/45 deg), ``~mode``
+``[x, y, r, ...]`` in the robot frame (not set: a body of ``~body_radius`` (0.35) with
+``~arms``, flat ``[axis_x, axis_y, length, radius, angle_deg, ...]``, the paper's arm robot at
+45/45 deg, joints ``~arm_joints`` (``[left_arm_joint, right_arm_joint]``)), ``~mode``
 (``default``), ``~v_max`` (0.5), ``~omega_max`` (rad/s, 60 deg/s), ``~safe_distance`` (0.2),
 ``~rotation`` (true), ``~rate`` (10.0), ``~scan_timeout`` (0.5), ``~odom_timeout`` (0.5),
 ``~goal_tolerance`` (0.1), ``~laser_mount`` (``[x, y, yaw]`` of the laser in the robot frame,
@@ -38,7 +42,7 @@ from collections.abc import Sequence
 from typing import Any
 
 from .convert import fill_path, fill_polygon, fill_twist
-from .core import AvoidCore, CoreConfig, parse_footprint, parse_planner
+from .core import AvoidCore, CoreConfig, parse_arms, parse_footprint, parse_planner
 
 __all__ = ["AvoidNode1", "main"]
 
@@ -46,8 +50,12 @@ __all__ = ["AvoidNode1", "main"]
 def config_from_params(get_param: Any) -> tuple[CoreConfig, float]:
     """Build the core configuration and the rate from ``get_param(name, default)``."""
     d = CoreConfig()
+    footprint = get_param("~footprint", None)
     cfg = CoreConfig(
-        footprint=parse_footprint(get_param("~footprint", [list(c) for c in d.footprint])),
+        footprint=None if footprint is None else parse_footprint(footprint),
+        body_radius=float(get_param("~body_radius", d.body_radius)),
+        arms=parse_arms(get_param("~arms", [v for a in d.arms for v in a])),
+        arm_joints=tuple(str(j) for j in get_param("~arm_joints", list(d.arm_joints))),
         mode=str(get_param("~mode", d.mode)),
         v_max=float(get_param("~v_max", d.v_max)),
         omega_max=float(get_param("~omega_max", d.omega_max)),
@@ -75,7 +83,7 @@ class AvoidNode1:
         import rospy
         from geometry_msgs.msg import Point32, PolygonStamped, PoseStamped, Twist
         from nav_msgs.msg import Odometry, Path
-        from sensor_msgs.msg import LaserScan
+        from sensor_msgs.msg import JointState, LaserScan
 
         self._rospy = rospy
         self._twist_type = Twist
@@ -93,12 +101,14 @@ class AvoidNode1:
             rospy.Subscriber("scan", LaserScan, self._on_scan, queue_size=1),
             rospy.Subscriber("odom", Odometry, self._on_odom, queue_size=1),
             rospy.Subscriber("goal", PoseStamped, self._on_goal, queue_size=1),
+            rospy.Subscriber("joint_states", JointState, self._on_joints, queue_size=1),
         ]
         self._timer = rospy.Timer(rospy.Duration(1.0 / rate), self._on_timer)
         rospy.on_shutdown(self._on_shutdown)
         rospy.loginfo(
-            "fuzzyavoid: %d footprint circles, mode %s, %.1f Hz",
-            len(cfg.footprint),
+            "fuzzyavoid: %d footprint circles (%d arms), mode %s, %.1f Hz",
+            len(self.core.controller.footprint),
+            len(self.core.controller.footprint.arms),
             cfg.mode,
             rate,
         )
@@ -124,6 +134,11 @@ class AvoidNode1:
             self._rospy.logwarn(f"fuzzyavoid: {problem}")
         else:
             self._rospy.loginfo("fuzzyavoid: new goal (%.2f, %.2f)", *self.core.goal)
+
+    def _on_joints(self, msg: Any) -> None:
+        problem = self.core.on_joint_states(msg)
+        if problem:
+            self._rospy.logwarn_throttle(5.0, f"fuzzyavoid: {problem}")
 
     def _on_timer(self, _event: Any) -> None:
         try:

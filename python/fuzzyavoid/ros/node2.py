@@ -18,7 +18,8 @@ twist ``footprint`` (``geometry_msgs/msg/PolygonStamped``, transient-local) and,
 planner, ``plan`` (``nav_msgs/msg/Path``).
 
 Parameters as in :mod:`fuzzyavoid.ros.node1`, without the ``~``; ``footprint`` is a flat
-``double[]`` ``[x0, y0, r0, x1, y1, r1, ...]`` (ROS 2 parameters hold no nested lists).
+``double[]`` ``[x0, y0, r0, x1, y1, r1, ...]`` and ``arms`` a flat ``double[]`` of five numbers
+an arm (ROS 2 parameters hold no nested lists); ``joint_states`` moves the arms as there.
 """
 
 from __future__ import annotations
@@ -28,7 +29,7 @@ from collections.abc import Sequence
 from typing import Any
 
 from .convert import fill_path, fill_polygon, fill_twist
-from .core import AvoidCore, CoreConfig, parse_footprint, parse_planner
+from .core import AvoidCore, CoreConfig, parse_arms, parse_footprint, parse_planner
 
 __all__ = ["main", "make_node"]
 
@@ -38,8 +39,9 @@ def make_node() -> Any:
     from geometry_msgs.msg import Point32, PolygonStamped, PoseStamped, Twist
     from nav_msgs.msg import Odometry, Path
     from rclpy.node import Node
+    from rclpy.parameter import Parameter
     from rclpy.qos import DurabilityPolicy, QoSProfile, qos_profile_sensor_data
-    from sensor_msgs.msg import LaserScan
+    from sensor_msgs.msg import JointState, LaserScan
 
     class AvoidNode2(Node):
         """The ROS 2 node around an :class:`~fuzzyavoid.ros.core.AvoidCore`."""
@@ -47,10 +49,14 @@ def make_node() -> Any:
         def __init__(self) -> None:
             super().__init__("fuzzyavoid")
             d = CoreConfig()
-            flat = [float(v) for c in d.footprint for v in c]
             p = self.declare_parameter
+            # (declared by type: not set, the body and its arms)
+            footprint = p("footprint", Parameter.Type.DOUBLE_ARRAY).value
             cfg = CoreConfig(
-                footprint=parse_footprint(p("footprint", flat).value),
+                footprint=None if not footprint else parse_footprint(footprint),
+                body_radius=float(p("body_radius", d.body_radius).value),
+                arms=parse_arms(p("arms", [v for a in d.arms for v in a]).value),
+                arm_joints=tuple(str(j) for j in p("arm_joints", list(d.arm_joints)).value),
                 mode=str(p("mode", d.mode).value),
                 v_max=float(p("v_max", d.v_max).value),
                 omega_max=float(p("omega_max", d.omega_max).value),
@@ -77,10 +83,12 @@ def make_node() -> Any:
             self.create_subscription(LaserScan, "scan", self._on_scan, qos_profile_sensor_data)
             self.create_subscription(Odometry, "odom", self._on_odom, 10)
             self.create_subscription(PoseStamped, "goal", self._on_goal, 10)
+            self.create_subscription(JointState, "joint_states", self._on_joints, 10)
             self.create_timer(1.0 / rate, self._on_timer)
             self._twist_type = Twist
             self.get_logger().info(
-                f"fuzzyavoid: {len(cfg.footprint)} footprint circles, mode {cfg.mode}, "
+                f"fuzzyavoid: {len(self.core.controller.footprint)} footprint circles, "
+                f"mode {cfg.mode}, "
                 f"{rate:.1f} Hz (ROS 2 node: not tested against a live ROS 2 graph)"
             )
 
@@ -103,6 +111,11 @@ def make_node() -> Any:
                 problem = f"goal ignored: {exc}"
             if problem:
                 self.get_logger().warning(f"fuzzyavoid: {problem}")
+
+        def _on_joints(self, msg: Any) -> None:
+            problem = self.core.on_joint_states(msg)
+            if problem:
+                self.get_logger().warning(f"fuzzyavoid: {problem}", throttle_duration_sec=5.0)
 
         def _on_timer(self) -> None:
             try:
