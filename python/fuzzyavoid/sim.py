@@ -7,8 +7,10 @@
 >>> result.reached, result.min_clearance, result.outcome    # doctest: +SKIP
 
 The simulator itself is ``fuzzyavoid._core.Simulator`` (Rust); this module turns a scenario
-into its arguments and its result dict into a typed :class:`Result`. The simulator can also be
-driven directly::
+into its arguments and its result dict into a typed :class:`Result`. :func:`run` runs an episode
+to its end; :func:`make_simulator` gives an :class:`Episode` to step (its ``run()`` and
+``result()`` give the same :class:`Result`). The native simulator can also be driven directly
+(its ``run()`` and ``result()`` give the raw dict)::
 
     sim = _core.Simulator(footprint, params, obstacles, start, goal, *, goal_tolerance=0.1,
                           max_time=120.0, dt=0.1, a_max=0.5, alpha_max=math.radians(60),
@@ -60,6 +62,7 @@ __all__ = [
     "SimulatorUnavailableError",
     "Snapshot",
     "TRAJECTORY_COLUMNS",
+    "Episode",
     "make_simulator",
     "replay",
     "run",
@@ -246,14 +249,51 @@ def _simulator_class() -> Any:
     return cls
 
 
-def make_simulator(scenario: Scenario, *, mode: str | None = None) -> Any:
-    """A fresh ``fuzzyavoid._core.Simulator`` for ``scenario`` (``mode`` overrides the
-    controller mode). Errors the simulator raises about its arguments become
+class Episode:
+    """One episode of a scenario, to step or to run to its end (:func:`make_simulator`): the
+    native ``fuzzyavoid._core.Simulator`` (:attr:`native`) with the scenario's name and mode.
+    :meth:`run` and :meth:`result` give the :class:`Result` that :func:`run` gives; every other
+    attribute is the native simulator's (``step()``, ``pose``, ``time``, ``last_command``,
+    ``scan()``, ``memberships()``, ``navigation_path()``, ...)."""
+
+    def __init__(self, native: Any, scenario: Scenario) -> None:
+        #: The native simulator (its ``run()`` and ``result()`` give the raw dict).
+        self.native = native
+        #: The scenario's name and controller mode.
+        self.name = scenario.name
+        self.mode = scenario.controller.mode
+        self._navigation = scenario.navigation.planner_in(self.mode) != "none"
+
+    def __getattr__(self, name: str) -> Any:
+        return getattr(self.native, name)
+
+    def run(self) -> Result:
+        """Run to the end (in one native call, the GIL released) and return the result."""
+        return self._result(self.native.run())
+
+    def result(self) -> Result:
+        """The result so far (the final one once :meth:`step` returned an ending)."""
+        return self._result(self.native.result())
+
+    def _result(self, d: dict[str, Any]) -> Result:
+        nav = None
+        if self._navigation:
+            nav = {
+                "path": self.native.navigation_path(),
+                "grid": self.native.navigation_grid(),
+                "carrots": np.asarray(d.get("carrots", np.zeros((0, 2))), dtype=float),
+            }
+        return Result.from_sim(d, name=self.name, mode=self.mode, navigation=nav)
+
+
+def make_simulator(scenario: Scenario, *, mode: str | None = None) -> Episode:
+    """A fresh :class:`Episode` of ``scenario`` (``mode`` overrides the controller mode).
+    Errors the simulator raises about its arguments become
     :class:`~fuzzyavoid.scenario.ScenarioError` naming the scenario key."""
     cls = _simulator_class()
     s = scenario.with_mode(mode)
     try:
-        return cls(
+        native = cls(
             s.footprint(),
             s.params(),
             [o.to_sim() for o in s.obstacles],
@@ -271,6 +311,7 @@ def make_simulator(scenario: Scenario, *, mode: str | None = None) -> Any:
                 key, reason = native_error_key(reason, _SIM_ARG_KEYS[arg])
             raise ScenarioError(key, reason, scenario.source) from None
         raise ScenarioError("", msg, scenario.source) from None
+    return Episode(native, s)
 
 
 #: With a ``progress`` callback, :func:`run` calls it every this many cycles.
@@ -289,26 +330,16 @@ def run(
     ``progress``, when given, is called with the simulated time [s] every
     :data:`PROGRESS_CYCLES` cycles and at the end; the episode is then stepped from Python
     (holding the GIL between cycles) instead of in one native call, with the same result."""
-    s = scenario.with_mode(mode)
-    sim = make_simulator(s)
+    episode = make_simulator(scenario, mode=mode)
     if progress is None:
-        d = sim.run()
-    else:
-        cycles = 0
-        while sim.step() == "running":
-            cycles += 1
-            if cycles % PROGRESS_CYCLES == 0:
-                progress(float(sim.time))
-        progress(float(sim.time))
-        d = sim.result()
-    nav = None
-    if s.navigation.planner_in(s.controller.mode) != "none":
-        nav = {
-            "path": sim.navigation_path(),
-            "grid": sim.navigation_grid(),
-            "carrots": np.asarray(d.get("carrots", np.zeros((0, 2))), dtype=float),
-        }
-    return Result.from_sim(d, name=s.name, mode=s.controller.mode, navigation=nav)
+        return episode.run()
+    cycles = 0
+    while episode.step() == "running":
+        cycles += 1
+        if cycles % PROGRESS_CYCLES == 0:
+            progress(float(episode.time))
+    progress(float(episode.time))
+    return episode.result()
 
 
 @dataclass(frozen=True, eq=False)

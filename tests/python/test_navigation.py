@@ -240,7 +240,7 @@ def test_the_navigator_alone_gives_the_simulators_commands() -> None:
     inc = 2.0 * math.pi / s.sensor.beams
     for _ in range(120):
         pose, t = sim.pose, sim.time
-        velocity = tuple(sim.result()["trajectory"][-1][4:7])
+        velocity = tuple(sim.native.result()["trajectory"][-1][4:7])
         if sim.step() != "running":
             break
         cmd = nav.step(

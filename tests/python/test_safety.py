@@ -295,7 +295,7 @@ def test_the_base_model_is_the_simulators() -> None:
         got = sim.pose
         assert got[:2] == pytest.approx(want[:2], abs=1e-12)
         assert math.remainder(got[2] - want[2], 2 * math.pi) == pytest.approx(0.0, abs=1e-12)
-    row = sim.result()["trajectory"][-1]
+    row = sim.result().trajectory[-1]
     c, sn = math.cos(sim.pose[2]), math.sin(sim.pose[2])
     assert row[4:] == pytest.approx([c * v[0] + sn * v[1], -sn * v[0] + c * v[1], v[2]], abs=1e-12)
 

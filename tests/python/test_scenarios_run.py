@@ -95,3 +95,31 @@ def test_paper_41_closed_loop_outcomes(mode: str, capsys: pytest.CaptureFixture[
             print("  " + _describe(r))
     collided = [_describe(r) for r in results if r.collided]
     assert not collided, "; ".join(collided)
+
+
+@pytest.mark.parametrize("name", ["paper-4.2", "dead-end"])
+def test_one_result_whether_run_or_stepped(name: str) -> None:
+    """``run(scenario)``, ``make_simulator(scenario).run()`` and an episode stepped to its end
+    give the same :class:`Result` (the navigation layer's path, map and carrots too)."""
+    import numpy as np
+    from fuzzyavoid.sim import Episode, make_simulator
+
+    s = load_builtin(name)
+    whole = run(s)
+    ep = make_simulator(s)
+    assert isinstance(ep, Episode) and ep.name == s.name and ep.mode == s.controller.mode
+    at_once = ep.run()
+    stepped_ep = make_simulator(s)
+    while stepped_ep.step() == "running":
+        pass
+    stepped = stepped_ep.result()
+    for r in (at_once, stepped):
+        assert isinstance(r, Result)
+        assert r.to_json_dict() == whole.to_json_dict()
+        assert np.array_equal(r.trajectory, whole.trajectory)
+        assert (r.navigation is None) == (whole.navigation is None)
+        if r.navigation is not None:
+            assert np.array_equal(r.navigation["path"], whole.navigation["path"])
+            assert np.array_equal(r.navigation["carrots"], whole.navigation["carrots"])
+    # the native simulator's raw dict is still there
+    assert ep.native.result()["outcome"] == whole.outcome
