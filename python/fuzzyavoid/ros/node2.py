@@ -1,9 +1,12 @@
 """ROS 2 (``rclpy``) node: laser scan + odometry + goal in, ``cmd_vel`` out.
 
-**Not tested against a live ROS 2 graph.** ROS 2 could not be installed where this project is
-developed and tested, so this node has never run: only the functions it shares with the ROS 1
-node (:mod:`fuzzyavoid.ros.convert`, :mod:`fuzzyavoid.ros.core`) are tested, and the ROS 1
-node is tested live. Treat it as a starting point and check it on a real ROS 2 system.
+**Not yet run against a live ROS 2 graph.** ROS 2 could not be installed where this project
+is developed and tested (it is not in Debian's archive), so this node has never run: the
+functions it shares with the ROS 1 node (:mod:`fuzzyavoid.ros.convert`,
+:mod:`fuzzyavoid.ros.core`) are tested, the ROS 1 node is tested live, and
+``tests/python/test_ros2_live.py`` (this node and a client on one executor: ``cmd_vel``,
+``plan``, ``footprint``) runs wherever ``rclpy`` imports and is skipped, saying why, elsewhere.
+Check it on a real ROS 2 system before relying on it.
 
 Run it with a sourced ROS 2 installation that can also import ``fuzzyavoid``::
 
