@@ -51,6 +51,7 @@ from __future__ import annotations
 import argparse
 import concurrent.futures
 import dataclasses
+import functools
 import json
 import math
 import numbers
@@ -277,21 +278,29 @@ def _scalar(value: Any) -> bool:
     return isinstance(value, (bool, numbers.Real))
 
 
+@functools.lru_cache(maxsize=32)
+def _class_names(cls: type) -> tuple[str, ...]:
+    """A result class's dataclass fields, then its public properties (looked up once a class:
+    a sweep asks for every episode)."""
+    fields = [f.name for f in dataclasses.fields(cls)] if dataclasses.is_dataclass(cls) else []
+    props = [
+        k
+        for k in dir(cls)
+        if not k.startswith("_") and isinstance(getattr(cls, k, None), property) and k not in fields
+    ]
+    return (*fields, *props)
+
+
 def _result_scalars(result: Any) -> dict[str, Any]:
     """Every numeric or boolean attribute of a run's result (dataclass fields, instance
     attributes and properties), and every dict of such values keyed by strings (e.g. the
     safety governor's intervention counts), except the trajectory, the per-obstacle
     clearances and what a row has already."""
     if dataclasses.is_dataclass(result):
-        names = [f.name for f in dataclasses.fields(result)]
+        names = list(_class_names(type(result)))
     else:
         names = [k for k in getattr(result, "__dict__", {}) if not k.startswith("_")]
-    cls = type(result)
-    names += [
-        k
-        for k in dir(cls)
-        if not k.startswith("_") and isinstance(getattr(cls, k, None), property) and k not in names
-    ]
+        names += [k for k in _class_names(type(result)) if k not in names]
     out: dict[str, Any] = {}
     for name in names:
         if name in _SKIP_RESULT_ATTRS:
