@@ -80,6 +80,10 @@ pub struct Departures {
     /// closes no direction ([`crate::LaserScan::median_ranges_into`]); the safety layer (braking
     /// bound, governor) still reads the raw scan. Scans only (`step_points` is not filtered).
     pub range_median: bool,
+    /// D12: when a body that moves (a tracked person, [`crate::Controller::set_movers`]) would
+    /// come within `d_s` of the robot standing where it is within 2 s, the translation steers
+    /// out of the lane it sweeps, to the nearer side, instead of to the goal.
+    pub evade: bool,
 }
 
 impl Departures {
@@ -96,6 +100,7 @@ impl Departures {
         dead_band: false,
         just_in_time: false,
         range_median: false,
+        evade: false,
     };
 
     /// The departures the default mode uses.
@@ -111,13 +116,14 @@ impl Departures {
         dead_band: true,
         just_in_time: true,
         range_median: true,
+        evade: true,
     };
 }
 
 impl Departures {
     /// The switches' names (the scenario's `[controller.departures]` keys and the Python
     /// keywords), in field order.
-    pub const NAMES: [&'static str; 11] = [
+    pub const NAMES: [&'static str; 12] = [
         "travel_distance",
         "gap_normal",
         "fast_turn",
@@ -129,10 +135,11 @@ impl Departures {
         "dead_band",
         "just_in_time",
         "range_median",
+        "evade",
     ];
 
     /// Each switch with its name, in the order of [`Departures::NAMES`].
-    pub fn switches(&self) -> [(&'static str, bool); 11] {
+    pub fn switches(&self) -> [(&'static str, bool); 12] {
         let d = self;
         let v = [
             d.travel_distance,
@@ -146,6 +153,7 @@ impl Departures {
             d.dead_band,
             d.just_in_time,
             d.range_median,
+            d.evade,
         ];
         std::array::from_fn(|i| (Departures::NAMES[i], v[i]))
     }
@@ -164,6 +172,7 @@ impl Departures {
             "dead_band" => &mut self.dead_band,
             "just_in_time" => &mut self.just_in_time,
             "range_median" => &mut self.range_median,
+            "evade" => &mut self.evade,
             _ => return None,
         })
     }

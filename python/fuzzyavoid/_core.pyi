@@ -202,6 +202,7 @@ class Params:
         dead_band: bool | None = None,
         just_in_time: bool | None = None,
         range_median: bool | None = None,
+        evade: bool | None = None,
         turn_saturation: float = ...,
         check_horizon: float = 0.5,
         commit_band: float = 0.02,

@@ -16,6 +16,7 @@ use crate::scan::{validate_points, BeamTrig, LaserScan};
 use crate::{rotational, translational};
 use std::f64::consts::{FRAC_PI_2, PI};
 
+mod evade;
 mod stages;
 #[cfg(test)]
 mod tests;
@@ -645,6 +646,19 @@ impl Controller {
         // goes, not to a passage the planner did not choose
         let subgoal = if facing != goal {
             subgoal.filter(|g| wrap(g[1].atan2(g[0]) - phi_f).abs() <= SUBGOAL_AGREEMENT)
+        } else {
+            subgoal
+        };
+        // D12: out of the lane of a mover that would walk into the robot standing where it is
+        let subgoal = if dep.evade && !self.governor.movers().is_empty() {
+            evade::evade_target(
+                self.footprint.circles(),
+                self.governor.movers(),
+                [0.0, 0.0],
+                p.safe_distance,
+                goal,
+            )
+            .or(subgoal)
         } else {
             subgoal
         };

@@ -146,6 +146,7 @@ named_args! {
     a_dead_band: opt_bool_arg -> Option<bool> = "dead_band";
     a_just_in_time: opt_bool_arg -> Option<bool> = "just_in_time";
     a_range_median: opt_bool_arg -> Option<bool> = "range_median";
+    a_evade: opt_bool_arg -> Option<bool> = "evade";
     a_turn_saturation: real_arg -> f64 = "turn_saturation";
     a_check_horizon: real_arg -> f64 = "check_horizon";
     a_commit_band: real_arg -> f64 = "commit_band";

@@ -31,7 +31,7 @@ impl PyParams {
                         v_max=0.5, omega_max=std::f64::consts::PI / 3.0, rotation=true,
                         directions=720, mode=String::from("default"), *, travel_distance=None, gap_normal=None,
                         fast_turn=None, rotation_check=None, gap_subgoal=None, target_horizon=None, commit=None, close_gaps=None, dead_band=None,
-                        just_in_time=None, range_median=None,
+                        just_in_time=None, range_median=None, evade=None,
                         turn_saturation=std::f64::consts::PI / 3.0, check_horizon=0.5, commit_band=0.02,
                         dead_band_angle=std::f64::consts::PI / 12.0))]
     #[allow(clippy::too_many_arguments)]
@@ -57,6 +57,7 @@ impl PyParams {
         #[pyo3(from_py_with = a_dead_band)] dead_band: Option<bool>,
         #[pyo3(from_py_with = a_just_in_time)] just_in_time: Option<bool>,
         #[pyo3(from_py_with = a_range_median)] range_median: Option<bool>,
+        #[pyo3(from_py_with = a_evade)] evade: Option<bool>,
         #[pyo3(from_py_with = a_turn_saturation)] turn_saturation: f64,
         #[pyo3(from_py_with = a_check_horizon)] check_horizon: f64,
         #[pyo3(from_py_with = a_commit_band)] commit_band: f64,
@@ -98,6 +99,7 @@ impl PyParams {
             (&mut d.dead_band, dead_band),
             (&mut d.just_in_time, just_in_time),
             (&mut d.range_median, range_median),
+            (&mut d.evade, evade),
         ] {
             if let Some(v) = v {
                 *slot = v;

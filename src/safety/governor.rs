@@ -395,6 +395,11 @@ impl Governor {
         Ok(())
     }
 
+    /// The bodies that move, as last set ([`Governor::set_movers`]).
+    pub fn movers(&self) -> &[Mover] {
+        &self.movers
+    }
+
     /// The controller's entry: `points` are `scan`'s returns (or the user's points when `scan`
     /// is `None`), already checked.
     pub(crate) fn govern_prepared(

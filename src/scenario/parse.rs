@@ -34,7 +34,7 @@ pub const TOP_KEYS: [&str; 13] = [
 ];
 
 /// The departure switches of `[controller.departures]`, in the order of [`Departures`].
-pub const DEPARTURES: [&str; 11] = Departures::NAMES;
+pub const DEPARTURES: [&str; 12] = Departures::NAMES;
 
 /// The whole file.
 pub(super) fn scenario(d: &toml::Table, source: &str) -> Res<Scenario> {

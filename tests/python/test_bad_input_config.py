@@ -61,6 +61,7 @@ BOOL_FIELDS = [
     "dead_band",
     "just_in_time",
     "range_median",
+    "evade",
 ]
 REAL_FIELDS = [
     "safe_distance",

@@ -190,6 +190,7 @@ pub fn params(u: &mut Unstructured) -> Result<Params> {
         &mut d.dead_band,
         &mut d.just_in_time,
         &mut d.range_median,
+        &mut d.evade,
     ] {
         if u.ratio(1u8, 6u8)? {
             *flag = !*flag;
