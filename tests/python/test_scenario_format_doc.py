@@ -217,7 +217,7 @@ def documented_keys(section: str) -> set[str]:
 def test_the_probe_reads_the_parsers_own_key_lists() -> None:
     assert allowed_keys(()) == set(_TOP_KEYS)
     assert allowed_keys(("controller", "departures")) == set(DEPARTURES)
-    assert len(DEPARTURES) == 11
+    assert len(DEPARTURES) == 12
     assert tuple(OBSTACLES) == tuple(_KIND_KEYS) and set(OBSTACLES) == set(OBSTACLE_KINDS)
     for i, kind in enumerate(OBSTACLES):
         assert allowed_keys(("obstacles", i)) == {"name", "kind", *_KIND_KEYS[kind]}
