@@ -352,7 +352,7 @@ impl Navigator {
 
     /// The `d_s` \[m\] the controller's fuzzy rules should keep this cycle
     /// ([`crate::controller::Controller::set_rules_safe_distance`]): `squeeze * d_s` from every
-    /// other recovery until the robot is [`SQUEEZE_LEAVE`] from where it began, else `None`
+    /// other recovery until the robot is 1.5 m from where it began, else `None`
     /// (the configured `d_s`). [`Navigator::step`] applies it.
     pub fn rules_safe_distance(&self) -> Option<f64> {
         self.squeeze_from
