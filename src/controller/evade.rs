@@ -8,26 +8,25 @@ use crate::safety::Mover;
 pub const EVADE_HORIZON: f64 = 2.0;
 /// The robot steps this much \[m\] beyond the lane's edge.
 pub const EVADE_MARGIN: f64 = 0.1;
-/// A mover slower than this \[m/s\] relative to the robot is left to the scan and the governor.
+/// A mover slower than this \[m/s\] is left to the scan and the governor.
 const EVADE_MIN_SPEED: f64 = 0.1;
 
 /// Departure D12: where to step (robot frame \[m\], a translation of the origin) so that no
 /// mover walks into the robot: for the mover that would first come within `d_s` of a circle
-/// of the footprint within [`EVADE_HORIZON`] (both keeping their velocities: the robot's is
-/// `robot_v`, robot frame), the lane its disc sweeps relative to the robot (the disc's radius
-/// plus each circle's radius plus `d_s` either side of its line) and the nearer way out of
-/// it, across the line, to [`EVADE_MARGIN`] beyond the edge; `None` when no mover comes
-/// that near that soon. Ties go to the side of `goal`.
+/// of the footprint standing where it is within [`EVADE_HORIZON`] (the mover keeping its
+/// velocity), the lane its disc sweeps (the disc's radius plus each circle's radius plus `d_s`
+/// either side of its line) and the nearer way out of it, across the line, to
+/// [`EVADE_MARGIN`] beyond the edge; `None` when no mover comes that near that soon. Ties go
+/// to the side of `goal`.
 pub(crate) fn evade_target(
     circles: &[Circle],
     movers: &[Mover],
-    robot_v: [f64; 2],
     d_s: f64,
     goal: [f64; 2],
 ) -> Option<[f64; 2]> {
     let mut first: Option<(f64, [f64; 2])> = None;
     for m in movers {
-        let w = [m.velocity[0] - robot_v[0], m.velocity[1] - robot_v[1]];
+        let w = m.velocity;
         let speed = w[0].hypot(w[1]);
         if speed < EVADE_MIN_SPEED {
             continue;
@@ -102,7 +101,6 @@ mod tests {
         let t = evade_target(
             &jackal(),
             &[person([2.5, 0.1], [-1.0, 0.0])],
-            [0.0; 2],
             0.1,
             [5.0, 0.0],
         )
@@ -112,7 +110,6 @@ mod tests {
         let t = evade_target(
             &jackal(),
             &[person([2.5, -0.1], [-1.0, 0.0])],
-            [0.0; 2],
             0.1,
             [5.0, 0.0],
         )
@@ -122,7 +119,6 @@ mod tests {
         let t = evade_target(
             &jackal(),
             &[person([0.9, 0.1], [-1.0, 0.0])],
-            [0.0; 2],
             0.1,
             [5.0, 0.0],
         )
@@ -132,7 +128,7 @@ mod tests {
 
     #[test]
     fn no_step_for_a_person_passing_wide_slow_far_or_walking_away() {
-        let none = |m: Mover| evade_target(&jackal(), &[m], [0.0; 2], 0.1, [5.0, 0.0]);
+        let none = |m: Mover| evade_target(&jackal(), &[m], 0.1, [5.0, 0.0]);
         // its lane clears the robot: 1.5 m to the side
         assert_eq!(none(person([2.5, 1.5], [-1.0, 0.0])), None);
         // slower than 0.1 m/s
@@ -148,11 +144,11 @@ mod tests {
         // a person crossing from the right reaches the robot first; one far ahead later
         let first = person([0.0, -1.2], [0.0, 1.0]);
         let later = person([3.0, 0.0], [-1.0, 0.0]);
-        let t = evade_target(&jackal(), &[later, first], [0.0; 2], 0.1, [5.0, 0.0]).unwrap();
+        let t = evade_target(&jackal(), &[later, first], 0.1, [5.0, 0.0]).unwrap();
         // across the crossing person's line (x = 0): both circles must clear it, the nearer
         // way is either (symmetric footprint), and the goal is ahead (+x)
         assert!(t[1].abs() < 1e-12 && (t[0] - (0.127 + 0.65 + EVADE_MARGIN)).abs() < 1e-12);
-        let back = evade_target(&jackal(), &[first], [0.0; 2], 0.1, [-5.0, 0.0]).unwrap();
+        let back = evade_target(&jackal(), &[first], 0.1, [-5.0, 0.0]).unwrap();
         assert!(back[0] < 0.0, "{back:?}");
     }
 }

@@ -571,9 +571,10 @@ impl Controller {
         self.beam_trig.points(&filtered, &mut self.pts);
     }
 
-    /// D11: how far \[m\] a lone short beam may be raised: `d_s / 2 - margin` (the governor's),
-    /// so that the fuzzy part's `d_s` from the filtered points still keeps the governor's
-    /// `d_s / 2 + margin` from the raw ones, and the two never disagree about a passage.
+    /// D11: how far \[m\] a lone short beam may be raised: the rules' `d_s` less the governor's
+    /// `d_s / 2 + margin` (`d_s / 2 - margin` unless squeezed), so that the fuzzy part's `d_s`
+    /// from the filtered points still keeps the governor's `d_s / 2 + margin` from the raw ones,
+    /// and the two never disagree about a passage.
     pub(crate) fn median_raise(&self) -> f64 {
         (self.rules.safe_distance - 0.5 * self.params.safe_distance - self.safety.settings.margin)
             .max(0.0)
@@ -654,7 +655,6 @@ impl Controller {
             evade::evade_target(
                 self.footprint.circles(),
                 self.governor.movers(),
-                [0.0, 0.0],
                 p.safe_distance,
                 goal,
             )

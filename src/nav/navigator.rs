@@ -312,6 +312,28 @@ impl Navigator {
         Ok(())
     }
 
+    /// Move arm `index` of `controller`'s footprint (the controller this navigator was made
+    /// for) to `angle` \[rad\]: the controller ([`Controller::set_arm_angle`]) and the map's
+    /// costs ([`Navigator::set_footprint`]) follow. Errors: a bad index or angle (as the
+    /// controller's), a footprint the window cannot hold (`size`); nothing changed then.
+    pub fn set_arm_angle(
+        &mut self,
+        controller: &mut Controller,
+        index: usize,
+        angle: f64,
+    ) -> Result<()> {
+        let old = controller.footprint().arms().get(index).map(|a| a.angle);
+        controller.set_arm_angle(index, angle)?;
+        if let Err(e) = self.set_footprint(controller.footprint()) {
+            if let Some(a) = old {
+                // (the angle it had was valid)
+                let _ = controller.set_arm_angle(index, a);
+            }
+            return Err(e);
+        }
+        Ok(())
+    }
+
     /// The configuration.
     pub fn config(&self) -> &NavConfig {
         &self.config

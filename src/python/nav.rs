@@ -121,22 +121,15 @@ impl PyNavigator {
         #[pyo3(from_py_with = index_arg)] index: usize,
         #[pyo3(from_py_with = a_arm_angle)] angle: f64,
     ) -> PyResult<()> {
-        let old = self
-            .controller
-            .footprint()
-            .arms()
-            .get(index)
-            .map(|a| a.angle);
-        self.controller
-            .set_arm_angle(index, angle)
-            .map_err(value_error)?;
-        if let Err(e) = self.nav.set_footprint(self.controller.footprint()) {
-            if let Some(a) = old {
-                let _ = self.controller.set_arm_angle(index, a);
-            }
-            return Err(PyValueError::new_err(format!("navigation.{e}")));
-        }
-        Ok(())
+        self.nav
+            .set_arm_angle(&mut self.controller, index, angle)
+            .map_err(|e| {
+                if e.argument() == "size" {
+                    PyValueError::new_err(format!("navigation.{e}"))
+                } else {
+                    value_error(e)
+                }
+            })
     }
 
     /// The footprint in use (with its arms where they are now).

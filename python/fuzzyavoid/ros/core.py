@@ -200,8 +200,8 @@ class AvoidCore:
         self.config = config if config is not None else CoreConfig()
         if self.config.scan_timeout <= 0 or self.config.odom_timeout <= 0:
             raise ValueError("scan_timeout and odom_timeout must be > 0")
-        if self.config.planner not in (None, "grid", "none"):
-            raise ValueError(f'planner must be "grid" or "none", got {self.config.planner!r}')
+        if self.config.planner is not None:
+            parse_planner(self.config.planner)
         footprint = self.config.make_footprint()
         self.controller = Controller(footprint, self.config.params())
         self.navigator: Navigator | None = None
