@@ -1,6 +1,6 @@
 """What a sweep costs and gains (``fuzzyavoid.sweep``; docs/sweep.md).
 
-    python benches/sweep_bench.py [--worlds-file PATH] [--barn-repeats 3] [--loop-repeats 5]
+    python benches/sweep_bench.py [--worlds-file PATH] [--barn-repeats 3] [--loop-repeats 3]
                                   [--episodes 1000] [--max-time 0.5] [--barn-max-time T]
 
 (a) Speed-up: the 150 BARN worlds at the settings of ``fuzzyavoid bench barn`` (v_max 0.5 m/s,
@@ -15,10 +15,13 @@ one seed each) swept with ``jobs=1`` into a JSONL file (with its final rewrite a
 no progress bar), against two plain loops over the same episodes: ``run_episode`` (the sweep's
 own episode function, so the difference is the sweep's bookkeeping) and a hand-written loop of
 ``Scenario.from_dict`` + ``sim.run`` (what a user writes without the sweep, no rows built).
-Alternating, ``--loop-repeats`` times each; the medians of the wall-clock and of the CPU time
-(the process's own: a shared machine's other load counts less in it) and their ratios (the
-target: <= 1.05), and the sweep's own time: its wall time less the sum of its rows'
-``wall_time`` (the episodes), which the noise of the episodes does not reach.
+One sweep of all the episodes runs, and each time it has written a row, its ``on_row`` runs the
+same episode in each loop's body (``run_episode(ep)``; ``sim.run(Scenario.from_dict(d))``),
+the order alternating, timed apart: the sweep's time is its wall-clock (and CPU) time less
+theirs. A minute of the machine's other load falls on the three alike, episode by episode, and
+the sweep's set-up and final rewrite are paid once, as in use. ``--loop-repeats`` passes; the
+medians of the times and of the ratios (the target: <= 1.05), and the sweep's own time: its
+time less the sum of its rows' ``wall_time`` (the episodes).
 
 Medians of wall-clock seconds; the machine's load average is printed with them (the numbers
 are only as quiet as the machine).
@@ -92,59 +95,81 @@ def speedup(worlds_file: Path | None, repeats: int, max_time: float | None) -> N
     )
 
 
+_LOOPS = ("run_episode loop", "hand loop")
+
+
+def _overhead_pass(
+    eps: list[Any], dicts: list[dict[str, Any]], settings: dict[str, list[Any]], out: Path
+) -> tuple[dict[str, float], dict[str, float], float]:
+    """One sweep of ``eps``, each episode followed (from ``on_row``) by the same one in each
+    plain loop's body, the order alternating: wall and CPU time per name (the sweep's less the
+    loops'), and the sweep's own time (less its rows' ``wall_time``) [s]."""
+    beside = {k: [0.0, 0.0] for k in _LOOPS}
+    inside = [0.0]
+
+    def loops(row: dict[str, Any]) -> None:
+        k = int(row["seed"])
+        inside[0] += row["wall_time"]
+        bodies = {
+            "run_episode loop": lambda: run_episode(eps[k]),
+            "hand loop": lambda: sim.run(Scenario.from_dict(dicts[k], source="paper-4.2")),
+        }
+        for name in _LOOPS if k % 2 == 0 else _LOOPS[::-1]:
+            t, c = _time(bodies[name])
+            beside[name][0] += t
+            beside[name][1] += c
+
+    seeds = f"0..{len(eps) - 1}"
+    t, c = _time(
+        lambda: sweep(["paper-4.2"], set=settings, seeds=seeds, jobs=1, out=out, on_row=loops)
+    )
+    wall = {"sweep": t - sum(v[0] for v in beside.values())}
+    cpu = {"sweep": c - sum(v[1] for v in beside.values())}
+    for name in _LOOPS:
+        wall[name], cpu[name] = beside[name]
+    return wall, cpu, wall["sweep"] - inside[0]
+
+
 def overhead(episodes: int, max_time: float, repeats: int) -> None:
-    """(b): the sweep against plain loops over the same episodes."""
+    """(b): one sweep of all the episodes against plain loops over the same episodes, run
+    episode by episode beside it."""
     settings = {"run.max_time": [max_time], "sensor.noise_std": [0.01]}
-    seeds = f"0..{episodes - 1}"
     eps = tasks(expand_sources(["paper-4.2"]), settings, list(range(episodes)))
     dicts = [_with_settings(ep.base or {}, {**ep.params, "sensor.seed": ep.seed}) for ep in eps]
-
-    def loop_episode() -> None:
-        for ep in eps:
-            run_episode(ep)
-
-    def loop_hand() -> None:
-        for d in dicts:
-            sim.run(Scenario.from_dict(d, source="paper-4.2"))
-
+    names = ("sweep", *_LOOPS)
+    wall: dict[str, list[float]] = {k: [] for k in names}  # per pass [s]
+    cpu: dict[str, list[float]] = {k: [] for k in names}
+    own: list[float] = []
     with tempfile.TemporaryDirectory() as tmp:
-        out = Path(tmp) / "rows.jsonl"
-
-        inside: list[float] = []  # per sweep: the sum of its rows' wall_time [s]
-
-        def swept() -> None:
-            rows = sweep(["paper-4.2"], set=settings, seeds=seeds, jobs=1, out=out)
-            inside.append(sum(r["wall_time"] for r in rows))
-
-        runs = {"sweep": swept, "run_episode loop": loop_episode, "hand loop": loop_hand}
-        wall: dict[str, list[float]] = {k: [] for k in runs}
-        cpu: dict[str, list[float]] = {k: [] for k in runs}
         for i in range(repeats):
-            order = list(runs) if i % 2 == 0 else list(reversed(runs))
-            for name in order:
-                t, c = _time(runs[name])
-                wall[name].append(t)
-                cpu[name].append(c)
+            w, c, o = _overhead_pass(eps, dicts, settings, Path(tmp) / "rows.jsonl")
+            for k in names:
+                wall[k].append(w[k])
+                cpu[k].append(c[k])
+            own.append(o)
             print(
-                "  "
-                + ", ".join(f"{k} {wall[k][-1]:.3f} s (cpu {cpu[k][-1]:.3f} s)" for k in runs)
-                + f" ({_load()})",
+                f"  pass {i + 1}: "
+                + ", ".join(f"{k} {w[k]:.3f} s (cpu {c[k]:.3f} s)" for k in names)
+                + f"; sweep / hand loop {w['sweep'] / w['hand loop']:.3f} ({_load()})",
                 flush=True,
             )
-    own = [t - e for t, e in zip(wall["sweep"], inside)]
     print(
-        f"(b) the sweep's own time (its wall time less the episodes' wall_time; median of "
-        f"{repeats}): {statistics.median(own):.3f} s = "
-        f"{100.0 * statistics.median(o / e for o, e in zip(own, inside)):.2f} % of the episodes"
+        f"(b) {episodes} episodes of paper-4.2 cut to {max_time:g} s, jobs=1: one sweep, each "
+        f"episode followed (in the sweep's on_row) by the same episode in each plain loop, the "
+        f"order alternating; {repeats} passes. The sweep's own time (its wall time less its "
+        f"rows' wall_time, median): {statistics.median(own):.3f} s = "
+        f"{100.0 * statistics.median(o / w for o, w in zip(own, wall['sweep'])):.2f} % of it"
     )
     for label, times in (("wall", wall), ("cpu", cpu)):
-        med = {k: statistics.median(v) for k, v in times.items()}
+        ratio = {k: [x / y for x, y in zip(times["sweep"], times[k])] for k in _LOOPS}
         print(
-            f"(b) {episodes} episodes of paper-4.2 cut to {max_time:g} s, jobs=1, {label} time "
-            f"(medians of {repeats}): sweep {med['sweep']:.3f} s, run_episode loop "
-            f"{med['run_episode loop']:.3f} s, hand loop {med['hand loop']:.3f} s: sweep / "
-            f"run_episode loop {med['sweep'] / med['run_episode loop']:.3f}, sweep / hand loop "
-            f"{med['sweep'] / med['hand loop']:.3f} (target <= 1.05)"
+            f"(b) {label} time (medians of {repeats}): sweep "
+            f"{statistics.median(times['sweep']):.3f} s, run_episode loop "
+            f"{statistics.median(times['run_episode loop']):.3f} s, hand loop "
+            f"{statistics.median(times['hand loop']):.3f} s; sweep / run_episode loop "
+            f"{statistics.median(ratio['run_episode loop']):.3f}, sweep / hand loop "
+            f"{statistics.median(ratio['hand loop']):.3f} "
+            f"(passes {', '.join(f'{r:.3f}' for r in ratio['hand loop'])}; target <= 1.05)"
         )
 
 
@@ -154,7 +179,7 @@ def main(argv: list[str] | None = None) -> int:
     p.add_argument("--worlds-file", type=Path, default=None, help="BARN worlds.json")
     p.add_argument("--barn-repeats", type=int, default=3, help="runs of each job count (3)")
     p.add_argument("--barn-max-time", type=float, default=None, help="cut the BARN episodes [s]")
-    p.add_argument("--loop-repeats", type=int, default=5, help="runs of each loop (5)")
+    p.add_argument("--loop-repeats", type=int, default=3, help="passes (3)")
     p.add_argument("--episodes", type=int, default=1000, help="short episodes for (b) (1000)")
     p.add_argument("--max-time", type=float, default=0.5, help="their length [s] (0.5)")
     p.add_argument("--skip-barn", action="store_true", help="only (b)")

@@ -263,6 +263,11 @@ _NOMINAL_HEADER: dict[str, Any] = {
 
 def _json_number(x: Any) -> Any:
     """A JSON-safe scalar: bool, int, a finite float or None (for inf / nan)."""
+    t = type(x)
+    if t is float:  # the common case first: no abstract-class checks
+        return x if math.isfinite(x) else None
+    if t is bool or t is int:
+        return x
     if isinstance(x, bool):
         return x
     if isinstance(x, numbers.Integral):
@@ -273,6 +278,11 @@ def _json_number(x: Any) -> Any:
 
 def _scalar(value: Any) -> bool:
     """Whether ``value`` is a number or a boolean (numpy scalars included)."""
+    t = type(value)
+    if t is float or t is bool or t is int:
+        return True
+    if t is str or t is dict or t is list:
+        return False
     if hasattr(value, "item") and getattr(value, "shape", None) == ():
         value = value.item()
     return isinstance(value, (bool, numbers.Real))
