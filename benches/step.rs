@@ -15,6 +15,7 @@
 mod scenes;
 
 use criterion::{criterion_group, criterion_main, BatchSize, BenchmarkId, Criterion};
+use fuzzyavoid::safety::Mover;
 use fuzzyavoid::sim::{EpisodeConfig, Lidar, LidarConfig, MotionConfig, Simulation};
 use fuzzyavoid::{Controller, Governor, GovernorConfig, Mode, Params, SafetyConfig};
 use scenes::*;
@@ -101,6 +102,25 @@ fn safety(c: &mut Criterion) {
         g.bench_function(format!("governor/{name}"), |b| {
             b.iter(|| gov.govern_scan(black_box(&scan.laser()), black_box(cmd), Some(v0)))
         });
+        if name == "corridor" {
+            // ten people walking at the robot at 1 m/s from 1.5-3.75 m all round: every one
+            // is compared with every trajectory tried (none is near enough to be skipped)
+            let people: Vec<Mover> = (0..10)
+                .map(|k| {
+                    let (s, c) = (k as f64 * 0.2 * std::f64::consts::PI).sin_cos();
+                    let d = 1.5 + 0.25 * k as f64;
+                    Mover {
+                        center: [d * c, d * s],
+                        velocity: [-c, -s],
+                        radius: 0.3,
+                    }
+                })
+                .collect();
+            gov.set_movers(&people).unwrap();
+            g.bench_function("governor/corridor-people10", |b| {
+                b.iter(|| gov.govern_scan(black_box(&scan.laser()), black_box(cmd), Some(v0)))
+            });
+        }
     }
     g.finish();
 }

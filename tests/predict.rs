@@ -198,9 +198,69 @@ fn people_crossing_head_on_and_overtaking_with_and_without_prediction() {
         );
         assert!(on.reached >= off.reached, "{f}: {on:?} against {off:?}");
     }
-    // and the slower crossing person stays d_s / 2 clear of the robot
-    for f in ["crossing 0.5 from the right", "crossing 0.5 from the left"] {
+    // and a crossing person no faster than v_max stays d_s / 2 clear of the robot, which
+    // reaches its goal every time (the governor does not let it stop in the person's lane)
+    for f in [
+        "crossing 0.5 from the right",
+        "crossing 0.5 from the left",
+        "crossing 1.0 from the right",
+        "crossing 1.0 from the left",
+    ] {
         let [_, on] = row(f);
         assert!(on.min_clearance >= 0.05, "{f}: {on:?}");
+        assert_eq!(on.reached, on.runs, "{f}: {on:?}");
     }
+}
+
+#[test]
+fn the_navigation_map_leaves_out_the_returns_of_moving_tracks() {
+    use fuzzyavoid::nav::NavConfig;
+    // a person crossing 3 m ahead while the robot drives on: with prediction the person's
+    // way is left (nearly) free in the map once the track moves; without it the person is
+    // drawn into the map as a still obstacle wherever it is seen, a trail that stays until
+    // rays sweep it clear
+    let occupied_under_person = |predict: bool| -> usize {
+        let fp = jackal();
+        let params = Params {
+            v_max: 0.5,
+            safe_distance: 0.1,
+            ..Params::default()
+        };
+        let ctrl = Controller::new(fp.clone(), params).unwrap();
+        let world = World::new(vec![person([3.0, -3.0], [0.0, 1.0])]).unwrap();
+        let mut sim = Simulation::builder(fp, ctrl, [8.0, 0.0])
+            .world(world)
+            .lidar(LidarConfig::default())
+            .episode(EpisodeConfig {
+                max_time: 6.0,
+                ..EpisodeConfig::new([8.0, 0.0])
+            })
+            .navigation(Some(NavConfig::DEFAULT))
+            .build()
+            .unwrap();
+        sim.set_prediction(predict);
+        let mut count = 0;
+        while sim.step() == Outcome::Running {
+            // the strip the person walks along (x 2.6-3.4 m, y -2.5-2.5 m), on a 5 cm
+            // lattice: nothing else is there
+            let grid = sim.navigator().unwrap().grid();
+            for i in -8..=8 {
+                for j in -50..=50 {
+                    if grid.is_occupied(3.0 + i as f64 * 0.05, j as f64 * 0.05) {
+                        count += 1;
+                    }
+                }
+            }
+        }
+        count
+    };
+    let (off, on) = (occupied_under_person(false), occupied_under_person(true));
+    eprintln!(
+        "occupied lattice points on the person's way, summed over the cycles: off {off}, on {on}"
+    );
+    assert!(
+        off >= 50,
+        "without prediction the person is in the map: {off}"
+    );
+    assert!(on * 4 < off, "with prediction: {on} against {off}");
 }

@@ -557,3 +557,44 @@ fn the_governor_keeps_clear_of_where_a_mover_will_be() {
         .unwrap_err();
     assert_eq!(e.argument(), "movers");
 }
+
+#[test]
+fn the_governor_follows_the_base_at_rest_after_its_stop_when_people_move() {
+    use fuzzyavoid::safety::Mover;
+    let cfg = GovernorConfig {
+        safe_distance: 0.1,
+        ..GovernorConfig::DEFAULT
+    };
+    let mut gov = Governor::new(&jackal(), cfg).unwrap();
+    // a person 2.5 m to the right crossing 1.05 m ahead at 1 m/s arrives after any stop of
+    // this cycle would end (about 1.2 s): the base speeding up would come to rest in the
+    // person's lane (5.5 cm nearer it than braking at once leaves it); held at 0.5 m/s, or
+    // braked, it stays out of it
+    gov.set_movers(&[Mover {
+        center: [1.05, -2.5],
+        velocity: [0.0, 1.0],
+        radius: 0.3,
+    }])
+    .unwrap();
+    let v0 = Some([0.5, 0.0, 0.0]);
+    let faster = gov.govern_points(&[], [1.0, 0.0, 0.0], v0).unwrap();
+    assert!(
+        faster.vx < 1.0 && faster.intervention == Intervention::Scaled,
+        "{faster:?}"
+    );
+    let held = gov.govern_points(&[], [0.5, 0.0, 0.0], v0).unwrap();
+    assert_eq!((held.vx, held.intervention), (0.5, Intervention::None));
+    // standing, a person about to cross just ahead: backing away is at least as good as
+    // standing over the same time, so it is not refused (compared over the shorter stop of
+    // standing alone, it was)
+    gov.set_movers(&[Mover {
+        center: [0.63, -0.45],
+        velocity: [-0.1, 1.0],
+        radius: 0.35,
+    }])
+    .unwrap();
+    let back = gov
+        .govern_points(&[], [-1.0, 0.0, 0.0], Some([0.0; 3]))
+        .unwrap();
+    assert_eq!((back.vx, back.intervention), (-1.0, Intervention::None));
+}

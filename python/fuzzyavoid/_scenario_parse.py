@@ -69,6 +69,8 @@ def scenario_of_view(v: dict[str, Any], source: str) -> Scenario:
         )
     c = dict(v["controller"])
     c["departures"] = tuple((k, on) for k, on in c["departures"])
+    if c["predict"] == (c["mode"] == "default"):
+        c["predict"] = None  # the mode's choice, as a file that does not set it
     obstacles = [obstacle_of_view(o) for o in v["obstacles"]]
     crowd = None if v["crowd"] is None else CrowdSpec.from_view(v["crowd"])
     return Scenario(

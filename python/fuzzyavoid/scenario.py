@@ -198,8 +198,14 @@ class ControllerSpec:
     #: ``(("travel_distance", False),)``; the ones not given keep the mode's choice.
     departures: tuple[tuple[str, bool], ...] = ()
     #: A tracker on the scans, and the governor keeping clear of where its moving tracks
-    #: will be (``[controller] predict``; off by default in both modes).
-    predict: bool = _D["controller"]["predict"]
+    #: will be (``[controller] predict``); None: the mode's choice (on in the default mode,
+    #: off in the paper mode), see :attr:`predicts`.
+    predict: bool | None = None
+
+    @property
+    def predicts(self) -> bool:
+        """Whether the tracker and the prediction run: :attr:`predict`, or the mode's choice."""
+        return self.mode == "default" if self.predict is None else bool(self.predict)
 
     def params(self, mode: str | None = None) -> Params:
         """Build the native :class:`fuzzyavoid.Params`; ``mode`` overrides :attr:`mode`."""
@@ -550,7 +556,7 @@ class Scenario:
             "safety": self.safety.safety(self.motion),
             "navigation": self.navigation.simulator_arg(self.controller.mode),
             "waypoints": [list(w) for w in self.waypoints] or None,
-            "predict": self.controller.predict,
+            "predict": self.controller.predicts,
             "crowd": None if self.crowd is None else self.crowd.to_dict(),
         }
 
@@ -631,7 +637,7 @@ class Scenario:
                 "directions": c.directions,
                 "mode": c.mode,
                 **({"departures": dict(c.departures)} if c.departures else {}),
-                **({"predict": True} if c.predict else {}),
+                **({} if c.predict is None else {"predict": bool(c.predict)}),
             },
             "motion": {
                 "a_max": self.motion.a_max,

@@ -246,8 +246,12 @@ pub struct Governor {
     stats: Interventions,
     /// Bodies that move ([`Governor::set_movers`]), robot frame.
     movers: Vec<Mover>,
-    /// This cycle's [`Governor::mover_shortfall`] of braking at once.
-    stop_shortfall: f64,
+    /// This cycle's trajectory of braking at once, with movers (each candidate is compared with
+    /// it over the same time), and its shortfall at the last horizon asked for (horizon, value).
+    brake: Option<Stopping>,
+    brake_shortfall: (f64, (f64, f64)),
+    /// Scratch: the base's poses along a stopping trajectory (time, distance, sine, cosine).
+    mover_poses: Vec<[f64; 4]>,
 }
 
 /// A body that moves (a tracked person, [`crate::track::Track`]), as the governor sees it:
@@ -261,6 +265,9 @@ pub struct Mover {
     /// Radius \[m\].
     pub radius: f64,
 }
+
+/// How long \[s\] the base is followed at rest after its stop when compared with the movers.
+const MOVER_REST: f64 = 2.0;
 
 /// Time step \[s\] at which a stopping trajectory is compared with the movers.
 const MOVER_STEP: f64 = 0.05;
@@ -278,7 +285,9 @@ impl Governor {
             blind: BlindSectors::new(config.sectors),
             points: Vec::new(),
             movers: Vec::new(),
-            stop_shortfall: 0.0,
+            brake: None,
+            brake_shortfall: (f64::NAN, (0.0, f64::INFINITY)),
+            mover_poses: Vec::new(),
             trig: Default::default(),
             near: Points::default(),
             close: Vec::new(),
@@ -367,9 +376,11 @@ impl Governor {
     }
 
     /// Bodies that move, checked from the next command on as the points are but where each will
-    /// be at each moment of the stopping trajectory (at its present velocity): no circle may
-    /// come within the kept clearance of a mover's disc, nor nearer to one already that near.
-    /// Until set again (an empty slice: none). Errors: a non-finite field or a negative radius
+    /// be at each moment of the stopping trajectory (at its present velocity) and for 2 s after
+    /// the base has stopped: no circle may come within the kept clearance of a mover's disc,
+    /// nor nearer to one already that near, unless braking at once does too; then a command
+    /// may do no worse than braking, nor meet a disc sooner. Until set again (an empty slice:
+    /// none). Errors: a non-finite field or a negative radius
     /// (`movers`, nothing changed).
     pub fn set_movers(&mut self, movers: &[Mover]) -> Result<()> {
         for m in movers {
@@ -505,13 +516,10 @@ impl Governor {
             ((self.near.x.len() + self.close.len()) * (MAX_DEPTH + 1)).max(CLOSE_HEADINGS + 1);
         self.arena.reserve(most.saturating_sub(self.arena.len()));
 
-        // how short of the clearance of the movers braking at once falls: no command need do
-        // better than that
-        self.stop_shortfall = if self.movers.is_empty() {
-            0.0
-        } else {
-            self.mover_shortfall(&Stopping::new(&lim, cfg.latency, [0.0; 3], v0))
-        };
+        // braking at once, which no command need do better than with the movers
+        self.brake =
+            (!self.movers.is_empty()).then(|| Stopping::new(&lim, cfg.latency, [0.0; 3], v0));
+        self.brake_shortfall = (f64::NAN, (0.0, f64::INFINITY));
         let safe =
             |gov: &mut Self, s: f64| gov.trajectory_is_safe([s * u[0], s * u[1], s * u[2]], v0);
         let kept = if safe(self, 1.0) {
@@ -568,7 +576,34 @@ impl Governor {
         let mut arena = std::mem::take(&mut self.arena);
         let ok = self.check_trajectory(command, v0, &mut arena);
         self.arena = arena;
-        ok
+        ok && self.movers_allow(command, v0)
+    }
+
+    /// Whether the stopping trajectory of `command` keeps clear of the bodies that move: no
+    /// worse than braking at once (which a person walking into the robot may still make short
+    /// of the clearance, or meet), both followed over the same time: to the end of the longer
+    /// and then, the base at rest, [`MOVER_REST`] more (a stop in a person's lane is not safe
+    /// because the person has not arrived by the time it ends). Where braking meets a mover,
+    /// a command may meet it too, but not sooner.
+    fn movers_allow(&mut self, command: [f64; 3], v0: [f64; 3]) -> bool {
+        let Some(brake) = self.brake else {
+            return true;
+        };
+        let st = Stopping::new(&self.config.limits, self.config.latency, command, v0);
+        if st.speed == 0.0 && st.v1[2] == 0.0 {
+            return true; // standing still
+        }
+        let horizon = st.t_end.max(brake.t_end) + MOVER_REST;
+        let (b_short, b_meet) = match self.brake_shortfall {
+            (at, b) if at == horizon => b,
+            _ => {
+                let b = self.mover_shortfall(&brake, horizon);
+                self.brake_shortfall = (horizon, b);
+                b
+            }
+        };
+        let (short, meet) = self.mover_shortfall(&st, horizon);
+        short >= b_short.min(0.0) - 1e-9 && meet >= b_meet - 1e-9
     }
 
     /// [`Governor::trajectory_is_safe`] with its scratch.
@@ -693,45 +728,109 @@ impl Governor {
                 }
             }
         }
-        // bodies that move: no worse than braking at once (which a person walking into the
-        // robot may still make short of the clearance)
-        self.mover_shortfall(&st) >= self.stop_shortfall.min(0.0) - 1e-9
+        true
     }
 
     /// How far short of the kept clearance the trajectory `st` brings a footprint circle of a
-    /// mover's disc at the same moment (sampled every [`MOVER_STEP`] to its end), counted
+    /// mover's disc at the same moment (sampled every [`MOVER_STEP`] or less while the base
+    /// moves, and exactly from the end of `st`, the base at rest where it stopped, to
+    /// `horizon`), counted
     /// from the clearance there is now when that is less: the least of `gap(t) - min(keep,
-    /// gap(0))` over movers, circles and times; 0 or more when it keeps clear (and with no
-    /// movers).
-    fn mover_shortfall(&self, st: &Stopping) -> f64 {
+    /// gap(0))` over movers, circles and times, a gap below 0 (the two meet) counted as 0;
+    /// 0 or more when it keeps clear (and with no movers). With it, the first time they
+    /// meet (infinite: never).
+    fn mover_shortfall(&mut self, st: &Stopping, horizon: f64) -> (f64, f64) {
         if self.movers.is_empty() {
-            return 0.0;
+            return (0.0, f64::INFINITY);
         }
         let keep = self.config.keep();
-        let steps = ((st.t_end / MOVER_STEP).ceil() as usize).clamp(1, 400);
-        let mut worst = 0.0f64;
+        // the base's pose (distance along `dir`, sine and cosine of the turn) every
+        // MOVER_STEP or less while it moves, once a call; at rest from the last one on
+        let n = ((st.t_end / MOVER_STEP).ceil() as usize).clamp(1, 400);
+        let mut poses = std::mem::take(&mut self.mover_poses);
+        poses.clear();
+        poses.extend((0..=n).map(|k| {
+            let t = st.t_end * k as f64 / n as f64;
+            let (sn, cs) = st.th_at(t).sin_cos();
+            [t, st.s_at(t), sn, cs]
+        }));
+        let (mut worst, mut meet) = (0.0f64, f64::INFINITY);
         for m in &self.movers {
+            // one that cannot come within the kept clearance of any circle in the time adds
+            // nothing (the base goes at most s_stop, the mover at its speed)
+            let far = hypot(m.center[0], m.center[1])
+                - m.radius
+                - self.reach
+                - st.s_stop
+                - hypot(m.velocity[0], m.velocity[1]) * horizon;
+            if far > keep {
+                continue;
+            }
             for c in &self.circles {
-                let gap = |t: f64| {
-                    let (sn, cs) = st.th_at(t).sin_cos();
-                    let s = st.s_at(t);
-                    let at = [
-                        cs * c.center[0] - sn * c.center[1] + s * st.dir[0],
-                        sn * c.center[0] + cs * c.center[1] + s * st.dir[1],
-                    ];
-                    let mc = [
-                        m.center[0] + m.velocity[0] * t,
-                        m.center[1] + m.velocity[1] * t,
-                    ];
-                    hypot(at[0] - mc[0], at[1] - mc[1]) - c.radius - m.radius
+                let r = c.radius + m.radius;
+                let at = |p: &[f64; 4]| {
+                    [
+                        p[3] * c.center[0] - p[2] * c.center[1] + p[1] * st.dir[0],
+                        p[2] * c.center[0] + p[3] * c.center[1] + p[1] * st.dir[1],
+                    ]
                 };
-                let floor = keep.min(gap(0.0));
-                for k in 1..=steps {
-                    worst = worst.min(gap(st.t_end * k as f64 / steps as f64) - floor);
+                let gap = |p: &[f64; 4]| {
+                    let q = at(p);
+                    hypot(
+                        m.center[0] + m.velocity[0] * p[0] - q[0],
+                        m.center[1] + m.velocity[1] * p[0] - q[1],
+                    ) - r
+                };
+                let g0 = gap(&poses[0]);
+                let floor = keep.min(g0);
+                let (mut t_prev, mut g_prev) = (0.0, g0);
+                for p in &poses[1..] {
+                    let g = gap(p);
+                    if g < 0.0 && meet > t_prev {
+                        // where the gap crosses 0, between the samples (linearly)
+                        let cross = if g_prev > 0.0 {
+                            t_prev + (p[0] - t_prev) * g_prev / (g_prev - g)
+                        } else {
+                            t_prev
+                        };
+                        meet = meet.min(cross);
+                    }
+                    (t_prev, g_prev) = (p[0], g);
+                    worst = worst.min(g.max(0.0) - floor);
+                }
+                // at rest from the end of the stop to the horizon: the mover's nearest
+                // approach and first contact on that straight line, exactly
+                let (t0, rest) = (st.t_end, at(&poses[n]));
+                let q0 = [
+                    m.center[0] + m.velocity[0] * t0 - rest[0],
+                    m.center[1] + m.velocity[1] * t0 - rest[1],
+                ];
+                let v = m.velocity;
+                let vv = v[0] * v[0] + v[1] * v[1];
+                let qv = q0[0] * v[0] + q0[1] * v[1];
+                let span = (horizon - t0).max(0.0);
+                let tau = if vv > 0.0 {
+                    (-qv / vv).clamp(0.0, span)
+                } else {
+                    0.0
+                };
+                let g_min = hypot(q0[0] + v[0] * tau, q0[1] + v[1] * tau) - r;
+                worst = worst.min(g_min.max(0.0) - floor);
+                if g_min < 0.0 {
+                    // |q0 + v t| = r: the earlier root, from the rest's start
+                    let c0 = q0[0] * q0[0] + q0[1] * q0[1] - r * r;
+                    let t_in = if c0 <= 0.0 {
+                        0.0
+                    } else {
+                        let disc = (qv * qv - vv * c0).max(0.0);
+                        (-qv - disc.sqrt()) / vv
+                    };
+                    meet = meet.min(t0 + t_in.clamp(0.0, span));
                 }
             }
         }
-        worst
+        self.mover_poses = poses;
+        (worst, meet)
     }
 }
 

@@ -238,7 +238,8 @@ pub struct Scenario {
     /// Points to pass in order before the goal (`[goal] waypoints`).
     pub waypoints: Vec<[f64; 2]>,
     /// `[controller] predict`: a tracker on the scans, and the governor keeping clear of where
-    /// its moving tracks will be ([`Simulation::set_prediction`]); off by default.
+    /// its moving tracks will be ([`Simulation::set_prediction`]); by default on in the
+    /// default mode, off in the paper mode.
     pub predict: bool,
     /// The file or built-in it came from (not part of the content).
     pub source: String,

@@ -269,7 +269,7 @@ fn controller(mut t: Table) -> Res<(Params, Switches, bool)> {
             }
         }
     }
-    let predict = t.boolean("predict", false)?;
+    let predict = t.boolean("predict", mode == Mode::Default)?;
     t.finish()?;
     let mut dep = Departures::DEFAULT;
     for &(k, on) in &departures {

@@ -114,6 +114,7 @@ def test_a_crowd_is_the_same_for_a_seed_and_another_for_another():
         max_time=15.0,
         crowd={"count": 5, "area": (0.5, 0.5, 9.5, 9.5), "speed": (0.5, 1.2)},
         navigation=s.navigation.simulator_arg(),
+        predict=s.controller.predicts,
     )
     d = sim.run()
     assert np.array_equal(np.asarray(d["trajectory"]), a.trajectory)

@@ -327,7 +327,9 @@ def test_ctrl_c_in_python_leaves_whole_rows_and_resumes(
 
 
 def test_sigint_exits_130_and_resume_completes_the_file(tmp_path: Path) -> None:
-    args = ["paper-4.2", "--set", "run.max_time=2", "--set", "sensor.noise_std=0.02"]
+    # episodes long enough (6 s each) that the sweep is still running when the third row is
+    # seen, on a loaded machine too
+    args = ["paper-4.2", "--set", "run.max_time=6", "--set", "sensor.noise_std=0.02"]
     args += ["--seeds", "0..199", "--jobs", "2", "--quiet"]
     out = tmp_path / "sig.jsonl"
     cmd = [sys.executable, "-m", "fuzzyavoid", "sweep", *args, "--out", str(out)]
@@ -337,6 +339,7 @@ def test_sigint_exits_130_and_resume_completes_the_file(tmp_path: Path) -> None:
         if out.exists() and out.read_text(encoding="utf-8").count("\n") >= 3:
             break
         time.sleep(0.02)
+    assert proc.poll() is None, "the sweep ended before it could be interrupted"
     proc.send_signal(signal.SIGINT)
     _, err = proc.communicate(timeout=60)
     assert proc.returncode == 130, err

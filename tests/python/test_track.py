@@ -161,12 +161,22 @@ def test_predict_in_a_scenario_turns_the_tracker_on_in_the_simulator():
         max_time = 20.0
         """
     )
-    off = fa.Scenario.from_toml(base)
-    on = fa.Scenario.from_toml(base + "[controller]\npredict = true\n")
-    assert (off.controller.predict, on.controller.predict) == (False, True)
+    # the mode's choice when not given: on in the default mode, off in the paper mode
+    on = fa.Scenario.from_toml(base)
+    paper = fa.Scenario.from_toml(base + '[controller]\nmode = "paper"\n')
+    off = fa.Scenario.from_toml(base + "[controller]\npredict = false\n")
+    assert (on.controller.predict, on.controller.predicts) == (None, True)
+    assert (paper.controller.predict, paper.controller.predicts) == (None, False)
+    assert (off.controller.predict, off.controller.predicts) == (False, False)
     assert on.simulator_kwargs()["predict"] is True
-    assert fa.Scenario.from_dict(on.to_dict()).controller.predict is True
-    assert "predict" not in off.to_dict()["controller"]
+    assert paper.simulator_kwargs()["predict"] is False
+    assert off.simulator_kwargs()["predict"] is False
+    # the round trip keeps a choice that differs from the mode's, and only that
+    assert fa.Scenario.from_dict(off.to_dict()).controller.predicts is False
+    assert "predict" not in on.to_dict()["controller"]
+    assert off.to_dict()["controller"]["predict"] is False
+    forced = fa.Scenario.from_toml(base + '[controller]\nmode = "paper"\npredict = true\n')
+    assert fa.Scenario.from_dict(forced.to_dict()).controller.predicts is True
     # both run to an end; the runs differ only by what the governor is told
     r_off, r_on = fa.run(off), fa.run(on)
     assert r_off.outcome in {"reached", "collided", "stuck", "timeout"}
