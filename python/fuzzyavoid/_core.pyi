@@ -565,6 +565,8 @@ class Navigator:
         frame) at ``time`` [s]; ``goal`` (x, y) [m] in the odometry frame; ``velocity`` the
         base's (vx [m/s], vy [m/s], omega [rad/s]) in the robot frame. The command is in the
         robot frame."""
+    def set_movers(self, movers: _ArrayLike) -> None:
+        """(M, 5) x, y [m], vx, vy [m/s], radius [m] (robot frame) for the safety governor."""
     def path(self) -> _FloatArray:
         """The current path, odometry frame [m], shape (N, 2)."""
     @property

@@ -79,6 +79,14 @@ impl PyNavigator {
         })
     }
 
+    /// Bodies that move for its controller's safety governor and D12 (as
+    /// `Controller.set_movers`: an (M, 5) array-like of x, y [m], vx, vy [m/s], radius [m],
+    /// robot frame), from the next cycle on.
+    fn set_movers(&mut self, py: Python<'_>, movers: &Bound<'_, PyAny>) -> PyResult<()> {
+        let m = super::movers_arg(py, movers)?;
+        self.controller.set_movers(&m).map_err(value_error)
+    }
+
     /// The current path (odometry frame [m], shape (N, 2)); empty before the first plan or
     /// when none was found.
     fn path<'py>(&self, py: Python<'py>) -> Bound<'py, PyArray2<f64>> {

@@ -18,6 +18,7 @@ from fuzzyavoid.ros.core import (
     parse_arms,
     parse_footprint,
     parse_planner,
+    parse_predict,
 )
 from helpers import arm_robot
 
@@ -408,3 +409,41 @@ def test_joint_states_move_the_arms_the_map_and_the_outline():
     # a footprint of circles has no arms to move
     plain = AvoidCore(CoreConfig(footprint=[(0.0, 0.0, 0.3)]))
     assert "no arms" in plain.on_joint_states(msg)
+
+
+def _person_scan(cx: float, cy: float, r: float = 0.25, n: int = 1440) -> np.ndarray:
+    """The ranges of an n-beam full scan from the origin seeing one circle (nothing else)."""
+    a = -math.pi + 2 * math.pi * np.arange(n) / n
+    d = np.stack([np.cos(a), np.sin(a)], axis=1)
+    b = d @ np.array([cx, cy])
+    disc = b * b - (cx * cx + cy * cy - r * r)
+    return np.where((disc >= 0) & (b > 0), b - np.sqrt(np.maximum(disc, 0.0)), np.inf)
+
+
+def test_the_core_tracks_people_in_the_default_mode_and_hands_them_to_the_controller():
+    assert parse_predict("") is None and parse_predict("true") is True
+    assert parse_predict(False) is False and parse_predict(" FALSE ") is False
+    with pytest.raises(ValueError, match="^predict"):
+        parse_predict("sometimes")
+    assert AvoidCore(CoreConfig(mode="paper")).tracker is None
+    assert AvoidCore(CoreConfig(predict=False)).tracker is None
+    assert AvoidCore(CoreConfig(mode="paper", predict=True)).tracker is not None
+    core = AvoidCore(CoreConfig(footprint=[(0.0, 0.0, 0.3)]))
+    assert core.tracker is not None and core.movers.shape == (0, 5)
+    assert core.on_goal(pose_stamped(5.0, 0.0)) is None
+    # the robot stands at (1, 0) facing +y; a person walks across 2 m ahead of it at 1 m/s
+    # (+x in the odometry frame, which is -y in the robot's)
+    for k in range(20):
+        t = 0.1 * k
+        px, py = -1.0 + 1.0 * t, 2.0  # odometry frame
+        core.on_odom(odometry(1.0, 0.0, math.pi / 2, v=(0.0, 0.0, 0.0)), now=t)
+        # the scan in the robot frame: the person at (py, -(px - 1)) from the robot
+        core.on_scan(laser_scan(_person_scan(py, -(px - 1.0))), now=t)
+        _, status = core.command(t)
+        assert status == "ok"
+    assert core.movers.shape == (1, 5), core.movers
+    x, y, vx, vy, radius = core.movers[0]
+    # where the person is now, robot frame, and walking at 1 m/s towards -y
+    assert abs(x - 2.0) < 0.2 and abs(y - 0.1) < 0.3, core.movers
+    assert abs(vx) < 0.2 and abs(vy + 1.0) < 0.2, core.movers
+    assert 0.2 < radius < 0.6

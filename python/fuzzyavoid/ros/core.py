@@ -17,7 +17,7 @@ from typing import Any
 
 import numpy as np
 
-from .._core import Arm, Command, Controller, Footprint, Navigator, Params
+from .._core import Arm, Command, Controller, Footprint, Navigator, Params, Tracker
 from .convert import (
     footprint_outline,
     goal_in_robot_frame,
@@ -35,6 +35,7 @@ __all__ = [
     "parse_arms",
     "parse_footprint",
     "parse_planner",
+    "parse_predict",
 ]
 
 #: Default footprint: the paper's arm robot with both arms at 45 deg, as (x, y, r) circles.
@@ -120,6 +121,23 @@ def parse_planner(value: Any) -> str | None:
     return text
 
 
+def parse_predict(value: Any) -> bool | None:
+    """Read the ``predict`` parameter: ``""`` or ``None`` (not given: the mode's, on in the
+    default mode), a boolean, or ``"true"`` / ``"false"``.
+
+    Raises:
+        ValueError: for another value, naming the parameter.
+    """
+    if value is None or isinstance(value, bool):
+        return value
+    text = str(value).strip().lower()
+    if text == "":
+        return None
+    if text not in ("true", "false"):
+        raise ValueError(f'predict must be true, false or "" (the mode\'s), got {value!r}')
+    return text == "true"
+
+
 @dataclass
 class CoreConfig:
     """Settings of the nodes (ROS parameter names in brackets).
@@ -146,6 +164,9 @@ class CoreConfig:
             alone, steered to the goal), or ``None``: the mode's, ``"grid"`` in the default
             mode and ``"none"`` in the paper mode (``planner``).
         base_frame: the robot frame the footprint polygon is stamped with (``base_frame``).
+        predict: a tracker on the scans, its moving tracks handed to the controller's safety
+            governor and D12 (``fuzzyavoid.Tracker``, ``Controller.set_movers``), or ``None``:
+            the mode's, on in the default mode and off in the paper mode (``predict``).
     """
 
     footprint: Sequence[tuple[float, float, float]] | None = None
@@ -163,6 +184,7 @@ class CoreConfig:
     laser_mount: tuple[float, float, float] = (0.0, 0.0, 0.0)
     planner: str | None = None
     base_frame: str = "base_link"
+    predict: bool | None = None
 
     def make_footprint(self) -> Footprint:
         """The footprint: the circles of ``footprint``, else the body with its arms."""
@@ -181,6 +203,10 @@ class CoreConfig:
         if self.planner is not None:
             return self.planner
         return "grid" if self.mode == "default" else "none"
+
+    def predicts(self) -> bool:
+        """Whether the tracker runs: the choice given, else the mode's."""
+        return self.mode == "default" if self.predict is None else bool(self.predict)
 
     def params(self) -> Params:
         """The controller parameters of this configuration."""
@@ -222,6 +248,12 @@ class AvoidCore:
         self._odom_time = -math.inf
         self._odom_frame = ""
         self._goal: tuple[float, float] | None = None
+        #: The tracker of ``predict`` (None when off), and the time of the last scan it read.
+        self.tracker: Tracker | None = Tracker() if self.config.predicts() else None
+        self._tracked_time = -math.inf
+        #: The moving tracks last handed to the controller, robot frame: (M, 5) x, y [m],
+        #: vx, vy [m/s], radius [m].
+        self.movers = np.zeros((0, 5))
 
     def on_scan(self, msg: Any, now: float) -> None:
         """Store a ``LaserScan`` received at time ``now``."""
@@ -328,6 +360,8 @@ class AvoidCore:
             if now - self._scan_time > cfg.scan_timeout:
                 return None, "stale scan"
             goal = goal_in_robot_frame(self._pose, self._goal)
+            if self.tracker is not None and self._scan_time > self._tracked_time:
+                self._track()
             if math.hypot(goal[0], goal[1]) <= cfg.goal_tolerance:
                 return None, "goal reached"
             if self.navigator is None:
@@ -341,6 +375,51 @@ class AvoidCore:
             # the map closes the goal off, or recovery did not help: stand still until a new goal
             return None, f"navigation {state}"
         return cmd, "ok"
+
+    def _track(self) -> None:
+        """Read the newest scan into the tracker (odometry pose, the scan's time) and hand
+        its moving tracks, in the robot frame, to the controller (called with the lock)."""
+        assert self.tracker is not None and self._scan is not None and self._pose is not None
+        scan = self._scan
+        self._tracked_time = self._scan_time
+        try:
+            tracks = self.tracker.update(
+                scan["ranges"],
+                scan["angle_min"],
+                scan["angle_increment"],
+                self._pose,
+                self._scan_time,
+                range_min=scan["range_min"],
+                range_max=scan["range_max"],
+                mount=scan.get("mount"),
+            )
+        except ValueError:
+            # a scan time that went back (a clock reset): start over
+            self.tracker.reset()
+            return
+        x, y, yaw = self._pose
+        c, s = math.cos(yaw), math.sin(yaw)
+        movers = []
+        for t in tracks:
+            if not t.moving:
+                continue
+            dx, dy = t.position[0] - x, t.position[1] - y
+            vx, vy = t.velocity
+            cov = t.covariance
+            # the disc grown by twice the position's standard deviation, as the simulator's
+            grow = 2.0 * math.sqrt(max(cov[0][0], cov[1][1]))
+            movers.append(
+                (
+                    c * dx + s * dy,
+                    -s * dx + c * dy,
+                    c * vx + s * vy,
+                    -s * vx + c * vy,
+                    t.radius + grow,
+                )
+            )
+        self.movers = np.asarray(movers, dtype=np.float64).reshape(-1, 5)
+        target = self.navigator if self.navigator is not None else self.controller
+        target.set_movers(self.movers)
 
     def path(self) -> np.ndarray:
         """The planned path, odometry frame [m], shape (N, 2); empty without the planner or

@@ -32,7 +32,9 @@ Private parameters (defaults): ``~footprint`` circles ``[[x, y, r], ...]`` or fl
 ``~goal_tolerance`` (0.1), ``~laser_mount`` (``[x, y, yaw]`` of the laser in the robot frame,
 ``[0, 0, 0]``; not read from tf), ``~planner`` (``grid``: a map from the scans and a path planned
 on it, the controller steered to a carrot on the path; ``none``: the controller alone; default:
-``grid`` in the default mode, ``none`` in the paper mode), ``~base_frame`` (``base_link``).
+``grid`` in the default mode, ``none`` in the paper mode), ``~base_frame`` (``base_link``),
+``~predict`` (a tracker on the scans, the safety governor keeping clear of where its moving
+tracks will be; ``true``, ``false``, default: on in the default mode, off in the paper mode).
 """
 
 from __future__ import annotations
@@ -42,7 +44,14 @@ from collections.abc import Sequence
 from typing import Any
 
 from .convert import fill_path, fill_polygon, fill_twist
-from .core import AvoidCore, CoreConfig, parse_arms, parse_footprint, parse_planner
+from .core import (
+    AvoidCore,
+    CoreConfig,
+    parse_arms,
+    parse_footprint,
+    parse_planner,
+    parse_predict,
+)
 
 __all__ = ["AvoidNode1", "main"]
 
@@ -67,6 +76,7 @@ def config_from_params(get_param: Any) -> tuple[CoreConfig, float]:
         laser_mount=tuple(float(v) for v in get_param("~laser_mount", list(d.laser_mount))),
         planner=parse_planner(get_param("~planner", "")),
         base_frame=str(get_param("~base_frame", d.base_frame)),
+        predict=parse_predict(get_param("~predict", "")),
     )
     if len(cfg.laser_mount) != 3:
         raise ValueError(f"~laser_mount must be [x, y, yaw], got {cfg.laser_mount!r}")

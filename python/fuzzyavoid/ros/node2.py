@@ -32,7 +32,14 @@ from collections.abc import Sequence
 from typing import Any
 
 from .convert import fill_path, fill_polygon, fill_twist
-from .core import AvoidCore, CoreConfig, parse_arms, parse_footprint, parse_planner
+from .core import (
+    AvoidCore,
+    CoreConfig,
+    parse_arms,
+    parse_footprint,
+    parse_planner,
+    parse_predict,
+)
 
 __all__ = ["main", "make_node"]
 
@@ -41,6 +48,7 @@ def make_node() -> Any:
     """Create the node (``rclpy.init()`` must have been called)."""
     from geometry_msgs.msg import Point32, PolygonStamped, PoseStamped, Twist
     from nav_msgs.msg import Odometry, Path
+    from rcl_interfaces.msg import ParameterDescriptor
     from rclpy.node import Node
     from rclpy.parameter import Parameter
     from rclpy.qos import DurabilityPolicy, QoSProfile, qos_profile_sensor_data
@@ -71,6 +79,10 @@ def make_node() -> Any:
                 laser_mount=tuple(float(v) for v in p("laser_mount", list(d.laser_mount)).value),
                 planner=parse_planner(p("planner", "").value),
                 base_frame=str(p("base_frame", d.base_frame).value),
+                # true, false or "" (the mode's): any type
+                predict=parse_predict(
+                    p("predict", "", ParameterDescriptor(dynamic_typing=True)).value
+                ),
             )
             rate = float(p("rate", 10.0).value)
             if not rate > 0:
