@@ -597,13 +597,14 @@ impl Governor {
         let (b_short, b_meet) = match self.brake_shortfall {
             (at, b) if at == horizon => b,
             _ => {
-                let b = self.mover_shortfall(&brake, horizon);
+                let b = self.mover_shortfall(&brake, horizon, (f64::NEG_INFINITY, 0.0));
                 self.brake_shortfall = (horizon, b);
                 b
             }
         };
-        let (short, meet) = self.mover_shortfall(&st, horizon);
-        short >= b_short.min(0.0) - 1e-9 && meet >= b_meet - 1e-9
+        let least = (b_short.min(0.0) - 1e-9, b_meet - 1e-9);
+        let (short, meet) = self.mover_shortfall(&st, horizon, least);
+        short >= least.0 && meet >= least.1
     }
 
     /// [`Governor::trajectory_is_safe`] with its scratch.
@@ -738,8 +739,9 @@ impl Governor {
     /// from the clearance there is now when that is less: the least of `gap(t) - min(keep,
     /// gap(0))` over movers, circles and times, a gap below 0 (the two meet) counted as 0;
     /// 0 or more when it keeps clear (and with no movers). With it, the first time they
-    /// meet (infinite: never).
-    fn mover_shortfall(&mut self, st: &Stopping, horizon: f64) -> (f64, f64) {
+    /// meet (infinite: never). It stops early, with what it has, once either falls below
+    /// `least` (shortfall, time): the caller refuses the trajectory then.
+    fn mover_shortfall(&mut self, st: &Stopping, horizon: f64, least: (f64, f64)) -> (f64, f64) {
         if self.movers.is_empty() {
             return (0.0, f64::INFINITY);
         }
@@ -826,6 +828,10 @@ impl Governor {
                         (-qv - disc.sqrt()) / vv
                     };
                     meet = meet.min(t0 + t_in.clamp(0.0, span));
+                }
+                if worst < least.0 || meet < least.1 {
+                    self.mover_poses = poses;
+                    return (worst, meet); // refused: the rest cannot raise either
                 }
             }
         }
