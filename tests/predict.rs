@@ -76,14 +76,19 @@ struct Tally {
     min_clearance: f64,
 }
 
-fn run(case: &Case, predict: bool, seed: u64) -> (Outcome, bool, f64) {
-    let fp = jackal();
+/// The Jackal-like robot's controller at `v_max`, `d_s` 0.1 m, default mode.
+fn jackal_controller(v_max: f64) -> Controller {
     let params = Params {
-        v_max: 1.0,
+        v_max,
         safe_distance: 0.1,
         ..Params::default()
     };
-    let ctrl = Controller::new(fp.clone(), params).unwrap();
+    Controller::new(jackal(), params).unwrap()
+}
+
+fn run(case: &Case, predict: bool, seed: u64) -> (Outcome, bool, f64) {
+    let fp = jackal();
+    let ctrl = jackal_controller(1.0);
     let mut obstacles = case.people.clone();
     if case.walls {
         for y in [-1.25, 1.25] {
@@ -220,15 +225,9 @@ fn the_navigation_map_leaves_out_the_returns_of_moving_tracks() {
     // drawn into the map as a still obstacle wherever it is seen, a trail that stays until
     // rays sweep it clear
     let occupied_under_person = |predict: bool| -> usize {
-        let fp = jackal();
-        let params = Params {
-            v_max: 0.5,
-            safe_distance: 0.1,
-            ..Params::default()
-        };
-        let ctrl = Controller::new(fp.clone(), params).unwrap();
+        let ctrl = jackal_controller(0.5);
         let world = World::new(vec![person([3.0, -3.0], [0.0, 1.0])]).unwrap();
-        let mut sim = Simulation::builder(fp, ctrl, [8.0, 0.0])
+        let mut sim = Simulation::builder(jackal(), ctrl, [8.0, 0.0])
             .world(world)
             .lidar(LidarConfig::default())
             .episode(EpisodeConfig {

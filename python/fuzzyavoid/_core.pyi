@@ -358,6 +358,8 @@ class Track:
         """Time of the last hit [s]."""
     def predicted(self, dt: float) -> tuple[float, float]:
         """Where the track will be dt [s] on at its present velocity, (x, y) [m]."""
+    def mover(self, pose: _Triple) -> tuple[float, float, float, float, float]:
+        """(x, y, vx, vy, radius) in the robot frame of a base at pose (a set_movers row)."""
 
 @final
 class Tracker:

@@ -132,6 +132,19 @@ impl PyTrack {
         let p = self.inner.predicted(dt);
         (p[0], p[1])
     }
+    /// The track as the safety governor keeps clear of it, in the robot frame of a base at
+    /// `pose` (x, y, yaw) [m, rad], odometry frame: (x, y, vx, vy, radius) [m, m/s], the disc
+    /// grown by twice the position's standard deviation (a row of `set_movers`).
+    fn mover(&self, pose: &Bound<'_, PyAny>) -> PyResult<(f64, f64, f64, f64, f64)> {
+        let m = self.inner.mover(triple(pose, "pose")?);
+        Ok((
+            m.center[0],
+            m.center[1],
+            m.velocity[0],
+            m.velocity[1],
+            m.radius,
+        ))
+    }
     fn __repr__(&self) -> String {
         let t = &self.inner;
         format!(

@@ -249,7 +249,7 @@ pub struct Governor {
     /// This cycle's trajectory of braking at once, with movers (each candidate is compared with
     /// it over the same time), and its shortfall at the last horizon asked for (horizon, value).
     brake: Option<Stopping>,
-    brake_shortfall: (f64, (f64, f64)),
+    brake_shortfall: Option<(f64, (f64, f64))>,
     /// Scratch: the base's poses along a stopping trajectory (time, distance, sine, cosine).
     mover_poses: Vec<[f64; 4]>,
 }
@@ -286,7 +286,7 @@ impl Governor {
             points: Vec::new(),
             movers: Vec::new(),
             brake: None,
-            brake_shortfall: (f64::NAN, (0.0, f64::INFINITY)),
+            brake_shortfall: None,
             mover_poses: Vec::new(),
             trig: Default::default(),
             near: Points::default(),
@@ -519,7 +519,7 @@ impl Governor {
         // braking at once, which no command need do better than with the movers
         self.brake =
             (!self.movers.is_empty()).then(|| Stopping::new(&lim, cfg.latency, [0.0; 3], v0));
-        self.brake_shortfall = (f64::NAN, (0.0, f64::INFINITY));
+        self.brake_shortfall = None;
         let safe =
             |gov: &mut Self, s: f64| gov.trajectory_is_safe([s * u[0], s * u[1], s * u[2]], v0);
         let kept = if safe(self, 1.0) {
@@ -595,10 +595,11 @@ impl Governor {
         }
         let horizon = st.t_end.max(brake.t_end) + MOVER_REST;
         let (b_short, b_meet) = match self.brake_shortfall {
-            (at, b) if at == horizon => b,
+            Some((at, b)) if at == horizon => b,
             _ => {
-                let b = self.mover_shortfall(&brake, horizon, (f64::NEG_INFINITY, 0.0));
-                self.brake_shortfall = (horizon, b);
+                let b =
+                    self.mover_shortfall(&brake, horizon, (f64::NEG_INFINITY, f64::NEG_INFINITY));
+                self.brake_shortfall = Some((horizon, b));
                 b
             }
         };
@@ -757,7 +758,7 @@ impl Governor {
             [t, st.s_at(t), sn, cs]
         }));
         let (mut worst, mut meet) = (0.0f64, f64::INFINITY);
-        for m in &self.movers {
+        'movers: for m in &self.movers {
             // one that cannot come within the kept clearance of any circle in the time adds
             // nothing (the base goes at most s_stop, the mover at its speed)
             let far = hypot(m.center[0], m.center[1])
@@ -830,8 +831,7 @@ impl Governor {
                     meet = meet.min(t0 + t_in.clamp(0.0, span));
                 }
                 if worst < least.0 || meet < least.1 {
-                    self.mover_poses = poses;
-                    return (worst, meet); // refused: the rest cannot raise either
+                    break 'movers; // refused: the rest cannot raise either
                 }
             }
         }

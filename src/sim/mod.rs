@@ -365,16 +365,12 @@ impl Simulation {
                         .filter(|t| t.moving)
                         .map(|t| (t.position, t.radius + MAP_MASK_MARGIN)),
                 );
-                p.movers.extend(tracks.iter().filter(|t| t.moving).map(|t| {
-                    let d = [t.position[0] - x, t.position[1] - y];
-                    let v = t.velocity;
-                    Mover {
-                        center: [c * d[0] + s * d[1], -s * d[0] + c * d[1]],
-                        velocity: [c * v[0] + s * v[1], -s * v[0] + c * v[1]],
-                        // the disc grown by twice the position's standard deviation
-                        radius: t.radius + 2.0 * t.covariance[0][0].max(t.covariance[1][1]).sqrt(),
-                    }
-                }));
+                p.movers.extend(
+                    tracks
+                        .iter()
+                        .filter(|t| t.moving)
+                        .map(|t| t.mover(self.pose)),
+                );
             }
             // (finite by construction)
             let _ = self.controller.set_movers(&p.movers);

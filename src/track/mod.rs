@@ -37,6 +37,7 @@ mod kalman;
 mod motion;
 
 use crate::error::{finite, positive, Error, Result};
+use crate::safety::Mover;
 use crate::scan::{Beam, LaserScan};
 use kalman::CvFilter;
 use motion::History;
@@ -199,6 +200,22 @@ impl Track {
             self.position[0] + self.velocity[0] * dt,
             self.position[1] + self.velocity[1] * dt,
         ]
+    }
+
+    /// The track as the safety governor keeps clear of it ([`Mover`], robot frame of a base at
+    /// `pose` = (x, y, yaw) in the odometry frame): its centre and velocity turned into that
+    /// frame, its disc grown by twice the position's standard deviation.
+    pub fn mover(&self, pose: [f64; 3]) -> Mover {
+        let [x, y, yaw] = pose;
+        let (s, c) = yaw.sin_cos();
+        let d = [self.position[0] - x, self.position[1] - y];
+        let v = self.velocity;
+        let var = self.covariance[0][0].max(self.covariance[1][1]);
+        Mover {
+            center: [c * d[0] + s * d[1], -s * d[0] + c * d[1]],
+            velocity: [c * v[0] + s * v[1], -s * v[0] + c * v[1]],
+            radius: self.radius + 2.0 * var.sqrt(),
+        }
     }
 }
 

@@ -380,43 +380,14 @@ class AvoidCore:
         """Read the newest scan into the tracker (odometry pose, the scan's time) and hand
         its moving tracks, in the robot frame, to the controller (called with the lock)."""
         assert self.tracker is not None and self._scan is not None and self._pose is not None
-        scan = self._scan
         self._tracked_time = self._scan_time
         try:
-            tracks = self.tracker.update(
-                scan["ranges"],
-                scan["angle_min"],
-                scan["angle_increment"],
-                self._pose,
-                self._scan_time,
-                range_min=scan["range_min"],
-                range_max=scan["range_max"],
-                mount=scan.get("mount"),
-            )
+            tracks = self.tracker.update(pose=self._pose, time=self._scan_time, **self._scan)
         except ValueError:
             # a scan time that went back (a clock reset): start over
             self.tracker.reset()
             return
-        x, y, yaw = self._pose
-        c, s = math.cos(yaw), math.sin(yaw)
-        movers = []
-        for t in tracks:
-            if not t.moving:
-                continue
-            dx, dy = t.position[0] - x, t.position[1] - y
-            vx, vy = t.velocity
-            cov = t.covariance
-            # the disc grown by twice the position's standard deviation, as the simulator's
-            grow = 2.0 * math.sqrt(max(cov[0][0], cov[1][1]))
-            movers.append(
-                (
-                    c * dx + s * dy,
-                    -s * dx + c * dy,
-                    c * vx + s * vy,
-                    -s * vx + c * vy,
-                    t.radius + grow,
-                )
-            )
+        movers = [t.mover(self._pose) for t in tracks if t.moving]
         self.movers = np.asarray(movers, dtype=np.float64).reshape(-1, 5)
         target = self.navigator if self.navigator is not None else self.controller
         target.set_movers(self.movers)
