@@ -568,7 +568,8 @@ class Navigator:
         base's (vx [m/s], vy [m/s], omega [rad/s]) in the robot frame. The command is in the
         robot frame."""
     def set_movers(self, movers: _ArrayLike) -> None:
-        """(M, 5) x, y [m], vx, vy [m/s], radius [m] (robot frame) for the safety governor."""
+        """(M, 5) x, y [m], vx, vy [m/s], radius [m] (robot frame) for the safety governor;
+        the map leaves out their returns."""
     def path(self) -> _FloatArray:
         """The current path, odometry frame [m], shape (N, 2)."""
     @property

@@ -4,8 +4,9 @@
 //!
 //! For now the map and the planner: [`OccupancyGrid`], a rolling log-odds grid centred on the
 //! robot, built from laser scans and the robot's pose, and [`Costmap`], footprint-aware costs
-//! on it with an A* planner and the [`carrot`] that the controller would steer to. They stand
-//! alone: the controller, the simulator and the Python binding do not use them yet.
+//! on it with an A* planner and the [`carrot`] that the controller would steer to, and
+//! [`Navigator`], which runs them around the controller each cycle (the simulator's
+//! `[navigation]`, `fuzzyavoid.Navigator`, the ROS nodes' `planner`).
 //!
 //! - **Cells** are aligned with the world: cell `(I, J)` covers `[I res, (I + 1) res) x
 //!   [J res, (J + 1) res)`, so a cell keeps its value while the window moves over it.
@@ -53,7 +54,7 @@ pub use grid::{
     CellState, GridConfig, OccupancyGrid, FREE_LOG_ODDS, MAX_COORDINATE, MAX_SIDE_CELLS,
     MIN_RESOLUTION,
 };
-pub use navigator::{Guidance, NavConfig, NavState, Navigator};
+pub use navigator::{Guidance, NavConfig, NavState, Navigator, MOVER_MAP_MARGIN};
 pub use plan::{
     carrot, carrot_in_sight, facing_point, remaining_length, CostConfig, Costmap, HeldHeading,
     CARROT_COST_SLACK,

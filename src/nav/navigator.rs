@@ -14,7 +14,8 @@ use super::{
 use crate::controller::{Command, Controller};
 use crate::error::{finite, non_negative, positive, Error, Result};
 use crate::footprint::Footprint;
-use crate::scan::LaserScan;
+use crate::safety::{replace_movers, Mover};
+use crate::scan::{Beam, LaserScan};
 
 /// Settings of the navigation layer (`[navigation]` in a scenario).
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -153,6 +154,38 @@ pub struct Navigator {
     safe_distance: f64,
     /// Where the squeeze of the last recovery began (`None`: not squeezing).
     squeeze_from: Option<[f64; 2]>,
+    /// Bodies that move ([`Navigator::set_movers`]): their returns stay out of the map.
+    movers: Vec<Mover>,
+    /// Scratch: the scan's ranges with the movers' returns invalid.
+    masked: Vec<f64>,
+}
+
+/// How far \[m\] beyond a mover's radius a return still counts as the mover's (left out of the
+/// map).
+pub const MOVER_MAP_MARGIN: f64 = 0.15;
+
+/// `scan`'s ranges into `out`, those of the returns that end within a mover's radius plus
+/// [`MOVER_MAP_MARGIN`] made invalid (NaN); the movers in the robot frame of the scan's pose
+/// (the scan's `mount` in that frame).
+fn mask_movers(scan: &LaserScan, movers: &[Mover], out: &mut Vec<f64>) {
+    let (mx, my, myaw) = scan.mount.map_or((0.0, 0.0, 0.0), |[x, y, a]| (x, y, a));
+    out.clear();
+    out.extend(scan.ranges.iter().enumerate().map(|(i, &r)| {
+        let Beam::Return(range) = scan.beam(r) else {
+            return r;
+        };
+        let (bs, bc) = (myaw + scan.angle_min + i as f64 * scan.angle_increment).sin_cos();
+        let q = [mx + range * bc, my + range * bs];
+        let inside = movers.iter().any(|m| {
+            let rad = m.radius + MOVER_MAP_MARGIN;
+            (q[0] - m.center[0]).powi(2) + (q[1] - m.center[1]).powi(2) < rad * rad
+        });
+        if inside {
+            f64::NAN
+        } else {
+            r
+        }
+    }));
 }
 
 /// A recovery clears the map within the footprint's reach plus the soft band and this \[m\].
@@ -266,6 +299,8 @@ impl Navigator {
             goal: None,
             safe_distance,
             squeeze_from: None,
+            movers: Vec::new(),
+            masked: Vec::new(),
         })
     }
 
@@ -337,6 +372,22 @@ impl Navigator {
     /// The configuration.
     pub fn config(&self) -> &NavConfig {
         &self.config
+    }
+
+    /// Bodies that move (a tracked person: [`crate::track::Track::mover`]), in the robot frame
+    /// of the pose of the next scan handed to [`Navigator::goal_for`] or [`Navigator::step`]:
+    /// that scan's returns within a mover's radius plus [`MOVER_MAP_MARGIN`] stay out of the
+    /// map (a person walking by is not a still obstacle, and marked it would close the way
+    /// until the scans swept it clear). For the map only: give the controller the same movers
+    /// ([`Controller::set_movers`]) for its safety governor. Until set again (an empty slice:
+    /// none). Errors: a non-finite field or a negative radius (`movers`, nothing changed).
+    pub fn set_movers(&mut self, movers: &[Mover]) -> Result<()> {
+        replace_movers(&mut self.movers, movers)
+    }
+
+    /// The bodies that move, as last set ([`Navigator::set_movers`]).
+    pub fn movers(&self) -> &[Mover] {
+        &self.movers
     }
 
     /// The map.
@@ -464,7 +515,18 @@ impl Navigator {
         {
             self.state = NavState::Stuck;
         }
-        self.grid.insert_scan(pose, scan, time)?;
+        if self.movers.is_empty() {
+            self.grid.insert_scan(pose, scan, time)?;
+        } else {
+            // the movers' returns are not still obstacles: marked, they would close the way
+            // until swept clear
+            mask_movers(scan, &self.movers, &mut self.masked);
+            let masked = LaserScan {
+                ranges: &self.masked,
+                ..*scan
+            };
+            self.grid.insert_scan(pose, &masked, time)?;
+        }
         if self.state.is_final() {
             return Ok(self.hand(to_goal));
         }

@@ -79,11 +79,12 @@ impl PyNavigator {
         })
     }
 
-    /// Bodies that move for its controller's safety governor and D12 (as
-    /// `Controller.set_movers`: an (M, 5) array-like of x, y [m], vx, vy [m/s], radius [m],
-    /// robot frame), from the next cycle on.
+    /// Bodies that move (as `Controller.set_movers`: an (M, 5) array-like of x, y [m],
+    /// vx, vy [m/s], radius [m], robot frame of the next scan's pose), from the next cycle on:
+    /// for its controller's safety governor and D12, and the map leaves out their returns.
     fn set_movers(&mut self, py: Python<'_>, movers: &Bound<'_, PyAny>) -> PyResult<()> {
         let m = super::movers_arg(py, movers)?;
+        self.nav.set_movers(&m).map_err(value_error)?;
         self.controller.set_movers(&m).map_err(value_error)
     }
 

@@ -266,6 +266,32 @@ pub struct Mover {
     pub radius: f64,
 }
 
+/// `kept` becomes `movers` when every field of every mover is finite and every radius at least
+/// 0. Errors: `movers`, naming the first that is not (`kept` unchanged).
+pub(crate) fn replace_movers(kept: &mut Vec<Mover>, movers: &[Mover]) -> Result<()> {
+    for m in movers {
+        let ok = [
+            m.center[0],
+            m.center[1],
+            m.velocity[0],
+            m.velocity[1],
+            m.radius,
+        ]
+        .iter()
+        .all(|v| v.is_finite())
+            && m.radius >= 0.0;
+        if !ok {
+            return Err(Error::invalid(
+                "movers",
+                format!("must be finite with radius >= 0, got {m:?}"),
+            ));
+        }
+    }
+    kept.clear();
+    kept.extend_from_slice(movers);
+    Ok(())
+}
+
 /// How long \[s\] the base is followed at rest after its stop when compared with the movers.
 const MOVER_REST: f64 = 2.0;
 
@@ -383,27 +409,7 @@ impl Governor {
     /// none). Errors: a non-finite field or a negative radius
     /// (`movers`, nothing changed).
     pub fn set_movers(&mut self, movers: &[Mover]) -> Result<()> {
-        for m in movers {
-            let ok = [
-                m.center[0],
-                m.center[1],
-                m.velocity[0],
-                m.velocity[1],
-                m.radius,
-            ]
-            .iter()
-            .all(|v| v.is_finite())
-                && m.radius >= 0.0;
-            if !ok {
-                return Err(Error::invalid(
-                    "movers",
-                    format!("must be finite with radius >= 0, got {m:?}"),
-                ));
-            }
-        }
-        self.movers.clear();
-        self.movers.extend_from_slice(movers);
-        Ok(())
+        replace_movers(&mut self.movers, movers)
     }
 
     /// The bodies that move, as last set ([`Governor::set_movers`]).
@@ -520,25 +526,7 @@ impl Governor {
         self.brake =
             (!self.movers.is_empty()).then(|| Stopping::new(&lim, cfg.latency, [0.0; 3], v0));
         self.brake_shortfall = None;
-        let safe =
-            |gov: &mut Self, s: f64| gov.trajectory_is_safe([s * u[0], s * u[1], s * u[2]], v0);
-        let kept = if safe(self, 1.0) {
-            1.0
-        } else {
-            // the largest safe fraction to 1/32, by bisection (1 is not safe; the stop is the
-            // answer when no fraction is, whether or not the stop itself keeps the clearance:
-            // nothing brakes harder)
-            let (mut lo, mut hi) = (0.0, 1.0);
-            for _ in 0..BISECTIONS {
-                let mid = 0.5 * (lo + hi);
-                if safe(self, mid) {
-                    lo = mid;
-                } else {
-                    hi = mid;
-                }
-            }
-            lo
-        };
+        let kept = largest_safe(|s| self.trajectory_is_safe([s * u[0], s * u[1], s * u[2]], v0));
         if kept < 1.0 {
             u = [kept * u[0], kept * u[1], kept * u[2]];
             scale *= kept;
@@ -978,6 +966,25 @@ fn time_at_turn(turn: f64, th_at: &impl Fn(f64) -> f64, t_end: f64) -> f64 {
 /// The squared distance from `q` to the segment from the origin to `seg`, given
 /// `inv_l2 = 1 / |seg|^2` (0 for a segment of no length).
 #[inline]
+/// The largest fraction in \[0, 1\] that `safe` accepts: 1 when it accepts 1, else found to
+/// 1/32 by bisection (0, a stop, when no fraction is accepted: nothing brakes harder, whether
+/// or not the stop itself keeps the clearance).
+fn largest_safe(mut safe: impl FnMut(f64) -> bool) -> f64 {
+    if safe(1.0) {
+        return 1.0;
+    }
+    let (mut lo, mut hi) = (0.0, 1.0);
+    for _ in 0..BISECTIONS {
+        let mid = 0.5 * (lo + hi);
+        if safe(mid) {
+            lo = mid;
+        } else {
+            hi = mid;
+        }
+    }
+    lo
+}
+
 fn segment_distance2(q: [f64; 2], seg: [f64; 2], inv_l2: f64) -> f64 {
     let f = ((q[0] * seg[0] + q[1] * seg[1]) * inv_l2).clamp(0.0, 1.0);
     let (dx, dy) = (q[0] - f * seg[0], q[1] - f * seg[1]);

@@ -20,6 +20,7 @@ mod governor;
 mod limits;
 mod points;
 
+pub(crate) use governor::replace_movers;
 pub use governor::{Governed, Governor, GovernorConfig, Intervention, Interventions, Mover};
 pub use limits::{check_velocity, MotionLimits};
 

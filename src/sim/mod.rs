@@ -103,41 +103,11 @@ pub struct Simulation {
 }
 
 /// A tracker on the simulated scans and odometry, and its moving tracks as the governor's
-/// movers.
+/// (and the navigation map's) movers.
 #[derive(Debug, Clone)]
 struct Prediction {
     tracker: Tracker,
     movers: Vec<Mover>,
-    /// The moving tracks' discs this cycle (odometry frame: centre, radius grown by
-    /// [`MAP_MASK_MARGIN`]), whose beams the navigation map does not read.
-    discs: Vec<([f64; 2], f64)>,
-    /// Scratch: the scan's ranges with those beams invalid (NaN).
-    masked: Vec<f64>,
-}
-
-/// How far \[m\] beyond a moving track's radius a return still counts as the mover's (left out of
-/// the navigation map).
-const MAP_MASK_MARGIN: f64 = 0.15;
-
-/// `scan`'s ranges into `out`, those of the beams that end inside one of `discs` (odometry
-/// frame: centre, radius) made invalid (NaN); the scan taken from `pose`, unmounted.
-fn mask_discs(scan: &LaserScan, pose: [f64; 3], discs: &[([f64; 2], f64)], out: &mut Vec<f64>) {
-    out.clear();
-    out.extend(scan.ranges.iter().enumerate().map(|(i, &r)| {
-        if !r.is_finite() {
-            return r;
-        }
-        let (bs, bc) = (pose[2] + scan.angle_min + i as f64 * scan.angle_increment).sin_cos();
-        let q = [pose[0] + r * bc, pose[1] + r * bs];
-        let inside = discs
-            .iter()
-            .any(|&(m, rad)| (q[0] - m[0]).powi(2) + (q[1] - m[1]).powi(2) < rad * rad);
-        if inside {
-            f64::NAN
-        } else {
-            r
-        }
-    }));
 }
 
 impl Simulation {
@@ -357,14 +327,7 @@ impl Simulation {
             // the tracker reads the scan and the odometry (the true pose here); the governor
             // keeps clear of where its moving tracks will be
             p.movers.clear();
-            p.discs.clear();
             if let Ok(tracks) = p.tracker.update(&scan, self.pose, self.time) {
-                p.discs.extend(
-                    tracks
-                        .iter()
-                        .filter(|t| t.moving)
-                        .map(|t| (t.position, t.radius + MAP_MASK_MARGIN)),
-                );
                 p.movers.extend(
                     tracks
                         .iter()
@@ -372,28 +335,19 @@ impl Simulation {
                         .map(|t| t.mover(self.pose)),
                 );
             }
-            // (finite by construction)
+            // (finite by construction); the map leaves out their returns (they are not
+            // still obstacles: marked, they would close the way until swept clear)
             let _ = self.controller.set_movers(&p.movers);
+            if let Some(nav) = self.navigator.as_mut() {
+                let _ = nav.set_movers(&p.movers);
+            }
         }
         // with the navigation layer the controller steers to the carrot on the planned path
         // (the scan and the pose are valid by construction: a failure keeps the goal)
         let (heading_for, rest) = self.current_target();
-        // the map does not read the returns of the moving tracks (they are not still
-        // obstacles: marked, they would close the way until swept clear)
-        let map_ranges: &[f64] = match self.prediction.as_mut() {
-            Some(p) if !p.discs.is_empty() && self.navigator.is_some() => {
-                mask_discs(&scan, self.pose, &p.discs, &mut p.masked);
-                &p.masked
-            }
-            _ => scan.ranges,
-        };
-        let map_scan = LaserScan {
-            ranges: map_ranges,
-            ..scan
-        };
         let guidance = match self.navigator.as_mut() {
             Some(nav) => nav
-                .goal_for(self.pose, &map_scan, self.time, heading_for)
+                .goal_for(self.pose, &scan, self.time, heading_for)
                 .ok()
                 .map(|g| Guidance {
                     distance: g.distance + rest,
@@ -699,8 +653,9 @@ impl Simulation {
 
     /// Turn prediction on (`true`: a [`Tracker`] with the default settings reads each scan
     /// and the pose, and the governor keeps every footprint circle clear of where each moving
-    /// track will be at each moment of its stopping trajectory, [`Governor::set_movers`]) or off
-    /// (`false`, the default). Takes effect from the next step, with a fresh tracker.
+    /// track will be at each moment of its stopping trajectory, [`Governor::set_movers`]; the
+    /// navigation map leaves out their returns, [`Navigator::set_movers`]) or off (`false`,
+    /// the default). Takes effect from the next step, with a fresh tracker.
     ///
     /// [`Governor::set_movers`]: crate::safety::Governor::set_movers
     pub fn set_prediction(&mut self, on: bool) {
@@ -708,12 +663,13 @@ impl Simulation {
             tracker: Tracker::new(TrackerConfig::default())
                 .expect("the default settings are valid"),
             movers: Vec::new(),
-            discs: Vec::new(),
-            masked: Vec::new(),
         });
         if !on {
             // (an empty list is always accepted)
             let _ = self.controller.set_movers(&[]);
+            if let Some(nav) = self.navigator.as_mut() {
+                let _ = nav.set_movers(&[]);
+            }
         }
     }
 

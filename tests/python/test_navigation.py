@@ -360,3 +360,49 @@ def test_the_navigators_arms_move_with_its_controller() -> None:
     assert small.footprint.arms[0].angle_deg == pytest.approx(45.0)
     with pytest.raises(ValueError):
         small.set_arm_angle(5, 0.0)
+
+
+def _disc_ranges(center: tuple[float, float], radius: float, beams: int = 720) -> np.ndarray:
+    """A full-circle scan from the origin that sees one disc and nothing else (+inf)."""
+    a = -np.pi + np.arange(beams) * (2 * np.pi / beams)
+    along = center[0] * np.cos(a) + center[1] * np.sin(a)
+    across2 = center[0] ** 2 + center[1] ** 2 - along**2
+    hit = (along > 0) & (across2 < radius**2)
+    r = np.full(beams, np.inf)
+    r[hit] = along[hit] - np.sqrt(radius**2 - across2[hit])
+    return r
+
+
+def _occupied_near(nav: fa.Navigator, center: tuple[float, float], reach: float) -> int:
+    g = nav.grid()
+    states, (ox, oy), res = g["states"], g["origin"], g["resolution"]
+    n = 0
+    for i, j in zip(*np.nonzero(states == 100), strict=True):
+        # (row i is y, column j is x)
+        x, y = ox + (j + 0.5) * res, oy + (i + 0.5) * res
+        n += math.hypot(x - center[0], y - center[1]) <= reach
+    return n
+
+
+def test_the_navigators_map_leaves_out_the_movers_returns() -> None:
+    """A body handed to ``Navigator.set_movers`` is kept clear of by the controller and is not
+    drawn into the map; set again with none, it is (the ROS nodes hand their moving tracks)."""
+    s = u_trap("grid", "default")
+    person = ((2.0, 0.5), 0.3)
+    ranges = _disc_ranges(*person)
+    inc = 2 * np.pi / ranges.size
+    args = (ranges, -np.pi, inc, (0.0, 0.0, 0.0), (5.0, 0.0))
+
+    plain = fa.Navigator(s.footprint(), s.params())
+    plain.step(*args, 0.0, range_max=4.0)
+    assert _occupied_near(plain, person[0], person[1] + 0.1) > 0
+
+    nav = fa.Navigator(s.footprint(), s.params())
+    nav.set_movers([[2.0, 0.5, 0.0, -1.0, 0.3]])
+    nav.step(*args, 0.0, range_max=4.0)
+    assert _occupied_near(nav, person[0], person[1] + 0.1) == 0
+    nav.set_movers(np.zeros((0, 5)))
+    nav.step(*args, 0.1, range_max=4.0)
+    assert _occupied_near(nav, person[0], person[1] + 0.1) > 0
+    with pytest.raises(ValueError, match="^movers"):
+        nav.set_movers([[2.0, 0.5, 0.0, -1.0, -0.3]])

@@ -447,3 +447,33 @@ def test_the_core_tracks_people_in_the_default_mode_and_hands_them_to_the_contro
     assert abs(x - 2.0) < 0.2 and abs(y - 0.1) < 0.3, core.movers
     assert abs(vx) < 0.2 and abs(vy + 1.0) < 0.2, core.movers
     assert 0.2 < radius < 0.6
+
+
+def _walk_past(core: AvoidCore) -> list[int]:
+    """A person walks across 2 m ahead of the robot standing at (1, 0) facing +y at 0.5 m/s
+    (+x in the odometry frame) for 3 s; per cycle, the occupied cells of the core's map on the
+    person's way (odometry y 1.6-2.4 m)."""
+    assert core.on_goal(pose_stamped(5.0, 0.0)) is None and core.navigator is not None
+    counts = []
+    for k in range(30):
+        t = 0.1 * k
+        px, py = -0.5 + 0.5 * t, 2.0
+        core.on_odom(odometry(1.0, 0.0, math.pi / 2, v=(0.0, 0.0, 0.0)), now=t)
+        core.on_scan(laser_scan(_person_scan(py, -(px - 1.0))), now=t)
+        assert core.command(t)[1] == "ok"
+        g = core.navigator.grid()
+        rows, _ = np.nonzero(g["states"] == 100)
+        y = g["origin"][1] + (rows + 0.5) * g["resolution"]
+        counts.append(int(np.count_nonzero(np.abs(y - 2.0) <= 0.4)))
+    return counts
+
+
+def test_the_cores_map_leaves_out_the_people_it_tracks():
+    """With the planner, the moving tracks' returns stay out of the ROS node's map as out of
+    the simulator's (``Navigator.set_movers``): once the walker's track moves it is no longer
+    drawn in as a still obstacle; without prediction it is, every cycle."""
+    off = _walk_past(AvoidCore(CoreConfig(footprint=[(0.0, 0.0, 0.3)], predict=False)))
+    on = _walk_past(AvoidCore(CoreConfig(footprint=[(0.0, 0.0, 0.3)])))
+    assert all(c > 0 for c in off), off
+    assert all(c == 0 for c in on[-10:]), on
+    assert 2 * sum(on) < sum(off), (on, off)
