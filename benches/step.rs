@@ -120,6 +120,24 @@ fn safety(c: &mut Criterion) {
             g.bench_function("governor/corridor-people10", |b| {
                 b.iter(|| gov.govern_scan(black_box(&scan.laser()), black_box(cmd), Some(v0)))
             });
+            // the default step among them: D12's escape searches its manoeuvres each cycle
+            // (the reset drops the one under way, so the search is not skipped)
+            let mut ctrl = Controller::new(fp.clone(), params(Mode::Default, 720)).unwrap();
+            ctrl.set_movers(&people).unwrap();
+            g.bench_function("step_scan/default/corridor-people10", |b| {
+                b.iter(|| {
+                    ctrl.reset();
+                    ctrl.step_scan_moving(black_box(&scan.laser()), black_box(goal), Some(v0))
+                })
+            });
+            // ... and with the nearest of them alone
+            ctrl.set_movers(&people[..1]).unwrap();
+            g.bench_function("step_scan/default/corridor-person1", |b| {
+                b.iter(|| {
+                    ctrl.reset();
+                    ctrl.step_scan_moving(black_box(&scan.laser()), black_box(goal), Some(v0))
+                })
+            });
         }
     }
     g.finish();

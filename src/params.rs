@@ -82,7 +82,9 @@ pub struct Departures {
     pub range_median: bool,
     /// D12: when a body that moves (a tracked person, [`crate::Controller::set_movers`]) would
     /// come within `d_s` of the robot standing where it is within 2 s, the translation steers
-    /// out of the lane it sweeps, to the nearer side, instead of to the goal.
+    /// out of the lane it sweeps, to the nearer side, instead of to the goal; and a command
+    /// that would meet a mover within 3 s is replaced, in the safety layer, by the first step
+    /// of an escape manoeuvre from the base's velocity (`docs/ALGORITHM.md`, "D12").
     pub evade: bool,
 }
 

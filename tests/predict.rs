@@ -87,8 +87,11 @@ fn jackal_controller(v_max: f64) -> Controller {
 }
 
 fn run(case: &Case, predict: bool, seed: u64) -> (Outcome, bool, f64) {
+    run_with(case, predict, seed, jackal_controller(1.0))
+}
+
+fn run_with(case: &Case, predict: bool, seed: u64, ctrl: Controller) -> (Outcome, bool, f64) {
     let fp = jackal();
-    let ctrl = jackal_controller(1.0);
     let mut obstacles = case.people.clone();
     if case.walls {
         for y in [-1.25, 1.25] {
@@ -262,4 +265,39 @@ fn the_navigation_map_leaves_out_the_returns_of_moving_tracks() {
         "without prediction the person is in the map: {off}"
     );
     assert!(on * 4 < off, "with prediction: {on} against {off}");
+}
+
+#[test]
+fn a_person_crossing_faster_than_the_robot_is_escaped_with_its_momentum() {
+    // crossing at 1.5 m/s (faster than v_max): braking from 1 m/s takes 1 m and leaves the
+    // robot in the person's way; D12's escape swerves on (or back) from the robot's velocity
+    // instead. With the departure off (prediction still on) some variants end in contact.
+    let cases: Vec<Case> = cases()
+        .into_iter()
+        .filter(|c| c.family.starts_with("crossing 1.5"))
+        .collect();
+    assert_eq!(cases.len(), 10);
+    let mut contacts = [0usize; 2];
+    let mut reached = [0usize; 2];
+    for (k, case) in cases.iter().enumerate() {
+        for (j, evade) in [false, true].into_iter().enumerate() {
+            let mut ctrl = jackal_controller(1.0);
+            let mut p = *ctrl.params();
+            p.departures.evade = evade;
+            ctrl = Controller::new(jackal(), p).unwrap();
+            let (outcome, moving, _) = run_with(case, true, 100 + k as u64, ctrl);
+            contacts[j] += usize::from(outcome == Outcome::Collided && moving);
+            reached[j] += usize::from(outcome == Outcome::Reached);
+        }
+    }
+    eprintln!("crossing at 1.5 m/s, D12 off / on: contacts while moving {contacts:?}, reached {reached:?}");
+    assert!(
+        contacts[0] > 0,
+        "no contact without the escape either: {contacts:?}"
+    );
+    assert_eq!(
+        contacts[1], 0,
+        "the escaping robot touched the person: {contacts:?}"
+    );
+    assert_eq!(reached[1], cases.len(), "{reached:?}");
 }

@@ -1,5 +1,6 @@
 //! Departure D12 `evade`: out of the way of a body that moves (`docs/ALGORITHM.md`, "D12").
 
+use crate::distance::hypot;
 use crate::footprint::Circle;
 use crate::safety::Mover;
 
@@ -73,6 +74,245 @@ pub(crate) fn evade_target(
         first = Some((t_c, [side * n[0], side * n[1]]));
     }
     first.map(|(_, target)| target)
+}
+
+/// The escape manoeuvres are followed this long \[s\] ([`plan_escape`]).
+pub const ESCAPE_HORIZON: f64 = 3.0;
+/// ... at this time step \[s\].
+const ESCAPE_STEP: f64 = 0.1;
+/// Directions of the escape manoeuvres' acceleration, evenly spaced.
+const ESCAPE_DIRECTIONS: usize = 36;
+/// How long \[s\] an escape manoeuvre accelerates before it brakes to rest (infinite: to the
+/// end of the horizon).
+const ESCAPE_PUSH: [f64; 6] = [0.3, 0.6, 1.0, 1.5, 2.0, f64::INFINITY];
+
+/// The least clearance \[m\] between the footprint (translated, heading held) and the movers'
+/// discs (each keeping its velocity) along a motion whose velocity starts at `v0` and changes
+/// each step by `accel(t, v)` (a velocity change \[m/s\] per step), within `floor` early out.
+fn least_clearance(
+    circles: &[Circle],
+    movers: &[Mover],
+    v0: [f64; 2],
+    mut next: impl FnMut(f64, [f64; 2]) -> [f64; 2],
+    floor: f64,
+) -> f64 {
+    let (mut p, mut v) = ([0.0f64; 2], v0);
+    let mut least = f64::INFINITY;
+    let steps = (ESCAPE_HORIZON / ESCAPE_STEP).round() as usize;
+    for k in 1..=steps {
+        let t = k as f64 * ESCAPE_STEP;
+        let v1 = next(t, v);
+        p = [
+            p[0] + 0.5 * (v[0] + v1[0]) * ESCAPE_STEP,
+            p[1] + 0.5 * (v[1] + v1[1]) * ESCAPE_STEP,
+        ];
+        v = v1;
+        for m in movers {
+            let mc = [
+                m.center[0] + m.velocity[0] * t,
+                m.center[1] + m.velocity[1] * t,
+            ];
+            for c in circles {
+                // (finite and small: a plain square root)
+                let (dx, dy) = (p[0] + c.center[0] - mc[0], p[1] + c.center[1] - mc[1]);
+                least = least.min((dx * dx + dy * dy).sqrt() - c.radius - m.radius);
+            }
+        }
+        if least < floor {
+            break;
+        }
+    }
+    least
+}
+
+/// An escape manoeuvre of D12 (`docs/ALGORITHM.md`, "D12"): accelerate at `a_max` along
+/// `dir` for `push` seconds more (speed at most `v_max`), then brake to rest and stay, heading
+/// held.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Escape {
+    /// Unit direction of the acceleration, robot frame of the cycle it was planned in.
+    pub dir: [f64; 2],
+    /// Acceleration still to come \[s\] (0: braking to rest).
+    pub push: f64,
+}
+
+impl Escape {
+    /// The velocity to command \[m/s\] from the base's `v0`: while pushing, the point at
+    /// `v_max` along `dir` from `v0` (the dynamic window steps along `dir` towards it); then
+    /// rest.
+    pub fn command(&self, v0: [f64; 2], v_max: f64) -> [f64; 2] {
+        if self.push <= 0.0 {
+            return [0.0, 0.0];
+        }
+        let d = self.dir;
+        // |v0 + s d| = v_max, s >= 0
+        let b = v0[0] * d[0] + v0[1] * d[1];
+        let c = v0[0] * v0[0] + v0[1] * v0[1] - v_max * v_max;
+        let s = (-b + (b * b - c).max(0.0).sqrt()).max(0.0);
+        [v0[0] + s * d[0], v0[1] + s * d[1]]
+    }
+
+    /// The same manoeuvre one cycle of `dt` \[s\] on, turned into the frame of a base that
+    /// turned by `turn` \[rad\] in it.
+    pub fn advanced(&self, dt: f64, turn: f64) -> Escape {
+        let (s, c) = turn.sin_cos();
+        Escape {
+            dir: [
+                c * self.dir[0] + s * self.dir[1],
+                -s * self.dir[0] + c * self.dir[1],
+            ],
+            push: (self.push - dt).max(0.0),
+        }
+    }
+
+    /// The least clearance \[m\] it keeps from the movers, starting from `v0`.
+    fn clearance(
+        &self,
+        circles: &[Circle],
+        movers: &[Mover],
+        v0: [f64; 2],
+        (a_max, v_max): (f64, f64),
+        floor: f64,
+    ) -> f64 {
+        let dv = a_max * ESCAPE_STEP;
+        let dir = self.dir;
+        let push = self.push;
+        least_clearance(
+            circles,
+            movers,
+            v0,
+            |t, v| {
+                if t <= push + 1e-9 {
+                    let w = [v[0] + dir[0] * dv, v[1] + dir[1] * dv];
+                    let n2 = w[0] * w[0] + w[1] * w[1];
+                    if n2 > v_max * v_max {
+                        let k = v_max / n2.sqrt();
+                        [w[0] * k, w[1] * k]
+                    } else {
+                        w
+                    }
+                } else {
+                    step_towards(v, [0.0, 0.0], dv)
+                }
+            },
+            floor,
+        )
+    }
+}
+
+/// `v` moved towards `target` by at most `dv` (the dynamic window's step).
+fn step_towards(v: [f64; 2], target: [f64; 2], dv: f64) -> [f64; 2] {
+    let d = [target[0] - v[0], target[1] - v[1]];
+    // (finite and small: a plain square root)
+    let n = (d[0] * d[0] + d[1] * d[1]).sqrt();
+    if n <= dv {
+        target
+    } else {
+        [v[0] + d[0] * dv / n, v[1] + d[1] * dv / n]
+    }
+}
+
+/// Departure D12, its escape (`docs/ALGORITHM.md`, "D12"): when the translation `u` \[m/s\]
+/// (robot frame), reached from the base's velocity `v0` at `a_max` \[m/s^2\] and then held,
+/// would bring a circle of the footprint within `d_s` of a mover's disc (each mover keeping
+/// its velocity) within [`ESCAPE_HORIZON`], the manoeuvre to make instead: `current` (the one
+/// under way) while it still keeps `d_s`; else, of braking to rest and of the manoeuvres that
+/// accelerate in one of [`ESCAPE_DIRECTIONS`] directions for [`ESCAPE_PUSH`] and then brake
+/// ([`Escape`]), the one that keeps the most clearance, counted up to `2 d_s` (beyond that,
+/// the one that turns the least from `u`'s way). `None`: `u` keeps `d_s`, or no manoeuvre
+/// keeps more than `u`.
+#[allow(clippy::too_many_arguments)]
+pub(crate) fn plan_escape(
+    circles: &[Circle],
+    movers: &[Mover],
+    d_s: f64,
+    v0: [f64; 2],
+    u: [f64; 2],
+    a_max: f64,
+    v_max: f64,
+    current: Option<Escape>,
+) -> Option<Escape> {
+    let dv = a_max * ESCAPE_STEP;
+    let held = least_clearance(
+        circles,
+        movers,
+        v0,
+        |_, v| step_towards(v, u, dv),
+        f64::NEG_INFINITY,
+    );
+    if held >= d_s {
+        return None;
+    }
+    let limits = (a_max, v_max);
+    if let Some(e) = current {
+        if e.clearance(circles, movers, v0, limits, d_s) >= d_s {
+            return Some(e);
+        }
+    }
+    // the direction the window would step in towards `u` (the goal's way)
+    let want = {
+        let d = [u[0] - v0[0], u[1] - v0[1]];
+        let n = hypot(d[0], d[1]);
+        if n > 0.0 {
+            [d[0] / n, d[1] / n]
+        } else {
+            [0.0, 0.0]
+        }
+    };
+    let cap = 2.0 * d_s;
+    let mut best: Option<(f64, f64, Escape)> = None; // (capped clearance, tie score, escape)
+    let mut consider = |e: Escape, tie: f64| {
+        let floor = best.map_or(f64::NEG_INFINITY, |(c, _, _)| c.min(cap));
+        let c = e.clearance(circles, movers, v0, limits, floor).min(cap);
+        let better = match best {
+            None => true,
+            Some((bc, bt, _)) => c > bc || (c == bc && tie > bt),
+        };
+        if better {
+            best = Some((c, tie, e));
+        }
+        c >= cap
+    };
+    // the directions nearest `want` first (in order of the tie score: the first to keep the
+    // capped clearance wins, and the search ends there); braking to rest last
+    let n = ESCAPE_DIRECTIONS as i64;
+    let spacing = std::f64::consts::TAU / ESCAPE_DIRECTIONS as f64;
+    let a0 = want[1].atan2(want[0]);
+    let i0 = (a0 / spacing).round() as i64;
+    let f = a0 / spacing - i0 as f64;
+    let mut done = false;
+    'search: for k in 0..=n / 2 {
+        let pair = if f >= 0.0 {
+            [i0 + k, i0 - k]
+        } else {
+            [i0 - k, i0 + k]
+        };
+        for (j, &i) in pair.iter().enumerate() {
+            if (k == 0 || 2 * k == n) && j == 1 {
+                continue;
+            }
+            let th = i.rem_euclid(n) as f64 * spacing;
+            let dir = [th.cos(), th.sin()];
+            let tie = dir[0] * want[0] + dir[1] * want[1];
+            for &push in &ESCAPE_PUSH {
+                if consider(Escape { dir, push }, tie) {
+                    done = true;
+                    break 'search;
+                }
+            }
+        }
+    }
+    if !done {
+        consider(
+            Escape {
+                dir: want,
+                push: 0.0,
+            },
+            -2.0,
+        );
+    }
+    let (c, _, e) = best?;
+    (c > held).then_some(e)
 }
 
 #[cfg(test)]
@@ -150,5 +390,98 @@ mod tests {
         assert!(t[1].abs() < 1e-12 && (t[0] - (0.127 + 0.65 + EVADE_MARGIN)).abs() < 1e-12);
         let back = evade_target(&jackal(), &[first], 0.1, [-5.0, 0.0]).unwrap();
         assert!(back[0] < 0.0, "{back:?}");
+    }
+
+    #[test]
+    fn no_escape_while_the_command_keeps_clear() {
+        // a person walking away ahead, and one passing 3 m to the side: the command stands
+        let movers = [
+            person([2.0, 0.0], [1.0, 0.0]),
+            person([1.0, 3.0], [1.0, 0.0]),
+        ];
+        let e = plan_escape(
+            &jackal(),
+            &movers,
+            0.1,
+            [1.0, 0.0],
+            [1.0, 0.0],
+            0.5,
+            1.0,
+            None,
+        );
+        assert_eq!(e, None);
+    }
+
+    #[test]
+    fn a_person_crossing_fast_is_escaped_with_the_robots_momentum() {
+        // the robot at 1 m/s, a person 1.1 m ahead and 2.5 m to the right crossing at
+        // 1.5 m/s: braking at once (1 m) or holding the command meets the person; the escape
+        // keeps clear of them, and more than either
+        let circles = jackal();
+        let m = [person([1.1, -2.5], [0.0, 1.5])];
+        let (v0, u) = ([1.0, 0.0], [1.0, 0.0]);
+        let limits = (0.5, 1.0);
+        let e = plan_escape(&circles, &m, 0.1, v0, u, 0.5, 1.0, None).expect("an escape");
+        let kept = e.clearance(&circles, &m, v0, limits, f64::NEG_INFINITY);
+        let brake = Escape {
+            dir: [1.0, 0.0],
+            push: 0.0,
+        }
+        .clearance(&circles, &m, v0, limits, f64::NEG_INFINITY);
+        let held = least_clearance(
+            &circles,
+            &m,
+            v0,
+            |_, v| step_towards(v, u, 0.5 * ESCAPE_STEP),
+            f64::NEG_INFINITY,
+        );
+        assert!(brake < 0.0 && held < 0.0, "{brake} {held}");
+        assert!(kept > 0.0 && kept > brake && kept > held, "{e:?}: {kept}");
+        // the command: at v_max, reached from v0 along the escape's direction
+        let w = e.command(v0, 1.0);
+        assert!((w[0].hypot(w[1]) - 1.0).abs() < 1e-12, "{w:?}");
+        let d = [w[0] - v0[0], w[1] - v0[1]];
+        let cross = d[0] * e.dir[1] - d[1] * e.dir[0];
+        assert!(cross.abs() < 1e-12 && d[0] * e.dir[0] + d[1] * e.dir[1] >= 0.0);
+    }
+
+    #[test]
+    fn the_escape_under_way_is_kept_while_it_keeps_clear_and_ends_at_rest() {
+        let circles = jackal();
+        let m = [person([1.1, -2.5], [0.0, 1.5])];
+        let e = plan_escape(&circles, &m, 0.1, [1.0, 0.0], [1.0, 0.0], 0.5, 1.0, None).unwrap();
+        // an escape under way that still keeps d_s is kept as it is
+        let other = Escape {
+            dir: [0.0, 1.0],
+            push: 0.2,
+        };
+        let far = [person([1.1, -20.0], [0.0, 1.5])];
+        assert_eq!(
+            plan_escape(&circles, &m, 0.1, [1.0, 0.0], [1.0, 0.0], 0.5, 1.0, Some(e)),
+            Some(e)
+        );
+        // (with nothing near, no escape at all)
+        assert_eq!(
+            plan_escape(
+                &circles,
+                &far,
+                0.1,
+                [1.0, 0.0],
+                [1.0, 0.0],
+                0.5,
+                1.0,
+                Some(other)
+            ),
+            None
+        );
+        // a cycle on: the push shrinks, the direction turns with the base; at the end, rest
+        let a = e.advanced(0.1, 0.0);
+        assert!((a.push - (e.push - 0.1).max(0.0)).abs() < 1e-12 && a.dir == e.dir);
+        let turned = other.advanced(0.1, std::f64::consts::FRAC_PI_2);
+        assert!((turned.dir[0] - 1.0).abs() < 1e-12 && turned.dir[1].abs() < 1e-12);
+        assert_eq!(turned.push, 0.1);
+        let done = turned.advanced(0.3, 0.0);
+        assert_eq!(done.push, 0.0);
+        assert_eq!(done.command([0.4, 0.2], 1.0), [0.0, 0.0]);
     }
 }

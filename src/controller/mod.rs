@@ -177,6 +177,8 @@ pub struct Controller {
     governor: Governor,
     /// The last command sent (the present velocity when none is given).
     last_cmd: [f64; 3],
+    /// D12's escape under way (`evade::plan_escape`).
+    escape: Option<evade::Escape>,
     /// D11: the raw scan's points (the safety layer's) while `pts` holds the median-filtered
     /// ones (the fuzzy part's); `raw_pts_in_use` says whether this cycle filtered.
     raw_pts: Vec<[f64; 2]>,
@@ -235,6 +237,7 @@ impl Controller {
             safety,
             governor,
             last_cmd: [0.0; 3],
+            escape: None,
         })
     }
 
@@ -268,6 +271,7 @@ impl Controller {
         self.last_heading = None;
         self.side = 0;
         self.last_cmd = [0.0; 3];
+        self.escape = None;
         self.governor.reset();
     }
 
@@ -493,6 +497,29 @@ impl Controller {
         let v0 = velocity.unwrap_or(self.last_cmd);
         let mut report = SafetyReport::default();
         let mut u = [cmd.vx, cmd.vy, cmd.omega];
+        let mut escaping = false;
+        if self.params.active_departures().evade && !self.governor.movers().is_empty() {
+            // D12's escape: a translation that would meet a mover is replaced by a manoeuvre
+            // that does not, from the base's velocity, heading held
+            let plan = evade::plan_escape(
+                self.footprint.circles(),
+                self.governor.movers(),
+                self.params.safe_distance,
+                [v0[0], v0[1]],
+                [u[0], u[1]],
+                lim.a_max,
+                self.params.v_max,
+                self.escape,
+            );
+            self.escape = plan;
+            if let Some(e) = plan {
+                let w = e.command([v0[0], v0[1]], self.params.v_max);
+                u = [w[0], w[1], 0.0];
+                escaping = true;
+            }
+        } else {
+            self.escape = None;
+        }
         if sf.braking {
             let speed = hypot(u[0], u[1]);
             if speed > 0.0 {
@@ -534,6 +561,9 @@ impl Controller {
             report.scale = g.scale;
             report.intervention = g.intervention;
             report.clearance = g.clearance;
+        }
+        if escaping {
+            self.escape = self.escape.map(|e| e.advanced(lim.dt, u[2] * lim.dt));
         }
         cmd.vx = u[0];
         cmd.vy = u[1];
