@@ -71,3 +71,35 @@ fn a_person_walking_at_the_robot_makes_it_step_aside() {
         command(&mut controller(params()), &[])
     );
 }
+
+#[test]
+fn the_command_says_when_the_escape_replaced_the_translation() {
+    // at 1 m/s, a person 1.1 m ahead and 2.5 m to the right crossing at 1.5 m/s: the held
+    // command would meet them, so the escape takes over (and says so); with nobody near, or
+    // the departure off, it does not
+    let ranges = vec![f64::INFINITY; 720];
+    let scan = LaserScan::new(
+        &ranges,
+        -std::f64::consts::PI,
+        std::f64::consts::TAU / 720.0,
+    );
+    let crossing = Mover {
+        center: [1.1, -2.5],
+        velocity: [0.0, 1.5],
+        radius: 0.3,
+    };
+    let step = |p: Params, movers: &[Mover]| {
+        let mut c = controller(p);
+        c.set_movers(movers).unwrap();
+        c.step_scan_moving(&scan, [5.0, 0.0], Some([1.0, 0.0, 0.0]))
+            .unwrap()
+    };
+    let esc = step(params(), &[crossing]);
+    assert!(esc.safety.escaping, "{esc:?}");
+    let plain = step(params(), &[]);
+    assert!(!plain.safety.escaping);
+    assert!((esc.vx, esc.vy) != (plain.vx, plain.vy));
+    let mut off = params();
+    off.departures.evade = false;
+    assert!(!step(off, &[crossing]).safety.escaping);
+}

@@ -283,6 +283,9 @@ class Command:
     @property
     def clearance(self) -> float:
         """The footprint's clearance to the nearest scan point [m] (inf when not computed)."""
+    @property
+    def escaping(self) -> bool:
+        """Whether D12's escape replaced the translation (a moving body would have been met)."""
     def as_dict(self) -> dict[str, float | bool | int | str]:
         """The fields as a dict (velocities [m/s], [rad/s]; angles [rad]; distances [m])."""
 

@@ -565,6 +565,7 @@ impl Controller {
         if escaping {
             self.escape = self.escape.map(|e| e.advanced(lim.dt, u[2] * lim.dt));
         }
+        report.escaping = escaping;
         cmd.vx = u[0];
         cmd.vy = u[1];
         cmd.omega = u[2];

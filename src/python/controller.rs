@@ -44,6 +44,8 @@ pub struct PyCommand {
     pub intervention: &'static str,
     /// The footprint's clearance to the nearest scan point \[m\] (inf when not computed).
     pub clearance: f64,
+    /// Whether D12's escape replaced the translation (a moving body would have been met).
+    pub escaping: bool,
 }
 
 impl From<Command> for PyCommand {
@@ -61,6 +63,7 @@ impl From<Command> for PyCommand {
             scale: c.safety.scale,
             intervention: c.safety.intervention.as_str(),
             clearance: c.safety.clearance,
+            escaping: c.safety.escaping,
         }
     }
 }
@@ -82,6 +85,7 @@ impl PyCommand {
         d.set_item("scale", self.scale)?;
         d.set_item("intervention", self.intervention)?;
         d.set_item("clearance", self.clearance)?;
+        d.set_item("escaping", self.escaping)?;
         Ok(d)
     }
     fn __repr__(&self) -> String {
@@ -205,7 +209,8 @@ impl PyController {
     /// Run one cycle like `step` and return every membership function of it (dict of 1-D
     /// arrays on the grid: phi, t_mu_O, t_mu_G, t_mu_mix, r_mu_M, r_mu_E, r_mu_O, r_mu_G,
     /// r_mu_mix, w_E) plus `"command"` and `"safety"` (what the safety layer did this cycle:
-    /// speed_limit, scale, intervention, clearance; and `"interventions"`, the counts so far).
+    /// speed_limit, scale, intervention, clearance, escaping; and `"interventions"`, the counts
+    /// so far).
     #[pyo3(signature = (points, goal, full_circle=true, velocity=None))]
     fn explain<'py>(
         &mut self,
@@ -222,6 +227,7 @@ impl PyController {
         sd.set_item("scale", cmd.scale)?;
         sd.set_item("intervention", cmd.intervention)?;
         sd.set_item("clearance", cmd.clearance)?;
+        sd.set_item("escaping", cmd.escaping)?;
         sd.set_item(
             "interventions",
             safety::interventions_dict(py, &self.inner.interventions())?,

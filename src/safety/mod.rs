@@ -78,6 +78,9 @@ pub struct SafetyReport {
     pub intervention: Intervention,
     /// The footprint's clearance to the nearest scan point \[m\] (`+inf` when not computed).
     pub clearance: f64,
+    /// Whether D12's escape replaced the translation (a mover would have been met;
+    /// `docs/ALGORITHM.md`, "D12").
+    pub escaping: bool,
 }
 
 impl Default for SafetyReport {
@@ -87,6 +90,7 @@ impl Default for SafetyReport {
             scale: 1.0,
             intervention: Intervention::None,
             clearance: f64::INFINITY,
+            escaping: false,
         }
     }
 }

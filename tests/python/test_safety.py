@@ -126,8 +126,10 @@ def test_the_controller_reports_its_safety_layer() -> None:
         "scale",
         "intervention",
         "clearance",
+        "escaping",
         "interventions",
     }
+    assert d["safety"]["escaping"] is False
     assert d["safety"]["interventions"]["cycles"] == 2
     # off: the fuzzy command as computed
     off = fa.Controller(DISC, safety=fa.Safety.off()).step(WALL, (3.0, 0.0), velocity=(0.5, 0, 0))

@@ -205,3 +205,22 @@ def test_the_governor_keeps_clear_of_a_mover_given_from_python():
     ctrl.set_movers([[0.9, -1.0, 0.0, 1.0, 0.3]])
     with pytest.raises(ValueError, match="movers"):
         ctrl.set_movers([[math.nan, 0.0, 0.0, 0.0, 0.3]])
+
+
+def test_the_command_says_when_d12s_escape_took_over():
+    """A person crossing fast just ahead: the controller's translation is replaced by D12's
+    escape, and ``Command.escaping`` (also in ``as_dict`` and ``explain()["safety"]``) says so."""
+    fp = fa.Footprint.circles([(0.127, 0.0, 0.25), (-0.127, 0.0, 0.25)])
+    pts = np.zeros((0, 2))
+    crossing = [[1.1, -2.5, 0.0, 1.5, 0.3]]
+    ctrl = fa.Controller(fp, fa.Params(safe_distance=0.1, v_max=1.0))
+    ctrl.set_movers(crossing)
+    cmd = ctrl.step(pts, (5.0, 0.0), velocity=(1.0, 0.0, 0.0))
+    assert cmd.escaping and cmd.as_dict()["escaping"] is True
+    ctrl.set_movers(crossing)
+    assert ctrl.explain(pts, (5.0, 0.0), velocity=(1.0, 0.0, 0.0))["safety"]["escaping"] is True
+    plain = fa.Controller(fp, fa.Params(safe_distance=0.1, v_max=1.0))
+    assert not plain.step(pts, (5.0, 0.0), velocity=(1.0, 0.0, 0.0)).escaping
+    paper = fa.Controller(fp, fa.Params(safe_distance=0.1, v_max=1.0, mode="paper"))
+    paper.set_movers(crossing)
+    assert not paper.step(pts, (5.0, 0.0), velocity=(1.0, 0.0, 0.0)).escaping
