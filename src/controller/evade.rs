@@ -87,8 +87,9 @@ const ESCAPE_DIRECTIONS: usize = 36;
 const ESCAPE_PUSH: [f64; 6] = [0.3, 0.6, 1.0, 1.5, 2.0, f64::INFINITY];
 
 /// The least clearance \[m\] between the footprint (translated, heading held) and the movers'
-/// discs (each keeping its velocity) along a motion whose velocity starts at `v0` and changes
-/// each step by `accel(t, v)` (a velocity change \[m/s\] per step), within `floor` early out.
+/// discs (each keeping its velocity) at the steps of [`ESCAPE_HORIZON`], along a motion whose
+/// velocity starts at `v0` and becomes `next(t, v)` at the step that ends at `t`; it stops
+/// early (with a value below `floor`) once it falls below `floor`.
 fn least_clearance(
     circles: &[Circle],
     movers: &[Mover],
