@@ -497,7 +497,6 @@ impl Controller {
         let v0 = velocity.unwrap_or(self.last_cmd);
         let mut report = SafetyReport::default();
         let mut u = [cmd.vx, cmd.vy, cmd.omega];
-        let mut escaping = false;
         if self.params.active_departures().evade && !self.governor.movers().is_empty() {
             // D12's escape: a translation that would meet a mover is replaced by a manoeuvre
             // that does not, from the base's velocity, heading held
@@ -515,7 +514,6 @@ impl Controller {
             if let Some(e) = plan {
                 let w = e.command([v0[0], v0[1]], self.params.v_max);
                 u = [w[0], w[1], 0.0];
-                escaping = true;
             }
         } else {
             self.escape = None;
@@ -562,10 +560,9 @@ impl Controller {
             report.intervention = g.intervention;
             report.clearance = g.clearance;
         }
-        if escaping {
-            self.escape = self.escape.map(|e| e.advanced(lim.dt, u[2] * lim.dt));
-        }
-        report.escaping = escaping;
+        // (the escape under way, one cycle on)
+        self.escape = self.escape.map(|e| e.advanced(lim.dt, u[2] * lim.dt));
+        report.escaping = self.escape.is_some();
         cmd.vx = u[0];
         cmd.vy = u[1];
         cmd.omega = u[2];

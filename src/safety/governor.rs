@@ -963,9 +963,6 @@ fn time_at_turn(turn: f64, th_at: &impl Fn(f64) -> f64, t_end: f64) -> f64 {
     hi
 }
 
-/// The squared distance from `q` to the segment from the origin to `seg`, given
-/// `inv_l2 = 1 / |seg|^2` (0 for a segment of no length).
-#[inline]
 /// The largest fraction in \[0, 1\] that `safe` accepts: 1 when it accepts 1, else found to
 /// 1/32 by bisection (0, a stop, when no fraction is accepted: nothing brakes harder, whether
 /// or not the stop itself keeps the clearance).
@@ -985,6 +982,9 @@ fn largest_safe(mut safe: impl FnMut(f64) -> bool) -> f64 {
     lo
 }
 
+/// The squared distance from `q` to the segment from the origin to `seg`, given
+/// `inv_l2 = 1 / |seg|^2` (0 for a segment of no length).
+#[inline]
 fn segment_distance2(q: [f64; 2], seg: [f64; 2], inv_l2: f64) -> f64 {
     let f = ((q[0] * seg[0] + q[1] * seg[1]) * inv_l2).clamp(0.0, 1.0);
     let (dx, dy) = (q[0] - f * seg[0], q[1] - f * seg[1]);
