@@ -138,14 +138,23 @@ pub struct Escape {
 }
 
 impl Escape {
-    /// The velocity to command \[m/s\] from the base's `v0`: while pushing, the point at
-    /// `v_max` along `dir` from `v0` (the dynamic window steps along `dir` towards it); then
-    /// rest.
-    pub fn command(&self, v0: [f64; 2], v_max: f64) -> [f64; 2] {
+    /// The velocity to command \[m/s\] from the base's `v0`, `dv` \[m/s\] the most the
+    /// velocity may change in one cycle (`a_max * dt`): while pushing, the point at `v_max`
+    /// along `dir` from `v0` (the dynamic window steps along `dir` towards it); where the step
+    /// `v0 + dv dir` would pass `v_max` (a push across a velocity at or near `v_max`), that
+    /// step brought back to `v_max`, as [`least_clearance`] follows it: the velocity turns
+    /// towards `dir`. Then rest.
+    pub fn command(&self, v0: [f64; 2], v_max: f64, dv: f64) -> [f64; 2] {
         if self.push <= 0.0 {
             return [0.0, 0.0];
         }
         let d = self.dir;
+        let w = [v0[0] + dv * d[0], v0[1] + dv * d[1]];
+        let n2 = w[0] * w[0] + w[1] * w[1];
+        if n2 > v_max * v_max {
+            let k = v_max / n2.sqrt();
+            return [w[0] * k, w[1] * k];
+        }
         // |v0 + s d| = v_max, s >= 0
         let b = v0[0] * d[0] + v0[1] * d[1];
         let c = v0[0] * v0[0] + v0[1] * v0[1] - v_max * v_max;
@@ -438,12 +447,40 @@ mod tests {
         );
         assert!(brake < 0.0 && held < 0.0, "{brake} {held}");
         assert!(kept > 0.0 && kept > brake && kept > held, "{e:?}: {kept}");
-        // the command: at v_max, reached from v0 along the escape's direction
-        let w = e.command(v0, 1.0);
+        // the command: at v_max; the base already at v_max, the velocity turns one window
+        // step (0.05 m/s) towards the escape's direction
+        let w = e.command(v0, 1.0, 0.05);
         assert!((w[0].hypot(w[1]) - 1.0).abs() < 1e-12, "{w:?}");
-        let d = [w[0] - v0[0], w[1] - v0[1]];
-        let cross = d[0] * e.dir[1] - d[1] * e.dir[0];
-        assert!(cross.abs() < 1e-12 && d[0] * e.dir[0] + d[1] * e.dir[1] >= 0.0);
+        let step = [v0[0] + 0.05 * e.dir[0], v0[1] + 0.05 * e.dir[1]];
+        let cross = w[0] * step[1] - w[1] * step[0];
+        assert!(
+            cross.abs() < 1e-12 && w[0] * step[0] + w[1] * step[1] > 0.0,
+            "{w:?}"
+        );
+    }
+
+    #[test]
+    fn a_push_across_a_velocity_at_v_max_turns_it() {
+        let side = Escape {
+            dir: [0.0, 1.0],
+            push: 1.0,
+        };
+        // at v_max, straight ahead: the step across, back to v_max (not the velocity held)
+        let w = side.command([1.0, 0.0], 1.0, 0.05);
+        let k = 1.0 / 1.0f64.hypot(0.05);
+        assert!(
+            (w[0] - k).abs() < 1e-12 && (w[1] - 0.05 * k).abs() < 1e-12,
+            "{w:?}"
+        );
+        // below v_max: the point at v_max along the direction
+        let w = side.command([0.5, 0.0], 1.0, 0.05);
+        assert!(
+            (w[0] - 0.5).abs() < 1e-12 && (w[1] - 0.75f64.sqrt()).abs() < 1e-12,
+            "{w:?}"
+        );
+        // braking to rest
+        let rest = Escape { push: 0.0, ..side };
+        assert_eq!(rest.command([1.0, 0.0], 1.0, 0.05), [0.0, 0.0]);
     }
 
     #[test]
@@ -483,6 +520,6 @@ mod tests {
         assert_eq!(turned.push, 0.1);
         let done = turned.advanced(0.3, 0.0);
         assert_eq!(done.push, 0.0);
-        assert_eq!(done.command([0.4, 0.2], 1.0), [0.0, 0.0]);
+        assert_eq!(done.command([0.4, 0.2], 1.0, 0.05), [0.0, 0.0]);
     }
 }

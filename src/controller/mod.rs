@@ -512,7 +512,7 @@ impl Controller {
             );
             self.escape = plan;
             if let Some(e) = plan {
-                let w = e.command([v0[0], v0[1]], self.params.v_max);
+                let w = e.command([v0[0], v0[1]], self.params.v_max, lim.a_max * lim.dt);
                 u = [w[0], w[1], 0.0];
             }
         } else {
