@@ -179,9 +179,8 @@ fn people_crossing_head_on_and_overtaking_with_and_without_prediction() {
     }
     // without prediction the moving robot touches a person crossing at walking speed; with
     // it, not where the person is no faster than the robot may go (the bar); the
-    // faster crossing, head-on and overtaking rows are printed above (not solved yet: the
-    // governor can only brake along the commanded direction, and a person walking straight
-    // at the robot or overtaking it reaches it while it brakes or after it stopped)
+    // overtaking row is printed above (not solved: a person walking 1.5 m/s from 1.5 m
+    // behind reaches the robot before any motion can take it out of the way)
     let row = |f: &str| {
         table
             .iter()
@@ -216,6 +215,20 @@ fn people_crossing_head_on_and_overtaking_with_and_without_prediction() {
     ] {
         let [_, on] = row(f);
         assert!(on.min_clearance >= 0.05, "{f}: {on:?}");
+        assert_eq!(on.reached, on.runs, "{f}: {on:?}");
+    }
+    // a person faster than the robot crossing, or walking straight at it down the corridor:
+    // D12's escape swerves on with the robot's momentum (braking would stop it in their
+    // way), and the governor lets it (it checks the escape against the walls alone): reached
+    // every time without a contact, where without prediction the moving robot is hit
+    for f in [
+        "crossing 1.5 from the right",
+        "crossing 1.5 from the left",
+        "head-on, 2.5 m corridor",
+    ] {
+        let [off, on] = row(f);
+        assert!(off.hit_moving > 0, "{f}: {off:?}");
+        assert_eq!(on.hit_moving + on.hit_still, 0, "{f}: {on:?}");
         assert_eq!(on.reached, on.runs, "{f}: {on:?}");
     }
 }

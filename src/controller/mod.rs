@@ -179,6 +179,8 @@ pub struct Controller {
     last_cmd: [f64; 3],
     /// D12's escape under way (`evade::plan_escape`).
     escape: Option<evade::Escape>,
+    /// Scratch: the safety points without the movers' returns (D12).
+    unmoved: Vec<[f64; 2]>,
     /// D11: the raw scan's points (the safety layer's) while `pts` holds the median-filtered
     /// ones (the fuzzy part's); `raw_pts_in_use` says whether this cycle filtered.
     raw_pts: Vec<[f64; 2]>,
@@ -238,6 +240,7 @@ impl Controller {
             governor,
             last_cmd: [0.0; 3],
             escape: None,
+            unmoved: Vec::new(),
         })
     }
 
@@ -549,12 +552,34 @@ impl Controller {
             u = lim.window(v0, u);
         }
         if sf.governor {
-            let g = self.governor.govern_prepared(
-                scan,
-                safety_points(&self.pts, &self.raw_pts, self.raw_pts_in_use),
-                u,
-                Some(v0),
-            )?;
+            let points = safety_points(&self.pts, &self.raw_pts, self.raw_pts_in_use);
+            // D12: an escape keeps clear of the movers; the governor checks it against the rest,
+            // and still against a mover's returns already within its kept clearance (motion
+            // into those it never allows)
+            let trusted = self.escape.is_some();
+            let g = if trusted {
+                let movers = self.governor.movers();
+                let keep = self.governor.config().keep();
+                let circles = self.footprint.circles();
+                let mut kept = std::mem::take(&mut self.unmoved);
+                kept.clear();
+                kept.extend(points.iter().copied().filter(|&p| {
+                    !movers
+                        .iter()
+                        .any(|m| m.holds(p, crate::nav::MOVER_MAP_MARGIN))
+                        || circles.iter().any(|c| {
+                            hypot(p[0] - c.center[0], p[1] - c.center[1]) - c.radius < keep
+                        })
+                }));
+                let g = self
+                    .governor
+                    .govern_prepared(scan, &kept, u, Some(v0), true);
+                self.unmoved = kept;
+                g?
+            } else {
+                self.governor
+                    .govern_prepared(scan, points, u, Some(v0), false)?
+            };
             u = [g.vx, g.vy, g.omega];
             report.scale = g.scale;
             report.intervention = g.intervention;

@@ -176,11 +176,7 @@ fn mask_movers(scan: &LaserScan, movers: &[Mover], out: &mut Vec<f64>) {
         };
         let (bs, bc) = (myaw + scan.angle_min + i as f64 * scan.angle_increment).sin_cos();
         let q = [mx + range * bc, my + range * bs];
-        let inside = movers.iter().any(|m| {
-            let rad = m.radius + MOVER_MAP_MARGIN;
-            (q[0] - m.center[0]).powi(2) + (q[1] - m.center[1]).powi(2) < rad * rad
-        });
-        if inside {
+        if movers.iter().any(|m| m.holds(q, MOVER_MAP_MARGIN)) {
             f64::NAN
         } else {
             r

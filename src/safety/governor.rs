@@ -250,6 +250,8 @@ pub struct Governor {
     /// it over the same time), and its shortfall at the last horizon asked for (horizon, value).
     brake: Option<Stopping>,
     brake_shortfall: Option<(f64, (f64, f64))>,
+    /// This call leaves the movers to the caller (D12's escape keeps clear of them).
+    movers_trusted: bool,
     /// Scratch: the base's poses along a stopping trajectory (time, distance, sine, cosine).
     mover_poses: Vec<[f64; 4]>,
 }
@@ -264,6 +266,16 @@ pub struct Mover {
     pub velocity: [f64; 2],
     /// Radius \[m\].
     pub radius: f64,
+}
+
+impl Mover {
+    /// Whether the point `q` (robot frame \[m\]) lies within the disc's radius plus `margin`
+    /// \[m\] of its centre now: a return of this body.
+    pub fn holds(&self, q: [f64; 2], margin: f64) -> bool {
+        let r = self.radius + margin;
+        let (dx, dy) = (q[0] - self.center[0], q[1] - self.center[1]);
+        dx * dx + dy * dy < r * r
+    }
 }
 
 /// `kept` becomes `movers` when every field of every mover is finite and every radius at least
@@ -313,6 +325,7 @@ impl Governor {
             movers: Vec::new(),
             brake: None,
             brake_shortfall: None,
+            movers_trusted: false,
             mover_poses: Vec::new(),
             trig: Default::default(),
             near: Points::default(),
@@ -418,19 +431,25 @@ impl Governor {
     }
 
     /// The controller's entry: `points` are `scan`'s returns (or the user's points when `scan`
-    /// is `None`), already checked.
+    /// is `None`), already checked. `movers_trusted`: the caller has already kept `command`'s
+    /// motion clear of the movers (D12's escape) and taken their returns out of `points`; the
+    /// stopping trajectory is checked against `points` alone.
     pub(crate) fn govern_prepared(
         &mut self,
         scan: Option<&LaserScan>,
         points: &[[f64; 2]],
         command: [f64; 3],
         velocity: Option<[f64; 3]>,
+        movers_trusted: bool,
     ) -> Result<Governed> {
         let src = match scan {
             Some(s) => Source::Scan(s),
             None => Source::Points,
         };
-        self.govern_checked(src, points, command, velocity)
+        self.movers_trusted = movers_trusted;
+        let g = self.govern_checked(src, points, command, velocity);
+        self.movers_trusted = false;
+        g
     }
 
     fn govern_checked(
@@ -523,8 +542,8 @@ impl Governor {
         self.arena.reserve(most.saturating_sub(self.arena.len()));
 
         // braking at once, which no command need do better than with the movers
-        self.brake =
-            (!self.movers.is_empty()).then(|| Stopping::new(&lim, cfg.latency, [0.0; 3], v0));
+        self.brake = (!self.movers.is_empty() && !self.movers_trusted)
+            .then(|| Stopping::new(&lim, cfg.latency, [0.0; 3], v0));
         self.brake_shortfall = None;
         let kept = largest_safe(|s| self.trajectory_is_safe([s * u[0], s * u[1], s * u[2]], v0));
         if kept < 1.0 {
