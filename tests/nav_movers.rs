@@ -157,3 +157,66 @@ fn a_bad_mover_is_refused_and_nothing_changes() {
         assert_eq!(nav.movers(), &[good]);
     }
 }
+
+/// The least distance \[m\] from `p` to the navigator's path.
+fn path_distance(nav: &Navigator, p: [f64; 2]) -> f64 {
+    nav.path()
+        .windows(2)
+        .map(|w| {
+            let (a, b) = (w[0], w[1]);
+            let d = [b[0] - a[0], b[1] - a[1]];
+            let l2 = d[0] * d[0] + d[1] * d[1];
+            let f = if l2 > 0.0 {
+                (((p[0] - a[0]) * d[0] + (p[1] - a[1]) * d[1]) / l2).clamp(0.0, 1.0)
+            } else {
+                0.0
+            };
+            (a[0] + f * d[0] - p[0]).hypot(a[1] + f * d[1] - p[1])
+        })
+        .fold(f64::INFINITY, f64::min)
+}
+
+#[test]
+fn the_plan_keeps_out_of_where_a_mover_will_be() {
+    // open ground; a person 2.5 m ahead and 1 m to the right, walking across the robot's line
+    // at 1 m/s: over the next 2 s they sweep x = 2.5 m from y = -1 to +1
+    let pose = [0.0, 0.0, 0.0];
+    let goal = [5.0, 0.0];
+    let ranges = vec![f64::INFINITY; BEAMS];
+    let plan = |movers: &[Mover]| {
+        let mut nav = Navigator::new(&jackal(), 0.1, NavConfig::default()).unwrap();
+        nav.set_movers(movers).unwrap();
+        nav.goal_for(pose, &scan(&ranges, None), 0.0, goal).unwrap();
+        assert!(nav.reachable());
+        nav
+    };
+    let walking = Mover {
+        center: [2.5, -1.0],
+        velocity: [0.0, 1.0],
+        radius: 0.3,
+    };
+    // no mover: straight at the goal, through the person's way
+    assert!(path_distance(&plan(&[]), [2.5, 0.0]) < 0.05);
+    // walking: the plan keeps out of every place the person will be within 2 s, by the
+    // person's radius and the robot's half-width + d_s (0.35 m)
+    let nav = plan(&[walking]);
+    for k in 0..=10 {
+        let p = [2.5, -1.0 + 0.2 * k as f64];
+        let d = path_distance(&nav, p);
+        assert!(d >= 0.3 + 0.35 - 0.05, "{p:?}: {d}");
+    }
+    // a body that barely moves is left to the map (none here): the straight plan
+    let slow = Mover {
+        velocity: [0.0, 0.05],
+        ..walking
+    };
+    assert!(path_distance(&plan(&[slow]), [2.5, 0.0]) < 0.05);
+    // a mover whose way closes off the goal (walking round it): the plan goes through
+    let round = Mover {
+        center: [5.0, -0.8],
+        velocity: [0.0, 1.0],
+        radius: 0.3,
+    };
+    let nav = plan(&[round]);
+    assert!(!nav.path().is_empty());
+}

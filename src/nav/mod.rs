@@ -54,7 +54,9 @@ pub use grid::{
     CellState, GridConfig, OccupancyGrid, FREE_LOG_ODDS, MAX_COORDINATE, MAX_SIDE_CELLS,
     MIN_RESOLUTION,
 };
-pub use navigator::{Guidance, NavConfig, NavState, Navigator, MOVER_MAP_MARGIN};
+pub use navigator::{
+    Guidance, NavConfig, NavState, Navigator, MOVER_MAP_MARGIN, MOVER_PLAN_HORIZON,
+};
 pub use plan::{
     carrot, carrot_in_sight, facing_point, remaining_length, CostConfig, Costmap, HeldHeading,
     CARROT_COST_SLACK,

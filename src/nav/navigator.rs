@@ -184,6 +184,13 @@ fn mask_movers(scan: &LaserScan, movers: &[Mover], out: &mut Vec<f64>) {
     }));
 }
 
+/// How far ahead \[s\] the plan keeps out of the movers' way ([`Navigator::set_movers`]).
+pub const MOVER_PLAN_HORIZON: f64 = 2.0;
+/// ... sampled at this step \[s\].
+const MOVER_PLAN_STEP: f64 = 0.2;
+/// A mover slower than this \[m/s\] is left to the map.
+const MOVER_PLAN_SPEED: f64 = 0.1;
+
 /// A recovery clears the map within the footprint's reach plus the soft band and this \[m\].
 const CLEAR_MARGIN: f64 = 0.5;
 
@@ -374,9 +381,11 @@ impl Navigator {
     /// of the pose of the next scan handed to [`Navigator::goal_for`] or [`Navigator::step`]:
     /// that scan's returns within a mover's radius plus [`MOVER_MAP_MARGIN`] stay out of the
     /// map (a person walking by is not a still obstacle, and marked it would close the way
-    /// until the scans swept it clear). For the map only: give the controller the same movers
-    /// ([`Controller::set_movers`]) for its safety governor. Until set again (an empty slice:
-    /// none). Errors: a non-finite field or a negative radius (`movers`, nothing changed).
+    /// until the scans swept it clear), and the plans keep out of where each mover faster
+    /// than 0.1 m/s will be over the next [`MOVER_PLAN_HORIZON`] (its velocity kept; the way
+    /// through is planned when that closes the goal off). For the navigator only: give the
+    /// controller the same movers ([`Controller::set_movers`]) for its safety layer. Until set
+    /// again (an empty slice: none). Errors: a non-finite field or a negative radius (`movers`, nothing changed).
     pub fn set_movers(&mut self, movers: &[Mover]) -> Result<()> {
         replace_movers(&mut self.movers, movers)
     }
@@ -625,7 +634,17 @@ impl Navigator {
         for b in &self.blocks {
             self.costs.block(b.centre, b.radius);
         }
+        let ahead = self.block_movers_ahead(here, yaw);
         self.reachable = self.costs.plan(here, goal, &mut self.path)?;
+        if !self.reachable && ahead {
+            // no way round where the movers will be: the way through (the controller's safety
+            // layer keeps clear of them)
+            self.costs.update(&self.grid);
+            for b in &self.blocks {
+                self.costs.block(b.centre, b.radius);
+            }
+            self.reachable = self.costs.plan(here, goal, &mut self.path)?;
+        }
         if !self.reachable && !self.blocks.is_empty() {
             self.blocks.clear();
             self.costs.update(&self.grid);
@@ -641,6 +660,38 @@ impl Navigator {
             }
         }
         Ok(())
+    }
+
+    /// Closes in the costs where each moving mover will be over the next
+    /// [`MOVER_PLAN_HORIZON`] (keeping its velocity; sampled every [`MOVER_PLAN_STEP`]), its
+    /// disc grown by the costs' inscribed radius, but for the discs that reach the robot at
+    /// `here` (world frame, heading `yaw`: the movers are in the robot frame). Returns whether
+    /// it closed any.
+    fn block_movers_ahead(&mut self, here: [f64; 2], yaw: f64) -> bool {
+        let inscribed = self.costs.config().inscribed;
+        let (s, c) = yaw.sin_cos();
+        let world = |p: [f64; 2]| [here[0] + c * p[0] - s * p[1], here[1] + s * p[0] + c * p[1]];
+        let steps = (MOVER_PLAN_HORIZON / MOVER_PLAN_STEP).round() as usize;
+        let mut any = false;
+        for m in &self.movers {
+            if m.velocity[0].hypot(m.velocity[1]) < MOVER_PLAN_SPEED {
+                continue;
+            }
+            let radius = m.radius + inscribed;
+            for k in 0..=steps {
+                let t = k as f64 * MOVER_PLAN_STEP;
+                let p = [
+                    m.center[0] + m.velocity[0] * t,
+                    m.center[1] + m.velocity[1] * t,
+                ];
+                if p[0].hypot(p[1]) <= radius + self.config.resolution {
+                    continue; // the robot's own place stays open
+                }
+                self.costs.block(world(p), radius);
+                any = true;
+            }
+        }
+        any
     }
 
     /// A recovery (the robot has not moved for [`super::recovery::STUCK_TIME`]): give up after
