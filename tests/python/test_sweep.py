@@ -536,9 +536,13 @@ def test_w6_an_address_that_is_not_ray_errors_at_the_deadline() -> None:
             f"sys.exit(main(['sweep', 'paper-4.2', '--backend', 'ray', '--address', "
             f"'127.0.0.1:{port}', '--quiet']))\n"
         )
+        # (a recent Ray, 2.61 here, refuses at once, before connecting, when token
+        # authentication is on and this client has no token: turned off here, the client
+        # tries the address)
+        env = {**os.environ, "RAY_AUTH_MODE": "disabled"}
         t0 = time.monotonic()
         done = subprocess.run(
-            [sys.executable, "-c", code], capture_output=True, text=True, timeout=60
+            [sys.executable, "-c", code], capture_output=True, text=True, timeout=60, env=env
         )
         elapsed = time.monotonic() - t0
     assert done.returncode == 2, done.stderr
