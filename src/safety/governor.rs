@@ -271,6 +271,15 @@ pub struct Mover {
 impl Mover {
     /// Whether the point `q` (robot frame \[m\]) lies within the disc's radius plus `margin`
     /// \[m\] of its centre now: a return of this body.
+    ///
+    /// ```
+    /// use fuzzyavoid::safety::Mover;
+    /// let person = Mover { center: [2.0, 0.0], velocity: [0.0, 1.0], radius: 0.3 };
+    /// assert!(person.holds([1.75, 0.0], 0.0));
+    /// assert!(!person.holds([1.6, 0.0], 0.0));
+    /// assert!(person.holds([1.6, 0.0], 0.15));
+    /// assert!(!person.holds([1.5, 0.0], 0.15));
+    /// ```
     pub fn holds(&self, q: [f64; 2], margin: f64) -> bool {
         let r = self.radius + margin;
         let (dx, dy) = (q[0] - self.center[0], q[1] - self.center[1]);
