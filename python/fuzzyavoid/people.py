@@ -5,7 +5,7 @@ prediction (``[controller] predict``), for the paper's arm robot and the Jackal-
 robot::
 
     fuzzyavoid bench people [--seeds 0..19] [--families F1,F2] [--footprints arm,jackal]
-                            [--jobs N] [--out FILE.jsonl] [--quiet]
+                            [--way-out] [--jobs N] [--out FILE.jsonl] [--quiet]
 
 The robot drives from (0, 0) to (8, 0) (goal tolerance 0.3 m, 30 s) in the default mode, v_max
 1.0 m/s, d_s 0.1 m, 1440 beams to 4 m with 0.01 m range noise. A person is a circle of radius
@@ -26,9 +26,13 @@ The people of the first eight walk blind, straight through the robot's place.
 
 Each episode is a JSON line: ``family``, ``footprint``, ``seed``, ``predict``, ``outcome``,
 ``time`` [s], ``min_clearance`` [m], and ``hit`` (``"moving"``: the robot was moving when it
-touched, ``"standing"``: a person walked into a robot at rest, ``null``: no contact). The
-table after them gives, per family and footprint, reached %, contacts while moving, contacts
-standing and the least clearance, without and with prediction.
+touched, ``"standing"``: a person walked into a robot at rest, ``null``: no contact), and
+``way_out``: with ``--way-out``, for an episode not reached whose person walks blind, whether
+any of a set of manoeuvres from the person's first sight would have kept off them and the walls
+(``true`` / ``false``; :mod:`fuzzyavoid._way_out`), else ``null``. The table after them gives,
+per family and footprint, reached %, contacts while moving, contacts standing and the least
+clearance, without and with prediction (with ``--way-out``, then the failures that had a way
+out, of those checked).
 """
 
 from __future__ import annotations
@@ -218,16 +222,24 @@ def people_scenario_dict(
     }
 
 
-def run_episode(task: tuple[str, str, int, bool]) -> dict[str, Any]:
-    """One episode of :func:`people_scenario_dict` ``(family, footprint, seed, predict)``, as
-    its JSON row."""
-    family, footprint, seed, predict = task
+def run_episode(
+    task: tuple[str, str, int, bool] | tuple[str, str, int, bool, bool],
+) -> dict[str, Any]:
+    """One episode of :func:`people_scenario_dict` ``(family, footprint, seed, predict[,
+    way_out])``, as its JSON row (``way_out``: check a failure for a way out, default no)."""
+    family, footprint, seed, predict = task[:4]
+    check = bool(task[4]) if len(task) > 4 else False
     d = people_scenario_dict(family, footprint, seed, predict)
     r = run(Scenario.from_dict(d, source=d["name"]))
     hit = None
     if r.collided:
         last = r.trajectory[-1]
         hit = "moving" if math.hypot(last[4], last[5]) > STANDING_SPEED else "standing"
+    way = None
+    if check and str(r.outcome) != "reached":
+        from fuzzyavoid._way_out import episode_way_out
+
+        way = episode_way_out(d, r.trajectory)
     return {
         "family": family,
         "footprint": footprint,
@@ -237,6 +249,7 @@ def run_episode(task: tuple[str, str, int, bool]) -> dict[str, Any]:
         "time": float(r.time),
         "min_clearance": float(r.min_clearance),
         "hit": hit,
+        "way_out": way,
     }
 
 
@@ -246,11 +259,17 @@ def run_people(
     footprints: Sequence[str] = tuple(FOOTPRINTS),
     predict: Sequence[bool] = (False, True),
     jobs: int = 1,
+    way_out: bool = False,
 ) -> Iterator[dict[str, Any]]:
     """Run every family x footprint x seed x predict, ``jobs`` processes at a time; yields
-    the rows (:func:`run_episode`) in that order."""
+    the rows (:func:`run_episode`; ``way_out``: each failure checked for a way out) in that
+    order."""
     tasks = [
-        (f, fp, int(s), p) for f in families for fp in footprints for s in seeds for p in predict
+        (f, fp, int(s), p, way_out)
+        for f in families
+        for fp in footprints
+        for s in seeds
+        for p in predict
     ]
     check_names(families, footprints)  # before any process starts
     if jobs <= 1 or len(tasks) <= 1:
@@ -275,7 +294,11 @@ def table(rows: Sequence[dict[str, Any]]) -> str:
         moving = sum(r["hit"] == "moving" for r in rs)
         standing = sum(r["hit"] == "standing" for r in rs)
         least = min(r["min_clearance"] for r in rs)
-        return f"{reached:.0f} / {moving} / {standing} / {least:.3f} (n {n})"
+        out = f"{reached:.0f} / {moving} / {standing} / {least:.3f} (n {n})"
+        checked = [r["way_out"] for r in rs if r.get("way_out") is not None]
+        if checked:
+            out += f"; way out {sum(checked)} of {len(checked)}"
+        return out
 
     out = [
         "| family | robot | predict off | predict on |",
@@ -297,6 +320,11 @@ def add_parser(sub: Any) -> None:
     p.add_argument("--seeds", default="0..19", help="seeds, e.g. 0..19 or 1,3,5 (0..19)")
     p.add_argument("--families", default=None, help="comma separated (default: all)")
     p.add_argument("--footprints", default="arm,jackal", help="comma separated (arm,jackal)")
+    p.add_argument(
+        "--way-out",
+        action="store_true",
+        help="check each failure with a person walking blind: could a manoeuvre have kept off?",
+    )
     p.add_argument("--jobs", type=int, default=None, metavar="N", help="processes (all cores)")
     p.add_argument("--out", default=None, metavar="FILE.jsonl", help="rows here, not stdout")
     p.add_argument("--quiet", action="store_true", help="no table on stderr")
@@ -319,7 +347,7 @@ def main_people(args: argparse.Namespace, stdout: TextIO, stderr: TextIO) -> int
     out = open(args.out, "w", encoding="utf-8") if args.out else stdout
     rows = []
     try:
-        for row in run_people(seeds, families, footprints, jobs=jobs):
+        for row in run_people(seeds, families, footprints, jobs=jobs, way_out=args.way_out):
             rows.append(row)
             out.write(json.dumps(row) + "\n")
             out.flush()

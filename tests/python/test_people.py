@@ -7,8 +7,17 @@ import subprocess
 import sys
 from pathlib import Path
 
+import numpy as np
 import pytest
-from fuzzyavoid.people import FAMILIES, FOOTPRINTS, people_scenario_dict, run_people, table
+from fuzzyavoid._way_out import way_out
+from fuzzyavoid.people import (
+    FAMILIES,
+    FOOTPRINTS,
+    people_scenario_dict,
+    run_episode,
+    run_people,
+    table,
+)
 from fuzzyavoid.scenario import Scenario
 
 
@@ -39,6 +48,7 @@ def test_rows_and_table() -> None:
     for r in rows:
         assert r["outcome"] in ("reached", "collided", "stuck", "timeout")
         assert (r["hit"] is None) == (r["outcome"] != "collided")
+        assert r["way_out"] is None  # not asked for
     t = table(rows)
     assert "crossing-0.5-left | jackal" in t and "(n 1)" in t
 
@@ -80,3 +90,38 @@ def test_cli_writes_rows_and_exits_2_on_bad_input(tmp_path: Path) -> None:
         r = subprocess.run([*cmd, *bad], capture_output=True, text=True)
         assert r.returncode == 2 and msg in r.stderr, (bad, r.stderr)
         assert len(r.stderr.strip().splitlines()) == 1
+
+
+JACKAL = np.array([[0.127, 0.0, 0.25], [-0.127, 0.0, 0.25]])
+
+
+def test_a_way_out_is_a_manoeuvre_that_keeps_off_the_person_and_the_walls() -> None:
+    at_rest = np.array([0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0])
+    no_walls = np.zeros((0, 4))
+    # a person walking straight at the robot from 5 m at 1 m/s: a step aside will do
+    far = {"center": [5.0, 0.0], "velocity": [-1.0, 0.0], "radius": 0.3}
+    assert way_out(at_rest, JACKAL, far, no_walls, 0.5, 1.0)
+    # ... and between walls 0.6 m either side (the robot is 0.5 m wide, the person 0.6 m), by
+    # backing away as fast as the person walks; not from a person faster than v_max
+    walls = np.array([[-20.0, 0.6, 20.0, 0.6], [-20.0, -0.6, 20.0, -0.6]])
+    assert way_out(at_rest, JACKAL, far, walls, 0.5, 1.0)
+    fast = {**far, "velocity": [-1.5, 0.0]}
+    assert not way_out(at_rest, JACKAL, fast, walls, 0.5, 1.0)
+    # nor from 1 m at 1.5 m/s in the open: 0.27 s to the contact
+    near = {"center": [1.0, 0.0], "velocity": [-1.5, 0.0], "radius": 0.3}
+    assert not way_out(at_rest, JACKAL, near, no_walls, 0.5, 1.0)
+    # a person passing 2 m to the side: standing still is a way out
+    wide = {"center": [5.0, 2.0], "velocity": [-1.0, 0.0], "radius": 0.3}
+    assert way_out(at_rest, JACKAL, wide, no_walls, 0.5, 1.0)
+
+
+def test_failures_are_checked_for_a_way_out_from_the_persons_first_sight() -> None:
+    # the arm robot (1.35 m wide, heading held) cannot let a blind walker by in the 2.5 m
+    # corridor; the Jackal-like robot without prediction is walked into head-on, but a
+    # step aside from first sight would have kept it clear; a social walker is not checked
+    arm = run_episode(("head-on", "arm", 0, True, True))
+    assert arm["outcome"] == "collided" and arm["way_out"] is False
+    jackal = run_episode(("head-on", "jackal", 0, False, True))
+    assert jackal["outcome"] == "collided" and jackal["way_out"] is True
+    social = run_episode(("head-on-social", "arm", 0, True, True))
+    assert social["way_out"] is None
