@@ -184,3 +184,34 @@ fn a_person_walking_past_posts_is_the_only_moving_track() {
         "{last:?}"
     );
 }
+
+#[test]
+fn a_slow_walker_is_moving_within_two_seconds() {
+    // 0.4 m/s, below twice the filter's settled standard deviation of the speed (0.23 m/s):
+    // moving by rule 6's mean speed over the last second, with 0.01 m range noise, from a
+    // robot standing or driving at 0.5 m/s; a post beside the way stays static
+    for (robot_v, seed) in [([0.0, 0.0], 3), ([0.5, 0.0], 4)] {
+        let world = World::new(vec![
+            post([2.0, 1.5], 0.1),
+            Obstacle::moving("person", [3.0, -1.5], 0.25, [0.0, 0.4]).unwrap(),
+        ])
+        .unwrap();
+        let mut lidar = noisy_lidar(seed);
+        let mut tracker = Tracker::new(TrackerConfig::default()).unwrap();
+        let mut moving_from = None;
+        for s in 0..40 {
+            let t = s as f64 * 0.1;
+            let pose = pose_at([0.0, 0.0, 0.0], robot_v, t);
+            let ranges = lidar.scan(&world, pose, t).to_vec();
+            let tracks = tracker.update(&scan_of(&lidar, &ranges), pose, t).unwrap();
+            let person = track_near(tracks, [3.0, -1.5 + 0.4 * t]);
+            if moving_from.is_none() && person.is_some_and(|p| p.moving) {
+                moving_from = Some(t);
+            }
+            let post = track_near(tracks, [2.0, 1.5]);
+            assert!(!post.is_some_and(|p| p.moving), "t {t}: {post:?}");
+        }
+        let t = moving_from.expect("the walker is never moving");
+        assert!(t <= 2.0, "moving only from {t} s");
+    }
+}

@@ -25,7 +25,8 @@
 //!    something nearer or the edge of the view) starts a tentative track; it is confirmed after `confirm_hits` hits in a row and dropped if missed before; a confirmed
 //!    track is dropped after `max_missed` seconds without a hit.
 //! 6. **Moving or static**: a confirmed track is moving when its speed is at least
-//!    `moving_speed` and twice its standard deviation along its direction, and it has gone at
+//!    `moving_speed` and surely so (twice its standard deviation along its direction, or a mean
+//!    speed of `moving_speed` over the last second of its filtered centres), and it has gone at
 //!    least `moving_distance` from where it was first seen; it starts moving only after
 //!    `confirm_hits` whole views in a row, each of which showed motion in the scans
 //!    themselves ([`Detection::moved`], `motion.rs`: its points lie where a scan of
@@ -273,6 +274,47 @@ struct Entry {
     whole: u32,
     /// Whole views in a row that showed motion.
     evidence: u32,
+    /// The filtered centre at most every [`TRAIL_SPACING`], newest last: (time, centre).
+    trail: [(f64, [f64; 2]); TRAIL],
+    trail_len: usize,
+}
+
+/// Samples of an entry's trail, and their least spacing \[s\].
+const TRAIL: usize = 16;
+const TRAIL_SPACING: f64 = 0.1;
+/// Rule 6's other sureness: the mean velocity over at least this \[s\] of the trail.
+const SURE_WINDOW: f64 = 1.0;
+
+impl Entry {
+    /// Records the filtered centre at `time` in the trail.
+    fn remember(&mut self, time: f64) {
+        let p = [self.filter.x[0], self.filter.x[1]];
+        if self.trail_len > 0 && time - self.trail[self.trail_len - 1].0 < TRAIL_SPACING {
+            return;
+        }
+        if self.trail_len == TRAIL {
+            self.trail.copy_within(1.., 0);
+            self.trail_len -= 1;
+        }
+        self.trail[self.trail_len] = (time, p);
+        self.trail_len += 1;
+    }
+
+    /// The mean speed \[m/s\] over the newest stretch of the trail at least
+    /// [`SURE_WINDOW`] long (0 when the trail is shorter).
+    fn mean_speed(&self) -> f64 {
+        if self.trail_len < 2 {
+            return 0.0;
+        }
+        let (t1, p1) = self.trail[self.trail_len - 1];
+        for k in (0..self.trail_len - 1).rev() {
+            let (t0, p0) = self.trail[k];
+            if t1 - t0 >= SURE_WINDOW {
+                return dist(p0, p1) / (t1 - t0);
+            }
+        }
+        0.0
+    }
 }
 
 /// The multi-target tracker: scans and odometry in, [`Track`]s out.
@@ -417,10 +459,11 @@ impl Tracker {
             }
             // to start moving a track needs `confirm_hits` whole views in a row; a moving track
             // half hidden for a while stays moving as long as rule 6 holds
+            e.remember(time);
             e.track.moving = e.track.confirmed
                 && (e.track.moving
                     || (e.whole >= cfg.confirm_hits && e.evidence >= cfg.confirm_hits))
-                && moving(&cfg, &e.filter, e.first);
+                && moving(&cfg, &e.filter, e.first, e.mean_speed());
             self.tracks.push(e.track);
         }
         Ok(&self.tracks)
@@ -662,6 +705,8 @@ impl Tracker {
                 hit_now: true,
                 whole: 1,
                 evidence: u32::from(d.moved),
+                trail: [(time, d.center); TRAIL],
+                trail_len: 1,
             });
             self.next_id += 1;
         }
@@ -669,14 +714,14 @@ impl Tracker {
 }
 
 /// Rule 6 of the module: fast enough, surely, and gone far enough from where it was first seen.
-fn moving(cfg: &TrackerConfig, f: &CvFilter, first: [f64; 2]) -> bool {
+fn moving(cfg: &TrackerConfig, f: &CvFilter, first: [f64; 2], mean_speed: f64) -> bool {
     let v = [f.x[2], f.x[3]];
     let speed = v[0].hypot(v[1]);
     if speed < cfg.moving_speed || speed <= 0.0 {
         return false;
     }
     let u = [v[0] / speed, v[1] / speed];
-    let sure = speed * speed >= 4.0 * f.speed_variance_along(u);
+    let sure = speed * speed >= 4.0 * f.speed_variance_along(u) || mean_speed >= cfg.moving_speed;
     let gone = (f.x[0] - first[0]).hypot(f.x[1] - first[1]) >= cfg.moving_distance;
     sure && gone
 }

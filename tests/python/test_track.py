@@ -139,7 +139,7 @@ def test_the_real_logs_show_few_moving_tracks(carmen_logs, fa_io):
     # Both logs are of buildings with few or no people in view: almost every cluster is a
     # still wall, door frame or piece of furniture seen from a moving robot. Measured with
     # this build: Intel 0 per minute (its scans are 2.9 s apart, too far apart to associate:
-    # every track starts anew), Freiburg 079 1.07 per minute (wall corners and furniture as the
+    # every track starts anew), Freiburg 079 1.30 per minute (wall corners and furniture as the
     # robot turns past them, and perhaps people). The bounds keep it there.
     intel, used, back = _moving_tracks_per_minute(fa_io, carmen_logs["intel"])
     assert used > 900 and back < 10
