@@ -630,19 +630,13 @@ impl Navigator {
     fn replan(&mut self, here: [f64; 2], yaw: f64, goal: [f64; 2], time: f64) -> Result<()> {
         self.blocks.retain(|b| b.until > time);
         self.costs.set_held_yaw(yaw);
-        self.costs.update(&self.grid);
-        for b in &self.blocks {
-            self.costs.block(b.centre, b.radius);
-        }
+        self.costs_with_blocks();
         let ahead = self.block_movers_ahead(here, yaw);
         self.reachable = self.costs.plan(here, goal, &mut self.path)?;
         if !self.reachable && ahead {
             // no way round where the movers will be: the way through (the controller's safety
             // layer keeps clear of them)
-            self.costs.update(&self.grid);
-            for b in &self.blocks {
-                self.costs.block(b.centre, b.radius);
-            }
+            self.costs_with_blocks();
             self.reachable = self.costs.plan(here, goal, &mut self.path)?;
         }
         if !self.reachable && !self.blocks.is_empty() {
@@ -660,6 +654,14 @@ impl Navigator {
             }
         }
         Ok(())
+    }
+
+    /// The costs from the map with the keep-out discs in force closed.
+    fn costs_with_blocks(&mut self) {
+        self.costs.update(&self.grid);
+        for b in &self.blocks {
+            self.costs.block(b.centre, b.radius);
+        }
     }
 
     /// Closes in the costs where each moving mover will be over the next
