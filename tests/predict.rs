@@ -179,8 +179,9 @@ fn people_crossing_head_on_and_overtaking_with_and_without_prediction() {
     }
     // without prediction the moving robot touches a person crossing at walking speed; with
     // it, not where the person is no faster than the robot may go (the bar); the
-    // overtaking row is printed above (not solved: a person walking 1.5 m/s from 1.5 m
-    // behind reaches the robot before any motion can take it out of the way)
+    // overtaking is not solved (a person walking 1.5 m/s from 1.5 m behind reaches the robot
+    // before any motion can take it out of the way) but asserted at the end: the robot is at
+    // rest when the person arrives
     let row = |f: &str| {
         table
             .iter()
@@ -231,6 +232,11 @@ fn people_crossing_head_on_and_overtaking_with_and_without_prediction() {
         assert_eq!(on.hit_moving + on.hit_still, 0, "{f}: {on:?}");
         assert_eq!(on.reached, on.runs, "{f}: {on:?}");
     }
+    // overtaken with no way past: D12's passive safety has the robot at rest when the person
+    // walks into it, where without prediction it is still driving on
+    let [off, on] = row("overtaken at 1.5");
+    assert!(off.hit_moving > 0, "{off:?}");
+    assert_eq!(on.hit_moving, 0, "overtaken: touched while moving: {on:?}");
 }
 
 #[test]

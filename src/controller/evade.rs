@@ -86,17 +86,40 @@ const ESCAPE_DIRECTIONS: usize = 36;
 /// end of the horizon).
 const ESCAPE_PUSH: [f64; 6] = [0.3, 0.6, 1.0, 1.5, 2.0, f64::INFINITY];
 
-/// The least clearance \[m\] between the footprint (translated, heading held) and the movers'
-/// discs (each keeping its velocity) at the steps of [`ESCAPE_HORIZON`], along a motion whose
-/// velocity starts at `v0` and becomes `next(t, v)` at the step that ends at `t`; it stops
-/// early (with a value below `floor`) once it falls below `floor`.
+/// A robot slower than this \[m/s\] is at rest when a mover touches it (passive safety, the
+/// ranking of [`plan_escape`] when every manoeuvre meets a mover).
+pub const REST_SPEED: f64 = 0.05;
+
+/// What a motion meets over [`ESCAPE_HORIZON`] ([`least_clearance`]).
+#[derive(Debug, Clone, Copy, PartialEq)]
+struct Outlook {
+    /// The least clearance \[m\] up to where the following stopped.
+    least: f64,
+    /// Where the clearance first fell below `touch`: (time \[s\], the robot's speed then
+    /// \[m/s\]).
+    touch: Option<(f64, f64)>,
+}
+
+impl Outlook {
+    /// Whether the robot is at rest when a mover touches it, or no mover does (passive
+    /// safety: [`REST_SPEED`]).
+    fn passive(&self) -> bool {
+        self.touch.is_none_or(|(_, speed)| speed <= REST_SPEED)
+    }
+}
+
+/// What the footprint (translated, heading held) meets of the movers' discs (each keeping its
+/// velocity) at the steps of [`ESCAPE_HORIZON`], along a motion whose velocity starts at `v0`
+/// and becomes `next(t, v)` at the step that ends at `t`: the least clearance, and where it
+/// first falls below `touch`; it stops there, or once it falls below `floor`.
 fn least_clearance(
     circles: &[Circle],
     movers: &[Mover],
     v0: [f64; 2],
     mut next: impl FnMut(f64, [f64; 2]) -> [f64; 2],
     floor: f64,
-) -> f64 {
+    touch: f64,
+) -> Outlook {
     let (mut p, mut v) = ([0.0f64; 2], v0);
     let mut least = f64::INFINITY;
     let steps = (ESCAPE_HORIZON / ESCAPE_STEP).round() as usize;
@@ -119,11 +142,19 @@ fn least_clearance(
                 least = least.min((dx * dx + dy * dy).sqrt() - c.radius - m.radius);
             }
         }
+        if least < touch {
+            // (finite and small: a plain square root)
+            let speed = (v[0] * v[0] + v[1] * v[1]).sqrt();
+            return Outlook {
+                least,
+                touch: Some((t, speed)),
+            };
+        }
         if least < floor {
             break;
         }
     }
-    least
+    Outlook { least, touch: None }
 }
 
 /// An escape manoeuvre of D12 (`docs/ALGORITHM.md`, "D12"): accelerate at `a_max` along
@@ -175,15 +206,15 @@ impl Escape {
         }
     }
 
-    /// The least clearance \[m\] it keeps from the movers, starting from `v0`.
-    fn clearance(
+    /// What it meets of the movers, starting from `v0` ([`least_clearance`]).
+    fn outlook(
         &self,
         circles: &[Circle],
         movers: &[Mover],
         v0: [f64; 2],
         (a_max, v_max): (f64, f64),
-        floor: f64,
-    ) -> f64 {
+        (floor, touch): (f64, f64),
+    ) -> Outlook {
         let dv = a_max * ESCAPE_STEP;
         let dir = self.dir;
         let push = self.push;
@@ -206,6 +237,7 @@ impl Escape {
                 }
             },
             floor,
+            touch,
         )
     }
 }
@@ -229,8 +261,10 @@ fn step_towards(v: [f64; 2], target: [f64; 2], dv: f64) -> [f64; 2] {
 /// under way) while it still keeps `d_s`; else, of braking to rest and of the manoeuvres that
 /// accelerate in one of [`ESCAPE_DIRECTIONS`] directions for [`ESCAPE_PUSH`] and then brake
 /// ([`Escape`]), the one that keeps the most clearance, counted up to `2 d_s` (beyond that,
-/// the one that turns the least from `u`'s way). `None`: `u` keeps `d_s`, or no manoeuvre
-/// keeps more than `u`.
+/// the one that turns the least from `u`'s way), or `u` itself (`None`) when none keeps more.
+/// Passive safety: when that motion would touch a mover while the robot still moves, and one
+/// cycle more of it would leave braking too late to be at rest by the touch, braking to rest
+/// now, if that is in time.
 #[allow(clippy::too_many_arguments)]
 pub(crate) fn plan_escape(
     circles: &[Circle],
@@ -243,19 +277,28 @@ pub(crate) fn plan_escape(
     current: Option<Escape>,
 ) -> Option<Escape> {
     let dv = a_max * ESCAPE_STEP;
-    let held = least_clearance(
-        circles,
-        movers,
-        v0,
-        |_, v| step_towards(v, u, dv),
-        f64::NEG_INFINITY,
-    );
+    let all = (f64::NEG_INFINITY, f64::NEG_INFINITY);
+    // `u` for `hold` seconds, then braking to rest
+    let held_for = |hold: f64, floor: f64, touch: f64| {
+        least_clearance(
+            circles,
+            movers,
+            v0,
+            |t, v| {
+                let target = if t <= hold + 1e-9 { u } else { [0.0, 0.0] };
+                step_towards(v, target, dv)
+            },
+            floor,
+            touch,
+        )
+    };
+    let held = held_for(f64::INFINITY, all.0, all.1).least;
     if held >= d_s {
         return None;
     }
     let limits = (a_max, v_max);
     if let Some(e) = current {
-        if e.clearance(circles, movers, v0, limits, d_s) >= d_s {
+        if e.outlook(circles, movers, v0, limits, (d_s, all.1)).least >= d_s {
             return Some(e);
         }
     }
@@ -273,7 +316,10 @@ pub(crate) fn plan_escape(
     let mut best: Option<(f64, f64, Escape)> = None; // (capped clearance, tie score, escape)
     let mut consider = |e: Escape, tie: f64| {
         let floor = best.map_or(f64::NEG_INFINITY, |(c, _, _)| c.min(cap));
-        let c = e.clearance(circles, movers, v0, limits, floor).min(cap);
+        let c = e
+            .outlook(circles, movers, v0, limits, (floor, all.1))
+            .least
+            .min(cap);
         let better = match best {
             None => true,
             Some((bc, bt, _)) => c > bc || (c == bc && tie > bt),
@@ -312,17 +358,38 @@ pub(crate) fn plan_escape(
             }
         }
     }
+    let rest = Escape {
+        dir: want,
+        push: 0.0,
+    };
     if !done {
-        consider(
-            Escape {
-                dir: want,
-                push: 0.0,
-            },
-            -2.0,
-        );
+        consider(rest, -2.0);
     }
-    let (c, _, e) = best?;
-    (c > held).then_some(e)
+    let choice = best.and_then(|(c, _, e)| (c > held).then_some(e));
+    // passive safety: the choice while braking after one cycle more of it is still in time
+    let (now, deferred) = match choice {
+        Some(e) => (
+            e.outlook(circles, movers, v0, limits, (all.0, 0.0)),
+            Escape {
+                push: e.push.min(ESCAPE_STEP),
+                ..e
+            }
+            .outlook(circles, movers, v0, limits, (all.0, 0.0)),
+        ),
+        None => (
+            held_for(f64::INFINITY, all.0, 0.0),
+            held_for(ESCAPE_STEP, all.0, 0.0),
+        ),
+    };
+    if now.passive() || deferred.passive() || choice == Some(rest) {
+        return choice;
+    }
+    let braking = rest.outlook(circles, movers, v0, limits, (all.0, 0.0));
+    if braking.passive() {
+        Some(rest)
+    } else {
+        choice
+    }
 }
 
 #[cfg(test)]
@@ -432,19 +499,23 @@ mod tests {
         let (v0, u) = ([1.0, 0.0], [1.0, 0.0]);
         let limits = (0.5, 1.0);
         let e = plan_escape(&circles, &m, 0.1, v0, u, 0.5, 1.0, None).expect("an escape");
-        let kept = e.clearance(&circles, &m, v0, limits, f64::NEG_INFINITY);
+        let all = (f64::NEG_INFINITY, f64::NEG_INFINITY);
+        let kept = e.outlook(&circles, &m, v0, limits, all).least;
         let brake = Escape {
             dir: [1.0, 0.0],
             push: 0.0,
         }
-        .clearance(&circles, &m, v0, limits, f64::NEG_INFINITY);
+        .outlook(&circles, &m, v0, limits, all)
+        .least;
         let held = least_clearance(
             &circles,
             &m,
             v0,
             |_, v| step_towards(v, u, 0.5 * ESCAPE_STEP),
-            f64::NEG_INFINITY,
-        );
+            all.0,
+            all.1,
+        )
+        .least;
         assert!(brake < 0.0 && held < 0.0, "{brake} {held}");
         assert!(kept > 0.0 && kept > brake && kept > held, "{e:?}: {kept}");
         // the command: at v_max; the base already at v_max, the velocity turns one window
@@ -521,5 +592,47 @@ mod tests {
         let done = turned.advanced(0.3, 0.0);
         assert_eq!(done.push, 0.0);
         assert_eq!(done.command([0.4, 0.2], 1.0, 0.05), [0.0, 0.0]);
+    }
+
+    #[test]
+    fn with_no_way_past_a_mover_the_robot_is_at_rest_when_it_arrives() {
+        // a cart 1 m in radius, 2.5 m behind, pushed at 2 m/s along the robot's line, the
+        // robot at 0.2 m/s heading for the goal ahead: no manoeuvre gets out of its way
+        let circles = jackal();
+        let (u, dv) = ([1.0, 0.0], 0.5 * ESCAPE_STEP);
+        let (mut cart, mut v, mut current) = ([-2.5, 0.0], [0.2, 0.0], None);
+        let mut fastest = 0.0f64;
+        let touch = 'run: {
+            for _ in 0..50 {
+                let m = [Mover {
+                    center: cart,
+                    velocity: [2.0, 0.0],
+                    radius: 1.0,
+                }];
+                current = plan_escape(&circles, &m, 0.1, v, u, 0.5, 1.0, current);
+                let cmd = current.map_or(u, |e| e.command(v, 1.0, dv));
+                let v1 = step_towards(v, cmd, dv);
+                // the cart, in the frame of the robot moved on
+                cart[0] += (2.0 - 0.5 * (v[0] + v1[0])) * ESCAPE_STEP;
+                cart[1] -= 0.5 * (v[1] + v1[1]) * ESCAPE_STEP;
+                v = v1;
+                current = current.map(|e| e.advanced(ESCAPE_STEP, 0.0));
+                fastest = fastest.max(v[0].hypot(v[1]));
+                let gap = circles
+                    .iter()
+                    .map(|c| hypot(cart[0] - c.center[0], cart[1] - c.center[1]) - c.radius)
+                    .fold(f64::INFINITY, f64::min)
+                    - 1.0;
+                if gap < 0.0 {
+                    break 'run Some(v);
+                }
+            }
+            None
+        };
+        let v = touch.expect("the cart arrives");
+        // it kept going while braking could wait (faster than it started), and was at rest
+        // when the cart arrived
+        assert!(fastest > 0.2, "{fastest}");
+        assert!(v[0].hypot(v[1]) <= REST_SPEED, "{v:?}");
     }
 }
