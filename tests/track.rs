@@ -215,3 +215,42 @@ fn a_slow_walker_is_moving_within_two_seconds() {
         assert!(t <= 2.0, "moving only from {t} s");
     }
 }
+
+#[test]
+fn a_person_coming_into_range_is_moving_about_two_thirds_of_a_second_later() {
+    // walking at 1 m/s at a robot standing, from beyond the 4 m lidar's range: a track starts
+    // once the body's ends lie 0.05 m within the range (not the 0.2 m of a cluster break), and
+    // is moving 0.3 m on; a post at the edge of the range stays static
+    let range = LidarConfig::default().range_max;
+    let mut delays = Vec::new();
+    for seed in 0..8 {
+        let world = World::new(vec![
+            post([0.5, range - 0.2], 0.1),
+            Obstacle::moving("person", [range + 2.0, 0.0], 0.25, [-1.0, 0.0]).unwrap(),
+        ])
+        .unwrap();
+        let mut lidar = noisy_lidar(seed);
+        let mut tracker = Tracker::new(TrackerConfig::default()).unwrap();
+        let mut moving_from = None;
+        for s in 0..40 {
+            let t = s as f64 * 0.1;
+            let pose = [0.0, 0.0, 0.0];
+            let ranges = lidar.scan(&world, pose, t).to_vec();
+            let tracks = tracker.update(&scan_of(&lidar, &ranges), pose, t).unwrap();
+            let person = track_near(tracks, [range + 2.0 - t, 0.0]);
+            if moving_from.is_none() && person.is_some_and(|p| p.moving) {
+                moving_from = Some(t);
+            }
+            let post = track_near(tracks, [0.5, range - 0.2]);
+            assert!(!post.is_some_and(|p| p.moving), "t {t}: {post:?}");
+        }
+        // the near side comes within range at 1.75 s
+        delays.push(moving_from.expect("the walker is never moving") - 1.75);
+    }
+    // (with the 0.2 m margin: 0.75 s or more in every run)
+    let mean = delays.iter().sum::<f64>() / delays.len() as f64;
+    assert!(
+        mean <= 0.7 && delays.iter().all(|&d| d <= 0.8),
+        "moving after coming into range: {delays:.2?} s"
+    );
+}

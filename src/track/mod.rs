@@ -88,7 +88,8 @@ pub struct TrackerConfig {
     /// this old \[s\]. Default 0.3.
     pub evidence_lag: f64,
     /// A point lies in what the other scan saw as free space when that scan's range toward it
-    /// is longer by more than this \[m\]. Default 0.05.
+    /// is longer by more than this \[m\]; a cluster's end beside a beam with nothing within
+    /// range is the body's own when it lies this much within the range. Default 0.05.
     pub motion_threshold: f64,
 }
 
@@ -508,7 +509,7 @@ impl Tracker {
             };
             match scan.beam(scan.ranges[next]).within(cfg.max_range) {
                 Beam::Return(rn) => rn > r,
-                Beam::Clear => r < scan.range_max.min(cfg.max_range) - cfg.cluster_break,
+                Beam::Clear => r < scan.range_max.min(cfg.max_range) - cfg.motion_threshold,
                 Beam::Invalid => false,
             }
         };

@@ -12,7 +12,8 @@ use crate::scan::{Beam, LaserScan};
 use std::collections::VecDeque;
 
 /// One scan kept for the evidence: the sensor's pose in the odometry frame and its ranges
-/// (a return's range, `+inf` for nothing within range, NaN for no information).
+/// (a return's range, `+inf` for nothing within range (free up to `reach`), NaN for no
+/// information).
 #[derive(Debug, Clone, Default)]
 pub(crate) struct Snapshot {
     pub time: f64,
@@ -20,6 +21,8 @@ pub(crate) struct Snapshot {
     angle_min: f64,
     increment: f64,
     cyclic: bool,
+    /// How far a beam with nothing within range saw free space \[m\].
+    reach: f64,
     ranges: Vec<f64>,
 }
 
@@ -36,6 +39,7 @@ impl Snapshot {
         self.angle_min = scan.angle_min;
         self.increment = scan.angle_increment;
         self.cyclic = scan.is_full_circle();
+        self.reach = scan.range_max.min(max_range);
         self.ranges.clear();
         self.ranges.extend(
             scan.ranges
@@ -63,7 +67,8 @@ impl Snapshot {
             let j = if self.cyclic { j.rem_euclid(n) } else { j };
             if (0..n).contains(&j) {
                 let v = self.ranges[j as usize];
-                if !v.is_nan() {
+                // nothing within range: free up to the reach, unknown beyond it
+                if !v.is_nan() && (v.is_finite() || d <= self.reach) {
                     any = true;
                     r = r.min(v);
                 }
@@ -202,5 +207,33 @@ impl History {
             e.add(now, q, threshold);
         }
         e
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn nothing_within_range_is_free_only_up_to_the_range() {
+        // a 4 m scan from x = 0 with nothing within range, then one from x = 0.5
+        let n = 720;
+        let (a0, inc) = (-std::f64::consts::PI, std::f64::consts::TAU / n as f64);
+        let clear = vec![f64::INFINITY; n];
+        let mut scan = LaserScan::new(&clear, a0, inc);
+        scan.range_max = 4.0;
+        let mut h = History::default();
+        h.push(&scan, [0.0, 0.0, 0.0], 0.0, 8.0, 1.0);
+        h.push(&scan, [0.5, 0.0, 0.0], 0.5, 8.0, 1.0);
+        let mut at = |x: f64| h.evidence(&[[x, 0.0]], [x, 0.0], 0.05, 0.1, 0.3, 0.05);
+        // a point 3.5 m from the first pose was seen free then; one 4.2 m away was not seen
+        assert_eq!(
+            at(3.5),
+            Evidence {
+                free: 1,
+                counted: 1
+            }
+        );
+        assert_eq!(at(4.2), Evidence::default());
     }
 }
