@@ -185,32 +185,47 @@ fn a_person_walking_past_posts_is_the_only_moving_track() {
     );
 }
 
+/// When (\[s\], 4 s followed at 10 Hz) the track of a person walking from `start` at `velocity`
+/// first moves, seen by a robot driving at `robot_v` from the origin; a post at `post_at`
+/// (r 0.1 m) never moves.
+fn person_moving_from(
+    start: [f64; 2],
+    velocity: [f64; 2],
+    post_at: [f64; 2],
+    robot_v: [f64; 2],
+    seed: u64,
+) -> Option<f64> {
+    let world = World::new(vec![
+        post(post_at, 0.1),
+        Obstacle::moving("person", start, 0.25, velocity).unwrap(),
+    ])
+    .unwrap();
+    let mut lidar = noisy_lidar(seed);
+    let mut tracker = Tracker::new(TrackerConfig::default()).unwrap();
+    let mut moving_from = None;
+    for s in 0..40 {
+        let t = s as f64 * 0.1;
+        let pose = pose_at([0.0, 0.0, 0.0], robot_v, t);
+        let ranges = lidar.scan(&world, pose, t).to_vec();
+        let tracks = tracker.update(&scan_of(&lidar, &ranges), pose, t).unwrap();
+        let at = [start[0] + velocity[0] * t, start[1] + velocity[1] * t];
+        let person = track_near(tracks, at);
+        if moving_from.is_none() && person.is_some_and(|p| p.moving) {
+            moving_from = Some(t);
+        }
+        let post = track_near(tracks, post_at);
+        assert!(!post.is_some_and(|p| p.moving), "t {t}: {post:?}");
+    }
+    moving_from
+}
+
 #[test]
 fn a_slow_walker_is_moving_within_two_seconds() {
     // 0.4 m/s, below twice the filter's settled standard deviation of the speed (0.23 m/s):
     // moving by rule 6's mean speed over the last second, with 0.01 m range noise, from a
     // robot standing or driving at 0.5 m/s; a post beside the way stays static
     for (robot_v, seed) in [([0.0, 0.0], 3), ([0.5, 0.0], 4)] {
-        let world = World::new(vec![
-            post([2.0, 1.5], 0.1),
-            Obstacle::moving("person", [3.0, -1.5], 0.25, [0.0, 0.4]).unwrap(),
-        ])
-        .unwrap();
-        let mut lidar = noisy_lidar(seed);
-        let mut tracker = Tracker::new(TrackerConfig::default()).unwrap();
-        let mut moving_from = None;
-        for s in 0..40 {
-            let t = s as f64 * 0.1;
-            let pose = pose_at([0.0, 0.0, 0.0], robot_v, t);
-            let ranges = lidar.scan(&world, pose, t).to_vec();
-            let tracks = tracker.update(&scan_of(&lidar, &ranges), pose, t).unwrap();
-            let person = track_near(tracks, [3.0, -1.5 + 0.4 * t]);
-            if moving_from.is_none() && person.is_some_and(|p| p.moving) {
-                moving_from = Some(t);
-            }
-            let post = track_near(tracks, [2.0, 1.5]);
-            assert!(!post.is_some_and(|p| p.moving), "t {t}: {post:?}");
-        }
+        let moving_from = person_moving_from([3.0, -1.5], [0.0, 0.4], [2.0, 1.5], robot_v, seed);
         let t = moving_from.expect("the walker is never moving");
         assert!(t <= 2.0, "moving only from {t} s");
     }
@@ -224,26 +239,9 @@ fn a_person_coming_into_range_is_moving_about_two_thirds_of_a_second_later() {
     let range = LidarConfig::default().range_max;
     let mut delays = Vec::new();
     for seed in 0..8 {
-        let world = World::new(vec![
-            post([0.5, range - 0.2], 0.1),
-            Obstacle::moving("person", [range + 2.0, 0.0], 0.25, [-1.0, 0.0]).unwrap(),
-        ])
-        .unwrap();
-        let mut lidar = noisy_lidar(seed);
-        let mut tracker = Tracker::new(TrackerConfig::default()).unwrap();
-        let mut moving_from = None;
-        for s in 0..40 {
-            let t = s as f64 * 0.1;
-            let pose = [0.0, 0.0, 0.0];
-            let ranges = lidar.scan(&world, pose, t).to_vec();
-            let tracks = tracker.update(&scan_of(&lidar, &ranges), pose, t).unwrap();
-            let person = track_near(tracks, [range + 2.0 - t, 0.0]);
-            if moving_from.is_none() && person.is_some_and(|p| p.moving) {
-                moving_from = Some(t);
-            }
-            let post = track_near(tracks, [0.5, range - 0.2]);
-            assert!(!post.is_some_and(|p| p.moving), "t {t}: {post:?}");
-        }
+        let start = [range + 2.0, 0.0];
+        let moving_from =
+            person_moving_from(start, [-1.0, 0.0], [0.5, range - 0.2], [0.0, 0.0], seed);
         // the near side comes within range at 1.75 s
         delays.push(moving_from.expect("the walker is never moving") - 1.75);
     }
