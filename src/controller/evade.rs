@@ -78,6 +78,9 @@ pub(crate) fn evade_target(
 
 /// The escape manoeuvres are followed this long \[s\] ([`plan_escape`]).
 pub const ESCAPE_HORIZON: f64 = 3.0;
+/// ... and then this long \[s\] more, the robot keeping its last velocity (the closest
+/// approach of each mover, in closed form).
+pub const ESCAPE_TAIL: f64 = 5.0;
 /// ... at this time step \[s\].
 const ESCAPE_STEP: f64 = 0.1;
 /// Directions of the escape manoeuvres' acceleration, evenly spaced.
@@ -151,10 +154,49 @@ fn least_clearance(
             };
         }
         if least < floor {
-            break;
+            return Outlook { least, touch: None };
         }
     }
-    Outlook { least, touch: None }
+    // beyond the horizon, the robot keeping its last velocity (at rest after braking) for
+    // ESCAPE_TAIL more: the closest approach of each mover (one walking faster than the
+    // robot flees catches it up later)
+    let t_end = steps as f64 * ESCAPE_STEP;
+    let mut first: Option<f64> = None;
+    for m in movers {
+        let w = [v[0] - m.velocity[0], v[1] - m.velocity[1]];
+        let w2 = w[0] * w[0] + w[1] * w[1];
+        if w2 <= 0.0 {
+            continue;
+        }
+        let mc = [
+            m.center[0] + m.velocity[0] * t_end,
+            m.center[1] + m.velocity[1] * t_end,
+        ];
+        for c in circles {
+            let d = [p[0] + c.center[0] - mc[0], p[1] + c.center[1] - mc[1]];
+            let half_b = d[0] * w[0] + d[1] * w[1];
+            let s = (-half_b / w2).clamp(0.0, ESCAPE_TAIL);
+            let (dx, dy) = (d[0] + w[0] * s, d[1] + w[1] * s);
+            // (finite and small: plain square roots)
+            least = least.min((dx * dx + dy * dy).sqrt() - c.radius - m.radius);
+            // the first time within `touch`: |d + w s| = the radii + touch
+            let rr = c.radius + m.radius + touch;
+            let c0 = d[0] * d[0] + d[1] * d[1] - rr * rr;
+            let disc = half_b * half_b - w2 * c0;
+            let s_in = if c0 <= 0.0 {
+                0.0
+            } else if half_b >= 0.0 || disc < 0.0 {
+                continue;
+            } else {
+                (-half_b - disc.sqrt()) / w2
+            };
+            if s_in <= ESCAPE_TAIL && touch.is_finite() {
+                first = Some(first.map_or(s_in, |f: f64| f.min(s_in)));
+            }
+        }
+    }
+    let touch = first.map(|s| (t_end + s, (v[0] * v[0] + v[1] * v[1]).sqrt()));
+    Outlook { least, touch }
 }
 
 /// An escape manoeuvre of D12 (`docs/ALGORITHM.md`, "D12"): accelerate at `a_max` along
@@ -634,5 +676,56 @@ mod tests {
         // when the cart arrived
         assert!(fastest > 0.2, "{fastest}");
         assert!(v[0].hypot(v[1]) <= REST_SPEED, "{v:?}");
+    }
+
+    #[test]
+    fn a_mover_that_catches_the_robot_up_after_the_horizon_is_counted() {
+        // the robot at v_max along +x, a person 3.5 m behind at 1.5 m/s the same way: clear
+        // for the 3 s followed step by step (1.5 m gained), touching 3.2 s later
+        let circles = jackal();
+        let m = [person([-3.5, 0.0], [1.5, 0.0])];
+        let run_on = Escape {
+            dir: [1.0, 0.0],
+            push: f64::INFINITY,
+        };
+        let o = run_on.outlook(
+            &circles,
+            &m,
+            [1.0, 0.0],
+            (0.5, 1.0),
+            (f64::NEG_INFINITY, 0.0),
+        );
+        let (t, speed) = o.touch.expect("the person catches up");
+        // gap 3.5 - 0.127 - 0.25 - 0.3 = 2.823 m closed at 0.5 m/s: 5.65 s
+        assert!(
+            (t - 5.646).abs() < 0.01 && (speed - 1.0).abs() < 1e-9,
+            "{o:?}"
+        );
+        // braking to rest is no better: the person walks into the robot at rest, sooner
+        let rest = Escape {
+            push: 0.0,
+            ..run_on
+        }
+        .outlook(
+            &circles,
+            &m,
+            [1.0, 0.0],
+            (0.5, 1.0),
+            (f64::NEG_INFINITY, 0.0),
+        );
+        assert!(
+            rest.touch.is_some_and(|(t_r, v)| t_r < t && v == 0.0),
+            "{rest:?}"
+        );
+        // a person walking slower than the robot never does
+        let slow = [person([-3.5, 0.0], [0.8, 0.0])];
+        let o = run_on.outlook(
+            &circles,
+            &slow,
+            [1.0, 0.0],
+            (0.5, 1.0),
+            (f64::NEG_INFINITY, 0.0),
+        );
+        assert_eq!(o.touch, None, "{o:?}");
     }
 }
