@@ -33,26 +33,13 @@ pub(crate) fn evade_target(
             continue;
         }
         // the first contact of the mover's disc with a circle, within the horizon
-        let mut t_c = f64::INFINITY;
-        for c in circles {
-            let p = [m.center[0] - c.center[0], m.center[1] - c.center[1]];
-            let rr = c.radius + m.radius + d_s;
-            let c0 = p[0] * p[0] + p[1] * p[1] - rr * rr;
-            let half_b = p[0] * w[0] + p[1] * w[1];
-            let t = if c0 <= 0.0 {
-                0.0
-            } else if half_b >= 0.0 {
-                continue;
-            } else {
-                let a = speed * speed;
-                let disc = half_b * half_b - a * c0;
-                if disc < 0.0 {
-                    continue;
-                }
-                (-half_b - disc.sqrt()) / a
-            };
-            t_c = t_c.min(t);
-        }
+        let t_c = circles
+            .iter()
+            .filter_map(|c| {
+                let p = [m.center[0] - c.center[0], m.center[1] - c.center[1]];
+                first_within(p, w, c.radius + m.radius + d_s)
+            })
+            .fold(f64::INFINITY, f64::min);
         if t_c > EVADE_HORIZON || first.is_some_and(|(t, _)| t <= t_c) {
             continue;
         }
@@ -76,6 +63,20 @@ pub(crate) fn evade_target(
     first.map(|(_, target)| target)
 }
 
+/// The first time \[s\] (0 if already) at which a point at `d` \[m\] moving at `w` \[m/s\]
+/// comes within `rr` \[m\] of the origin; `None` if it never does.
+fn first_within(d: [f64; 2], w: [f64; 2], rr: f64) -> Option<f64> {
+    let c0 = d[0] * d[0] + d[1] * d[1] - rr * rr;
+    if c0 <= 0.0 {
+        return Some(0.0);
+    }
+    let half_b = d[0] * w[0] + d[1] * w[1];
+    let a = w[0] * w[0] + w[1] * w[1];
+    let disc = half_b * half_b - a * c0;
+    // (a > 0 here: half_b < 0)
+    (half_b < 0.0 && disc >= 0.0).then(|| (-half_b - disc.sqrt()) / a)
+}
+
 /// The escape manoeuvres are followed this long \[s\] ([`plan_escape`]).
 pub const ESCAPE_HORIZON: f64 = 3.0;
 /// ... and then this long \[s\] more, the robot keeping its last velocity (the closest
@@ -89,11 +90,11 @@ const ESCAPE_DIRECTIONS: usize = 36;
 /// end of the horizon).
 const ESCAPE_PUSH: [f64; 6] = [0.3, 0.6, 1.0, 1.5, 2.0, f64::INFINITY];
 
-/// A robot slower than this \[m/s\] is at rest when a mover touches it (passive safety, the
-/// ranking of [`plan_escape`] when every manoeuvre meets a mover).
+/// A robot slower than this \[m/s\] is at rest when a mover touches it (passive safety in
+/// [`plan_escape`]).
 pub const REST_SPEED: f64 = 0.05;
 
-/// What a motion meets over [`ESCAPE_HORIZON`] ([`least_clearance`]).
+/// What a motion meets over [`ESCAPE_HORIZON`] and [`ESCAPE_TAIL`] ([`least_clearance`]).
 #[derive(Debug, Clone, Copy, PartialEq)]
 struct Outlook {
     /// The least clearance \[m\] up to where the following stopped.
@@ -161,7 +162,7 @@ fn least_clearance(
     // ESCAPE_TAIL more: the closest approach of each mover (one walking faster than the
     // robot flees catches it up later)
     let t_end = steps as f64 * ESCAPE_STEP;
-    let mut first: Option<f64> = None;
+    let mut first = f64::INFINITY;
     for m in movers {
         let w = [v[0] - m.velocity[0], v[1] - m.velocity[1]];
         let w2 = w[0] * w[0] + w[1] * w[1];
@@ -177,25 +178,15 @@ fn least_clearance(
             let half_b = d[0] * w[0] + d[1] * w[1];
             let s = (-half_b / w2).clamp(0.0, ESCAPE_TAIL);
             let (dx, dy) = (d[0] + w[0] * s, d[1] + w[1] * s);
-            // (finite and small: plain square roots)
+            // (finite and small: a plain square root)
             least = least.min((dx * dx + dy * dy).sqrt() - c.radius - m.radius);
-            // the first time within `touch`: |d + w s| = the radii + touch
-            let rr = c.radius + m.radius + touch;
-            let c0 = d[0] * d[0] + d[1] * d[1] - rr * rr;
-            let disc = half_b * half_b - w2 * c0;
-            let s_in = if c0 <= 0.0 {
-                0.0
-            } else if half_b >= 0.0 || disc < 0.0 {
-                continue;
-            } else {
-                (-half_b - disc.sqrt()) / w2
-            };
-            if s_in <= ESCAPE_TAIL && touch.is_finite() {
-                first = Some(first.map_or(s_in, |f: f64| f.min(s_in)));
+            if touch.is_finite() {
+                let rr = c.radius + m.radius + touch;
+                first = first.min(first_within(d, w, rr).unwrap_or(f64::INFINITY));
             }
         }
     }
-    let touch = first.map(|s| (t_end + s, (v[0] * v[0] + v[1] * v[1]).sqrt()));
+    let touch = (first <= ESCAPE_TAIL).then(|| (t_end + first, (v[0] * v[0] + v[1] * v[1]).sqrt()));
     Outlook { least, touch }
 }
 
@@ -408,26 +399,27 @@ pub(crate) fn plan_escape(
         consider(rest, -2.0);
     }
     let choice = best.and_then(|(c, _, e)| (c > held).then_some(e));
-    // passive safety: the choice while braking after one cycle more of it is still in time
-    let (now, deferred) = match choice {
-        Some(e) => (
-            e.outlook(circles, movers, v0, limits, (all.0, 0.0)),
-            Escape {
-                push: e.push.min(ESCAPE_STEP),
-                ..e
-            }
-            .outlook(circles, movers, v0, limits, (all.0, 0.0)),
-        ),
-        None => (
-            held_for(f64::INFINITY, all.0, 0.0),
-            held_for(ESCAPE_STEP, all.0, 0.0),
-        ),
-    };
-    if now.passive() || deferred.passive() || choice == Some(rest) {
+    if choice == Some(rest) {
         return choice;
     }
-    let braking = rest.outlook(circles, movers, v0, limits, (all.0, 0.0));
-    if braking.passive() {
+    // passive safety: the choice stands while braking after one cycle more of it is still in
+    // time (or it touches no mover while moving)
+    let look = |e: Escape| e.outlook(circles, movers, v0, limits, (all.0, 0.0));
+    let in_time = match choice {
+        Some(e) => {
+            look(e).passive()
+                || look(Escape {
+                    push: e.push.min(ESCAPE_STEP),
+                    ..e
+                })
+                .passive()
+        }
+        None => {
+            held_for(f64::INFINITY, all.0, 0.0).passive()
+                || held_for(ESCAPE_STEP, all.0, 0.0).passive()
+        }
+    };
+    if !in_time && look(rest).passive() {
         Some(rest)
     } else {
         choice
@@ -681,51 +673,43 @@ mod tests {
     #[test]
     fn a_mover_that_catches_the_robot_up_after_the_horizon_is_counted() {
         // the robot at v_max along +x, a person 3.5 m behind at 1.5 m/s the same way: clear
-        // for the 3 s followed step by step (1.5 m gained), touching 3.2 s later
+        // for the 3 s followed step by step (1.5 m gained), touching 2.65 s after them
         let circles = jackal();
-        let m = [person([-3.5, 0.0], [1.5, 0.0])];
         let run_on = Escape {
             dir: [1.0, 0.0],
             push: f64::INFINITY,
         };
-        let o = run_on.outlook(
-            &circles,
-            &m,
-            [1.0, 0.0],
-            (0.5, 1.0),
-            (f64::NEG_INFINITY, 0.0),
-        );
+        let look = |e: Escape, m: &[Mover]| {
+            e.outlook(
+                &circles,
+                m,
+                [1.0, 0.0],
+                (0.5, 1.0),
+                (f64::NEG_INFINITY, 0.0),
+            )
+        };
+        let m = [person([-3.5, 0.0], [1.5, 0.0])];
+        let o = look(run_on, &m);
         let (t, speed) = o.touch.expect("the person catches up");
-        // gap 3.5 - 0.127 - 0.25 - 0.3 = 2.823 m closed at 0.5 m/s: 5.65 s
+        // the back circle 1.873 m from the person at 3 s, 0.55 m at the touch, 0.5 m/s closing
         assert!(
             (t - 5.646).abs() < 0.01 && (speed - 1.0).abs() < 1e-9,
             "{o:?}"
         );
         // braking to rest is no better: the person walks into the robot at rest, sooner
-        let rest = Escape {
-            push: 0.0,
-            ..run_on
-        }
-        .outlook(
-            &circles,
+        let rest = look(
+            Escape {
+                push: 0.0,
+                ..run_on
+            },
             &m,
-            [1.0, 0.0],
-            (0.5, 1.0),
-            (f64::NEG_INFINITY, 0.0),
         );
         assert!(
             rest.touch.is_some_and(|(t_r, v)| t_r < t && v == 0.0),
             "{rest:?}"
         );
         // a person walking slower than the robot never does
-        let slow = [person([-3.5, 0.0], [0.8, 0.0])];
-        let o = run_on.outlook(
-            &circles,
-            &slow,
-            [1.0, 0.0],
-            (0.5, 1.0),
-            (f64::NEG_INFINITY, 0.0),
-        );
+        let o = look(run_on, &[person([-3.5, 0.0], [0.8, 0.0])]);
         assert_eq!(o.touch, None, "{o:?}");
     }
 }
