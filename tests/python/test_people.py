@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import json
+import math
 import subprocess
 import sys
 from pathlib import Path
@@ -115,12 +116,31 @@ def test_a_way_out_is_a_manoeuvre_that_keeps_off_the_person_and_the_walls() -> N
     assert way_out(at_rest, JACKAL, wide, no_walls, 0.5, 1.0)
 
 
+def test_an_arm_robot_too_wide_to_let_a_walker_by_has_a_way_out_by_turning() -> None:
+    # the arm robot (1.35 m wide) in a 2.5 m corridor, a person 4 m ahead on its line walking
+    # at it at 1 m/s, v_max 0.5 m/s (it cannot back away for ever): with the heading held no
+    # step aside fits beside the person; turned by a quarter, its arms along the corridor, it
+    # does (0.78 m across)
+    d = people_scenario_dict("head-on", "arm", 0)
+    arm = np.asarray(Scenario.from_dict(d, source="t").footprint().circle_array())
+    at_rest = np.zeros(7)
+    walls = np.array([[-20.0, 1.25, 20.0, 1.25], [-20.0, -1.25, 20.0, -1.25]])
+    ahead = {"center": [4.0, 0.0], "velocity": [-1.0, 0.0], "radius": 0.3}
+    turning = (math.radians(60.0), math.radians(60.0))
+    assert not way_out(at_rest, arm, ahead, walls, 0.5, 0.5)
+    assert way_out(at_rest, arm, ahead, walls, 0.5, 0.5, turning=turning)
+    # from 1.5 m the quarter turn (2.5 s at 60 deg/s^2 and 60 deg/s) comes too late
+    near = {**ahead, "center": [1.5, 0.0]}
+    assert not way_out(at_rest, arm, near, walls, 0.5, 0.5, turning=turning)
+
+
 def test_failures_are_checked_for_a_way_out_from_the_persons_first_sight() -> None:
-    # the arm robot (1.35 m wide, heading held) cannot let a blind walker by in the 2.5 m
-    # corridor; the Jackal-like robot without prediction is walked into head-on, but a
-    # step aside from first sight would have kept it clear; a social walker is not checked
+    # the arm robot (1.35 m wide) can let a blind walker by in the 2.5 m corridor only by
+    # turning its arms along it, which a manoeuvre from first sight would have done; the
+    # Jackal-like robot without prediction is walked into head-on, but a step aside from first
+    # sight would have kept it clear; a social walker is not checked
     arm = run_episode(("head-on", "arm", 0, True, True))
-    assert arm["outcome"] == "collided" and arm["way_out"] is False
+    assert arm["outcome"] == "collided" and arm["way_out"] is True
     jackal = run_episode(("head-on", "jackal", 0, False, True))
     assert jackal["outcome"] == "collided" and jackal["way_out"] is True
     social = run_episode(("head-on-social", "arm", 0, True, True))
