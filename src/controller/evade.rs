@@ -94,6 +94,43 @@ const ESCAPE_PUSH: [f64; 6] = [0.3, 0.6, 1.0, 1.5, 2.0, f64::INFINITY];
 /// [`plan_escape`]).
 pub const REST_SPEED: f64 = 0.05;
 
+/// Turns of the heading \[rad\] an escape may make with its push, tried when no manoeuvre with
+/// the heading held keeps the capped clearance (a footprint that fits beside a person only
+/// turned: the arm robot in a corridor), the smallest first.
+const ESCAPE_TURNS: [f64; 6] = [
+    std::f64::consts::FRAC_PI_6,
+    -std::f64::consts::FRAC_PI_6,
+    std::f64::consts::FRAC_PI_3,
+    -std::f64::consts::FRAC_PI_3,
+    std::f64::consts::FRAC_PI_2,
+    -std::f64::consts::FRAC_PI_2,
+];
+/// A turn with less than this \[rad\] still to make is done.
+const TURN_DONE: f64 = 0.01;
+
+/// How the base turns (D12's escape may turn the heading): its turn rate now \[rad/s\] and its
+/// limits.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub(crate) struct Turning {
+    /// The base's turn rate now \[rad/s\].
+    pub omega0: f64,
+    /// Largest rotational acceleration \[rad/s^2\].
+    pub alpha_max: f64,
+    /// Largest turn rate \[rad/s\].
+    pub omega_max: f64,
+}
+
+impl Turning {
+    /// The turn rate \[rad/s\] to command with `rest` \[rad\] of a turn still to make: the
+    /// fastest from which braking at `alpha_max` still stops there, at most `omega_max`.
+    fn rate(&self, rest: f64) -> f64 {
+        (2.0 * self.alpha_max * rest.abs())
+            .sqrt()
+            .min(self.omega_max)
+            .copysign(rest)
+    }
+}
+
 /// What a motion meets over [`ESCAPE_HORIZON`] and [`ESCAPE_TAIL`] ([`least_clearance`]).
 #[derive(Debug, Clone, Copy, PartialEq)]
 struct Outlook {
@@ -112,21 +149,34 @@ impl Outlook {
     }
 }
 
-/// What the footprint (translated, heading held) meets of the movers' discs (each keeping its
-/// velocity) at the steps of [`ESCAPE_HORIZON`], along a motion whose velocity starts at `v0`
-/// and becomes `next(t, v)` at the step that ends at `t`: the least clearance, and where it
-/// first falls below `touch`; it stops there, or once it falls below `floor`.
+/// At most this many circles are turned with the heading in [`least_clearance`] (a longer
+/// footprint escapes heading held).
+const TURNED_CIRCLES: usize = 16;
+
+/// What the footprint (translated; heading held, or turned by `turn` as the base can) meets of
+/// the movers' discs (each keeping its velocity) at the steps of [`ESCAPE_HORIZON`], along a
+/// motion whose velocity starts at `v0` and becomes `next(t, v)` at the step that ends at `t`:
+/// the least clearance, and where it first falls below `touch`; it stops there, or once it
+/// falls below `floor`.
 fn least_clearance(
     circles: &[Circle],
     movers: &[Mover],
     v0: [f64; 2],
     mut next: impl FnMut(f64, [f64; 2]) -> [f64; 2],
-    floor: f64,
-    touch: f64,
+    (floor, touch): (f64, f64),
+    turn: Option<(f64, Turning)>,
 ) -> Outlook {
     let (mut p, mut v) = ([0.0f64; 2], v0);
     let mut least = f64::INFINITY;
     let steps = (ESCAPE_HORIZON / ESCAPE_STEP).round() as usize;
+    // the circles turned with the heading (phi, at rate w)
+    let mut turned = [Circle {
+        center: [0.0; 2],
+        radius: 0.0,
+    }; TURNED_CIRCLES];
+    let turn = turn.filter(|_| circles.len() <= TURNED_CIRCLES);
+    let n = circles.len().min(TURNED_CIRCLES);
+    let (mut phi, mut w) = (0.0f64, turn.map_or(0.0, |(_, tu)| tu.omega0));
     for k in 1..=steps {
         let t = k as f64 * ESCAPE_STEP;
         let v1 = next(t, v);
@@ -135,12 +185,31 @@ fn least_clearance(
             p[1] + 0.5 * (v[1] + v1[1]) * ESCAPE_STEP,
         ];
         v = v1;
+        if let Some((target, tu)) = turn {
+            let dw = tu.alpha_max * ESCAPE_STEP;
+            let w1 = w + (tu.rate(target - phi) - w).clamp(-dw, dw);
+            phi += 0.5 * (w + w1) * ESCAPE_STEP;
+            w = w1;
+            let (sn, cs) = phi.sin_cos();
+            for (r, c) in turned.iter_mut().zip(circles) {
+                r.center = [
+                    cs * c.center[0] - sn * c.center[1],
+                    sn * c.center[0] + cs * c.center[1],
+                ];
+                r.radius = c.radius;
+            }
+        }
+        let shape: &[Circle] = if turn.is_some() {
+            &turned[..n]
+        } else {
+            circles
+        };
         for m in movers {
             let mc = [
                 m.center[0] + m.velocity[0] * t,
                 m.center[1] + m.velocity[1] * t,
             ];
-            for c in circles {
+            for c in shape {
                 // (finite and small: a plain square root)
                 let (dx, dy) = (p[0] + c.center[0] - mc[0], p[1] + c.center[1] - mc[1]);
                 least = least.min((dx * dx + dy * dy).sqrt() - c.radius - m.radius);
@@ -163,6 +232,11 @@ fn least_clearance(
     // robot flees catches it up later)
     let t_end = steps as f64 * ESCAPE_STEP;
     let mut first = f64::INFINITY;
+    let shape: &[Circle] = if turn.is_some() {
+        &turned[..n]
+    } else {
+        circles
+    };
     for m in movers {
         let w = [v[0] - m.velocity[0], v[1] - m.velocity[1]];
         let w2 = w[0] * w[0] + w[1] * w[1];
@@ -173,7 +247,7 @@ fn least_clearance(
             m.center[0] + m.velocity[0] * t_end,
             m.center[1] + m.velocity[1] * t_end,
         ];
-        for c in circles {
+        for c in shape {
             let d = [p[0] + c.center[0] - mc[0], p[1] + c.center[1] - mc[1]];
             let half_b = d[0] * w[0] + d[1] * w[1];
             let s = (-half_b / w2).clamp(0.0, ESCAPE_TAIL);
@@ -191,14 +265,16 @@ fn least_clearance(
 }
 
 /// An escape manoeuvre of D12 (`docs/ALGORITHM.md`, "D12"): accelerate at `a_max` along
-/// `dir` for `push` seconds more (speed at most `v_max`), then brake to rest and stay, heading
-/// held.
+/// `dir` for `push` seconds more (speed at most `v_max`), then brake to rest and stay; the
+/// heading held, or turned by `turn` as fast as the base can and then held.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Escape {
     /// Unit direction of the acceleration, robot frame of the cycle it was planned in.
     pub dir: [f64; 2],
     /// Acceleration still to come \[s\] (0: braking to rest).
     pub push: f64,
+    /// The turn of the heading still to make \[rad\] (0: heading held).
+    pub turn: f64,
 }
 
 impl Escape {
@@ -226,31 +302,52 @@ impl Escape {
         [v0[0] + s * d[0], v0[1] + s * d[1]]
     }
 
+    /// The turn rate to command \[rad/s\] for the base `turning` ([`Turning`]): 0 with the
+    /// heading held; else the fastest that can still stop at the turn (the dynamic window
+    /// steps towards it).
+    pub(crate) fn turn_rate(&self, turning: &Turning) -> f64 {
+        if self.turn == 0.0 {
+            0.0
+        } else {
+            turning.rate(self.turn)
+        }
+    }
+
     /// The same manoeuvre one cycle of `dt` \[s\] on, turned into the frame of a base that
-    /// turned by `turn` \[rad\] in it.
+    /// turned by `turn` \[rad\] in it (and that much less of its own turn still to make; done
+    /// within [`TURN_DONE`] or once passed).
     pub fn advanced(&self, dt: f64, turn: f64) -> Escape {
         let (s, c) = turn.sin_cos();
+        let rest = self.turn - turn;
         Escape {
             dir: [
                 c * self.dir[0] + s * self.dir[1],
                 -s * self.dir[0] + c * self.dir[1],
             ],
             push: (self.push - dt).max(0.0),
+            turn: if self.turn == 0.0 || rest.abs() < TURN_DONE || rest * self.turn < 0.0 {
+                0.0
+            } else {
+                rest
+            },
         }
     }
 
-    /// What it meets of the movers, starting from `v0` ([`least_clearance`]).
+    /// What it meets of the movers, starting from `v0` (and, turning, from the base's turn
+    /// rate: [`least_clearance`]).
     fn outlook(
         &self,
         circles: &[Circle],
         movers: &[Mover],
         v0: [f64; 2],
         (a_max, v_max): (f64, f64),
-        (floor, touch): (f64, f64),
+        bounds: (f64, f64),
+        turning: Option<Turning>,
     ) -> Outlook {
         let dv = a_max * ESCAPE_STEP;
         let dir = self.dir;
         let push = self.push;
+        let turn = turning.filter(|_| self.turn != 0.0).map(|t| (self.turn, t));
         least_clearance(
             circles,
             movers,
@@ -269,8 +366,8 @@ impl Escape {
                     step_towards(v, [0.0, 0.0], dv)
                 }
             },
-            floor,
-            touch,
+            bounds,
+            turn,
         )
     }
 }
@@ -295,6 +392,9 @@ fn step_towards(v: [f64; 2], target: [f64; 2], dv: f64) -> [f64; 2] {
 /// accelerate in one of [`ESCAPE_DIRECTIONS`] directions for [`ESCAPE_PUSH`] and then brake
 /// ([`Escape`]), the one that keeps the most clearance, counted up to `2 d_s` (beyond that,
 /// the one that turns the least from `u`'s way), or `u` itself (`None`) when none keeps more.
+/// With `turning` (the base's turn rate and limits), when no manoeuvre with the heading held
+/// keeps `2 d_s`, the same manoeuvres turning the heading by one of [`ESCAPE_TURNS`] too (a
+/// footprint that fits beside a person only turned), kept only if they do better.
 /// Passive safety: when that motion would touch a mover while the robot still moves, and one
 /// cycle more of it would leave braking too late to be at rest by the touch, braking to rest
 /// now, if that is in time.
@@ -307,6 +407,7 @@ pub(crate) fn plan_escape(
     u: [f64; 2],
     a_max: f64,
     v_max: f64,
+    turning: Option<Turning>,
     current: Option<Escape>,
 ) -> Option<Escape> {
     let dv = a_max * ESCAPE_STEP;
@@ -321,8 +422,8 @@ pub(crate) fn plan_escape(
                 let target = if t <= hold + 1e-9 { u } else { [0.0, 0.0] };
                 step_towards(v, target, dv)
             },
-            floor,
-            touch,
+            (floor, touch),
+            None,
         )
     };
     let held = held_for(f64::INFINITY, all.0, all.1).least;
@@ -331,7 +432,10 @@ pub(crate) fn plan_escape(
     }
     let limits = (a_max, v_max);
     if let Some(e) = current {
-        if e.outlook(circles, movers, v0, limits, (d_s, all.1)).least >= d_s {
+        if e.outlook(circles, movers, v0, limits, (d_s, all.1), turning)
+            .least
+            >= d_s
+        {
             return Some(e);
         }
     }
@@ -350,7 +454,7 @@ pub(crate) fn plan_escape(
     let mut consider = |e: Escape, tie: f64| {
         let floor = best.map_or(f64::NEG_INFINITY, |(c, _, _)| c.min(cap));
         let c = e
-            .outlook(circles, movers, v0, limits, (floor, all.1))
+            .outlook(circles, movers, v0, limits, (floor, all.1), turning)
             .least
             .min(cap);
         let better = match best {
@@ -363,30 +467,45 @@ pub(crate) fn plan_escape(
         c >= cap
     };
     // the directions nearest `want` first (in order of the tie score: the first to keep the
-    // capped clearance wins, and the search ends there); braking to rest last
+    // capped clearance wins, and the search ends there), with the heading held, then (when
+    // the base may turn and none of those did) each turn, the smallest first, ranked below
+    // them on ties; braking to rest last
     let n = ESCAPE_DIRECTIONS as i64;
     let spacing = std::f64::consts::TAU / ESCAPE_DIRECTIONS as f64;
     let a0 = want[1].atan2(want[0]);
     let i0 = (a0 / spacing).round() as i64;
     let f = a0 / spacing - i0 as f64;
+    let turns = if turning.is_some() {
+        &ESCAPE_TURNS[..]
+    } else {
+        &[]
+    };
     let mut done = false;
-    'search: for k in 0..=n / 2 {
-        let pair = if f >= 0.0 {
-            [i0 + k, i0 - k]
+    'search: for (r, &turn) in std::iter::once(&0.0).chain(turns).enumerate() {
+        // held: 0; turns: -3 rank - 1 (below braking's -2), rank 1 for the smallest turn
+        let below = if r == 0 {
+            0.0
         } else {
-            [i0 - k, i0 + k]
+            -3.0 * r.div_ceil(2) as f64 - 1.0
         };
-        for (j, &i) in pair.iter().enumerate() {
-            if (k == 0 || 2 * k == n) && j == 1 {
-                continue;
-            }
-            let th = i.rem_euclid(n) as f64 * spacing;
-            let dir = [th.cos(), th.sin()];
-            let tie = dir[0] * want[0] + dir[1] * want[1];
-            for &push in &ESCAPE_PUSH {
-                if consider(Escape { dir, push }, tie) {
-                    done = true;
-                    break 'search;
+        for k in 0..=n / 2 {
+            let pair = if f >= 0.0 {
+                [i0 + k, i0 - k]
+            } else {
+                [i0 - k, i0 + k]
+            };
+            for (j, &i) in pair.iter().enumerate() {
+                if (k == 0 || 2 * k == n) && j == 1 {
+                    continue;
+                }
+                let th = i.rem_euclid(n) as f64 * spacing;
+                let dir = [th.cos(), th.sin()];
+                let tie = dir[0] * want[0] + dir[1] * want[1] + below;
+                for &push in &ESCAPE_PUSH {
+                    if consider(Escape { dir, push, turn }, tie) {
+                        done = true;
+                        break 'search;
+                    }
                 }
             }
         }
@@ -394,6 +513,7 @@ pub(crate) fn plan_escape(
     let rest = Escape {
         dir: want,
         push: 0.0,
+        turn: 0.0,
     };
     if !done {
         consider(rest, -2.0);
@@ -404,7 +524,7 @@ pub(crate) fn plan_escape(
     }
     // passive safety: the choice stands while braking after one cycle more of it is still in
     // time (or it touches no mover while moving)
-    let look = |e: Escape| e.outlook(circles, movers, v0, limits, (all.0, 0.0));
+    let look = |e: Escape| e.outlook(circles, movers, v0, limits, (all.0, 0.0), turning);
     let in_time = match choice {
         Some(e) => {
             look(e).passive()
@@ -429,6 +549,7 @@ pub(crate) fn plan_escape(
 #[cfg(test)]
 mod tests {
     use super::*;
+    use std::f64::consts::FRAC_1_SQRT_2;
 
     fn jackal() -> Vec<Circle> {
         vec![
@@ -519,6 +640,7 @@ mod tests {
             0.5,
             1.0,
             None,
+            None,
         );
         assert_eq!(e, None);
     }
@@ -532,22 +654,23 @@ mod tests {
         let m = [person([1.1, -2.5], [0.0, 1.5])];
         let (v0, u) = ([1.0, 0.0], [1.0, 0.0]);
         let limits = (0.5, 1.0);
-        let e = plan_escape(&circles, &m, 0.1, v0, u, 0.5, 1.0, None).expect("an escape");
+        let e = plan_escape(&circles, &m, 0.1, v0, u, 0.5, 1.0, None, None).expect("an escape");
         let all = (f64::NEG_INFINITY, f64::NEG_INFINITY);
-        let kept = e.outlook(&circles, &m, v0, limits, all).least;
+        let kept = e.outlook(&circles, &m, v0, limits, all, None).least;
         let brake = Escape {
             dir: [1.0, 0.0],
             push: 0.0,
+            turn: 0.0,
         }
-        .outlook(&circles, &m, v0, limits, all)
+        .outlook(&circles, &m, v0, limits, all, None)
         .least;
         let held = least_clearance(
             &circles,
             &m,
             v0,
             |_, v| step_towards(v, u, 0.5 * ESCAPE_STEP),
-            all.0,
-            all.1,
+            all,
+            None,
         )
         .least;
         assert!(brake < 0.0 && held < 0.0, "{brake} {held}");
@@ -569,6 +692,7 @@ mod tests {
         let side = Escape {
             dir: [0.0, 1.0],
             push: 1.0,
+            turn: 0.0,
         };
         // at v_max, straight ahead: the step across, back to v_max (not the velocity held)
         let w = side.command([1.0, 0.0], 1.0, 0.05);
@@ -592,15 +716,37 @@ mod tests {
     fn the_escape_under_way_is_kept_while_it_keeps_clear_and_ends_at_rest() {
         let circles = jackal();
         let m = [person([1.1, -2.5], [0.0, 1.5])];
-        let e = plan_escape(&circles, &m, 0.1, [1.0, 0.0], [1.0, 0.0], 0.5, 1.0, None).unwrap();
+        let e = plan_escape(
+            &circles,
+            &m,
+            0.1,
+            [1.0, 0.0],
+            [1.0, 0.0],
+            0.5,
+            1.0,
+            None,
+            None,
+        )
+        .unwrap();
         // an escape under way that still keeps d_s is kept as it is
         let other = Escape {
             dir: [0.0, 1.0],
             push: 0.2,
+            turn: 0.0,
         };
         let far = [person([1.1, -20.0], [0.0, 1.5])];
         assert_eq!(
-            plan_escape(&circles, &m, 0.1, [1.0, 0.0], [1.0, 0.0], 0.5, 1.0, Some(e)),
+            plan_escape(
+                &circles,
+                &m,
+                0.1,
+                [1.0, 0.0],
+                [1.0, 0.0],
+                0.5,
+                1.0,
+                None,
+                Some(e)
+            ),
             Some(e)
         );
         // (with nothing near, no escape at all)
@@ -613,6 +759,7 @@ mod tests {
                 [1.0, 0.0],
                 0.5,
                 1.0,
+                None,
                 Some(other)
             ),
             None
@@ -643,7 +790,7 @@ mod tests {
                     velocity: [2.0, 0.0],
                     radius: 1.0,
                 }];
-                current = plan_escape(&circles, &m, 0.1, v, u, 0.5, 1.0, current);
+                current = plan_escape(&circles, &m, 0.1, v, u, 0.5, 1.0, None, current);
                 let cmd = current.map_or(u, |e| e.command(v, 1.0, dv));
                 let v1 = step_towards(v, cmd, dv);
                 // the cart, in the frame of the robot moved on
@@ -678,6 +825,7 @@ mod tests {
         let run_on = Escape {
             dir: [1.0, 0.0],
             push: f64::INFINITY,
+            turn: 0.0,
         };
         let look = |e: Escape, m: &[Mover]| {
             e.outlook(
@@ -686,6 +834,7 @@ mod tests {
                 [1.0, 0.0],
                 (0.5, 1.0),
                 (f64::NEG_INFINITY, 0.0),
+                None,
             )
         };
         let m = [person([-3.5, 0.0], [1.5, 0.0])];
@@ -711,5 +860,48 @@ mod tests {
         // a person walking slower than the robot never does
         let o = look(run_on, &[person([-3.5, 0.0], [0.8, 0.0])]);
         assert_eq!(o.touch, None, "{o:?}");
+    }
+
+    #[test]
+    fn a_robot_that_fits_beside_a_person_only_turned_turns() {
+        // the arm robot (body 0.35 m, arms at 45 deg: 1.35 m wide, 0.78 m long) at 1 m/s,
+        // a person 3 m ahead, 0.2 m to the left, walking at it at 1 m/s: heading held, no
+        // manoeuvre keeps 2 d_s; turned, the arms come along the way and it keeps more
+        let arm = |y: f64| Circle::new([0.25 * FRAC_1_SQRT_2, y], 0.25).unwrap();
+        let circles = vec![
+            Circle::new([0.0, 0.0], 0.35).unwrap(),
+            arm(0.25 + 0.25 * FRAC_1_SQRT_2),
+            arm(-0.25 - 0.25 * FRAC_1_SQRT_2),
+        ];
+        let m = [person([3.0, 0.2], [-1.0, 0.0])];
+        let (v0, u) = ([1.0, 0.0], [1.0, 0.0]);
+        let turning = Turning {
+            omega0: 0.0,
+            alpha_max: 60f64.to_radians(),
+            omega_max: 60f64.to_radians(),
+        };
+        let all = (f64::NEG_INFINITY, f64::NEG_INFINITY);
+        let held = plan_escape(&circles, &m, 0.1, v0, u, 0.5, 1.0, None, None).unwrap();
+        let turned = plan_escape(&circles, &m, 0.1, v0, u, 0.5, 1.0, Some(turning), None).unwrap();
+        let least = |e: Escape| {
+            e.outlook(&circles, &m, v0, (0.5, 1.0), all, Some(turning))
+                .least
+        };
+        assert_eq!(held.turn, 0.0);
+        assert!(least(held) < 0.2, "{held:?}: {}", least(held));
+        assert!(turned.turn != 0.0, "{turned:?}");
+        assert!(
+            least(turned) > least(held) + 0.05,
+            "{} {}",
+            least(turned),
+            least(held)
+        );
+        // its first command turns towards it, as fast as the base may start
+        let w = turned.turn_rate(&turning);
+        assert!(w * turned.turn > 0.0 && w.abs() <= turning.omega_max, "{w}");
+        // a cycle on, the turn made is that much less still to make; past it, done
+        let a = turned.advanced(0.1, 0.1 * turned.turn.signum());
+        assert!((a.turn - (turned.turn - 0.1 * turned.turn.signum())).abs() < 1e-12);
+        assert_eq!(turned.advanced(0.1, 2.0 * turned.turn).turn, 0.0);
     }
 }

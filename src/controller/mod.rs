@@ -502,7 +502,12 @@ impl Controller {
         let mut u = [cmd.vx, cmd.vy, cmd.omega];
         if self.params.active_departures().evade && !self.governor.movers().is_empty() {
             // D12's escape: a translation that would meet a mover is replaced by a manoeuvre
-            // that does not, from the base's velocity, heading held
+            // that does not, from the base's velocity, heading held or turned
+            let turning = evade::Turning {
+                omega0: v0[2],
+                alpha_max: lim.alpha_max,
+                omega_max: self.params.omega_max,
+            };
             let plan = evade::plan_escape(
                 self.footprint.circles(),
                 self.governor.movers(),
@@ -511,12 +516,13 @@ impl Controller {
                 [u[0], u[1]],
                 lim.a_max,
                 self.params.v_max,
+                Some(turning),
                 self.escape,
             );
             self.escape = plan;
             if let Some(e) = plan {
                 let w = e.command([v0[0], v0[1]], self.params.v_max, lim.a_max * lim.dt);
-                u = [w[0], w[1], 0.0];
+                u = [w[0], w[1], e.turn_rate(&turning)];
             }
         } else {
             self.escape = None;
