@@ -558,6 +558,17 @@ mod tests {
         ]
     }
 
+    /// [`plan_escape`] with d_s 0.1 m, a_max 0.5 m/s^2, v_max 1 m/s, heading held.
+    fn plan(
+        circles: &[Circle],
+        movers: &[Mover],
+        v0: [f64; 2],
+        u: [f64; 2],
+        current: Option<Escape>,
+    ) -> Option<Escape> {
+        plan_escape(circles, movers, 0.1, v0, u, 0.5, 1.0, None, current)
+    }
+
     fn person(center: [f64; 2], velocity: [f64; 2]) -> Mover {
         Mover {
             center,
@@ -631,17 +642,7 @@ mod tests {
             person([2.0, 0.0], [1.0, 0.0]),
             person([1.0, 3.0], [1.0, 0.0]),
         ];
-        let e = plan_escape(
-            &jackal(),
-            &movers,
-            0.1,
-            [1.0, 0.0],
-            [1.0, 0.0],
-            0.5,
-            1.0,
-            None,
-            None,
-        );
+        let e = plan(&jackal(), &movers, [1.0, 0.0], [1.0, 0.0], None);
         assert_eq!(e, None);
     }
 
@@ -654,7 +655,7 @@ mod tests {
         let m = [person([1.1, -2.5], [0.0, 1.5])];
         let (v0, u) = ([1.0, 0.0], [1.0, 0.0]);
         let limits = (0.5, 1.0);
-        let e = plan_escape(&circles, &m, 0.1, v0, u, 0.5, 1.0, None, None).expect("an escape");
+        let e = plan(&circles, &m, v0, u, None).expect("an escape");
         let all = (f64::NEG_INFINITY, f64::NEG_INFINITY);
         let kept = e.outlook(&circles, &m, v0, limits, all, None).least;
         let brake = Escape {
@@ -716,18 +717,7 @@ mod tests {
     fn the_escape_under_way_is_kept_while_it_keeps_clear_and_ends_at_rest() {
         let circles = jackal();
         let m = [person([1.1, -2.5], [0.0, 1.5])];
-        let e = plan_escape(
-            &circles,
-            &m,
-            0.1,
-            [1.0, 0.0],
-            [1.0, 0.0],
-            0.5,
-            1.0,
-            None,
-            None,
-        )
-        .unwrap();
+        let e = plan(&circles, &m, [1.0, 0.0], [1.0, 0.0], None).unwrap();
         // an escape under way that still keeps d_s is kept as it is
         let other = Escape {
             dir: [0.0, 1.0],
@@ -735,33 +725,10 @@ mod tests {
             turn: 0.0,
         };
         let far = [person([1.1, -20.0], [0.0, 1.5])];
-        assert_eq!(
-            plan_escape(
-                &circles,
-                &m,
-                0.1,
-                [1.0, 0.0],
-                [1.0, 0.0],
-                0.5,
-                1.0,
-                None,
-                Some(e)
-            ),
-            Some(e)
-        );
+        assert_eq!(plan(&circles, &m, [1.0, 0.0], [1.0, 0.0], Some(e)), Some(e));
         // (with nothing near, no escape at all)
         assert_eq!(
-            plan_escape(
-                &circles,
-                &far,
-                0.1,
-                [1.0, 0.0],
-                [1.0, 0.0],
-                0.5,
-                1.0,
-                None,
-                Some(other)
-            ),
+            plan(&circles, &far, [1.0, 0.0], [1.0, 0.0], Some(other)),
             None
         );
         // a cycle on: the push shrinks, the direction turns with the base; at the end, rest
@@ -790,7 +757,7 @@ mod tests {
                     velocity: [2.0, 0.0],
                     radius: 1.0,
                 }];
-                current = plan_escape(&circles, &m, 0.1, v, u, 0.5, 1.0, None, current);
+                current = plan(&circles, &m, v, u, current);
                 let cmd = current.map_or(u, |e| e.command(v, 1.0, dv));
                 let v1 = step_towards(v, cmd, dv);
                 // the cart, in the frame of the robot moved on
@@ -881,7 +848,7 @@ mod tests {
             omega_max: 60f64.to_radians(),
         };
         let all = (f64::NEG_INFINITY, f64::NEG_INFINITY);
-        let held = plan_escape(&circles, &m, 0.1, v0, u, 0.5, 1.0, None, None).unwrap();
+        let held = plan(&circles, &m, v0, u, None).unwrap();
         let turned = plan_escape(&circles, &m, 0.1, v0, u, 0.5, 1.0, Some(turning), None).unwrap();
         let least = |e: Escape| {
             e.outlook(&circles, &m, v0, (0.5, 1.0), all, Some(turning))
