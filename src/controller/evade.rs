@@ -149,9 +149,78 @@ impl Outlook {
     }
 }
 
-/// At most this many circles are turned with the heading in [`least_clearance`] (a longer
-/// footprint escapes heading held).
+/// At most this many circles are turned with the heading ([`Sweep`]; a longer footprint
+/// escapes heading held).
 const TURNED_CIRCLES: usize = 16;
+
+/// The footprint along a motion, step by step ([`ESCAPE_STEP`]): where the origin is (robot
+/// frame of the plan), its velocity, and the circles turned with the heading.
+struct Sweep<'a> {
+    circles: &'a [Circle],
+    turned: [Circle; TURNED_CIRCLES],
+    turn: Option<(f64, Turning)>,
+    p: [f64; 2],
+    v: [f64; 2],
+    phi: f64,
+    w: f64,
+}
+
+impl<'a> Sweep<'a> {
+    /// At the origin with velocity `v0`, the heading held or turned by `turn` (from the base's
+    /// turn rate, at its limits).
+    fn new(circles: &'a [Circle], v0: [f64; 2], turn: Option<(f64, Turning)>) -> Self {
+        let turn = turn.filter(|_| circles.len() <= TURNED_CIRCLES);
+        let n = circles.len().min(TURNED_CIRCLES);
+        let mut turned = [Circle {
+            center: [0.0; 2],
+            radius: 0.0,
+        }; TURNED_CIRCLES];
+        turned[..n].copy_from_slice(&circles[..n]);
+        Sweep {
+            circles,
+            turned,
+            turn,
+            p: [0.0; 2],
+            v: v0,
+            phi: 0.0,
+            w: turn.map_or(0.0, |(_, tu)| tu.omega0),
+        }
+    }
+
+    /// One step on, the velocity becoming `v1` (the origin moves at the mean of the two); the
+    /// turn rate moves by at most `alpha_max` a second towards the fastest that still stops at
+    /// the turn.
+    fn advance(&mut self, v1: [f64; 2]) {
+        let v = self.v;
+        self.p = [
+            self.p[0] + 0.5 * (v[0] + v1[0]) * ESCAPE_STEP,
+            self.p[1] + 0.5 * (v[1] + v1[1]) * ESCAPE_STEP,
+        ];
+        self.v = v1;
+        if let Some((target, tu)) = self.turn {
+            let dw = tu.alpha_max * ESCAPE_STEP;
+            let w1 = self.w + (tu.rate(target - self.phi) - self.w).clamp(-dw, dw);
+            self.phi += 0.5 * (self.w + w1) * ESCAPE_STEP;
+            self.w = w1;
+            let (sn, cs) = self.phi.sin_cos();
+            for (r, c) in self.turned.iter_mut().zip(self.circles) {
+                r.center = [
+                    cs * c.center[0] - sn * c.center[1],
+                    sn * c.center[0] + cs * c.center[1],
+                ];
+            }
+        }
+    }
+
+    /// The footprint's circles now, about the origin (turned with the heading).
+    fn shape(&self) -> &[Circle] {
+        if self.turn.is_some() {
+            &self.turned[..self.circles.len()]
+        } else {
+            self.circles
+        }
+    }
+}
 
 /// What the footprint (translated; heading held, or turned by `turn` as the base can) meets of
 /// the movers' discs (each keeping its velocity) at the steps of [`ESCAPE_HORIZON`], along a
@@ -166,50 +235,20 @@ fn least_clearance(
     (floor, touch): (f64, f64),
     turn: Option<(f64, Turning)>,
 ) -> Outlook {
-    let (mut p, mut v) = ([0.0f64; 2], v0);
+    let mut sweep = Sweep::new(circles, v0, turn);
     let mut least = f64::INFINITY;
     let steps = (ESCAPE_HORIZON / ESCAPE_STEP).round() as usize;
-    // the circles turned with the heading (phi, at rate w)
-    let mut turned = [Circle {
-        center: [0.0; 2],
-        radius: 0.0,
-    }; TURNED_CIRCLES];
-    let turn = turn.filter(|_| circles.len() <= TURNED_CIRCLES);
-    let n = circles.len().min(TURNED_CIRCLES);
-    let (mut phi, mut w) = (0.0f64, turn.map_or(0.0, |(_, tu)| tu.omega0));
     for k in 1..=steps {
         let t = k as f64 * ESCAPE_STEP;
-        let v1 = next(t, v);
-        p = [
-            p[0] + 0.5 * (v[0] + v1[0]) * ESCAPE_STEP,
-            p[1] + 0.5 * (v[1] + v1[1]) * ESCAPE_STEP,
-        ];
-        v = v1;
-        if let Some((target, tu)) = turn {
-            let dw = tu.alpha_max * ESCAPE_STEP;
-            let w1 = w + (tu.rate(target - phi) - w).clamp(-dw, dw);
-            phi += 0.5 * (w + w1) * ESCAPE_STEP;
-            w = w1;
-            let (sn, cs) = phi.sin_cos();
-            for (r, c) in turned.iter_mut().zip(circles) {
-                r.center = [
-                    cs * c.center[0] - sn * c.center[1],
-                    sn * c.center[0] + cs * c.center[1],
-                ];
-                r.radius = c.radius;
-            }
-        }
-        let shape: &[Circle] = if turn.is_some() {
-            &turned[..n]
-        } else {
-            circles
-        };
+        let v1 = next(t, sweep.v);
+        sweep.advance(v1);
+        let (p, v) = (sweep.p, sweep.v);
         for m in movers {
             let mc = [
                 m.center[0] + m.velocity[0] * t,
                 m.center[1] + m.velocity[1] * t,
             ];
-            for c in shape {
+            for c in sweep.shape() {
                 // (finite and small: a plain square root)
                 let (dx, dy) = (p[0] + c.center[0] - mc[0], p[1] + c.center[1] - mc[1]);
                 least = least.min((dx * dx + dy * dy).sqrt() - c.radius - m.radius);
@@ -232,11 +271,7 @@ fn least_clearance(
     // robot flees catches it up later)
     let t_end = steps as f64 * ESCAPE_STEP;
     let mut first = f64::INFINITY;
-    let shape: &[Circle] = if turn.is_some() {
-        &turned[..n]
-    } else {
-        circles
-    };
+    let (p, v) = (sweep.p, sweep.v);
     for m in movers {
         let w = [v[0] - m.velocity[0], v[1] - m.velocity[1]];
         let w2 = w[0] * w[0] + w[1] * w[1];
@@ -247,7 +282,7 @@ fn least_clearance(
             m.center[0] + m.velocity[0] * t_end,
             m.center[1] + m.velocity[1] * t_end,
         ];
-        for c in shape {
+        for c in sweep.shape() {
             let d = [p[0] + c.center[0] - mc[0], p[1] + c.center[1] - mc[1]];
             let half_b = d[0] * w[0] + d[1] * w[1];
             let s = (-half_b / w2).clamp(0.0, ESCAPE_TAIL);
