@@ -97,14 +97,17 @@ pub const REST_SPEED: f64 = 0.05;
 /// Turns of the heading \[rad\] an escape may make with its push, tried when no manoeuvre with
 /// the heading held keeps the capped clearance (a footprint that fits beside a person only
 /// turned: the arm robot in a corridor), the smallest first.
-const ESCAPE_TURNS: [f64; 6] = [
-    std::f64::consts::FRAC_PI_6,
-    -std::f64::consts::FRAC_PI_6,
-    std::f64::consts::FRAC_PI_3,
-    -std::f64::consts::FRAC_PI_3,
+const ESCAPE_TURNS: [f64; 4] = [
+    std::f64::consts::FRAC_PI_4,
+    -std::f64::consts::FRAC_PI_4,
     std::f64::consts::FRAC_PI_2,
     -std::f64::consts::FRAC_PI_2,
 ];
+/// The turning manoeuvres' pushes \[s\] (fewer than [`ESCAPE_PUSH`]), along every
+/// [`TURN_DIRECTION_STRIDE`]th of the directions: a coarser set, for the cost.
+const TURN_PUSH: [f64; 3] = [0.6, 1.5, f64::INFINITY];
+/// See [`TURN_PUSH`].
+const TURN_DIRECTION_STRIDE: usize = 2;
 /// A turn with less than this \[rad\] still to make is done.
 const TURN_DONE: f64 = 0.01;
 
@@ -523,7 +526,12 @@ pub(crate) fn plan_escape(
         } else {
             -3.0 * r.div_ceil(2) as f64 - 1.0
         };
-        for k in 0..=n / 2 {
+        let (stride, pushes) = if r == 0 {
+            (1, &ESCAPE_PUSH[..])
+        } else {
+            (TURN_DIRECTION_STRIDE, &TURN_PUSH[..])
+        };
+        for k in (0..=n / 2).step_by(stride) {
             let pair = if f >= 0.0 {
                 [i0 + k, i0 - k]
             } else {
@@ -536,7 +544,7 @@ pub(crate) fn plan_escape(
                 let th = i.rem_euclid(n) as f64 * spacing;
                 let dir = [th.cos(), th.sin()];
                 let tie = dir[0] * want[0] + dir[1] * want[1] + below;
-                for &push in &ESCAPE_PUSH {
+                for &push in pushes {
                     if consider(Escape { dir, push, turn }, tie) {
                         done = true;
                         break 'search;

@@ -136,10 +136,11 @@ def test_an_arm_robot_too_wide_to_let_a_walker_by_has_a_way_out_by_turning() -> 
 
 def test_failures_are_checked_for_a_way_out_from_the_persons_first_sight() -> None:
     # the arm robot (1.35 m wide) can let a blind walker by in the 2.5 m corridor only by
-    # turning its arms along it, which a manoeuvre from first sight would have done; the
-    # Jackal-like robot without prediction is walked into head-on, but a step aside from first
-    # sight would have kept it clear; a social walker is not checked
-    arm = run_episode(("head-on", "arm", 0, True, True))
+    # turning its arms along it; where it failed (seed 3: its track moved a cycle too late for
+    # the turn), a manoeuvre from first sight would have done it; the Jackal-like robot
+    # without prediction is walked into head-on, but a step aside from first sight would have
+    # kept it clear; a social walker is not checked
+    arm = run_episode(("head-on", "arm", 3, True, True))
     assert arm["outcome"] == "collided" and arm["way_out"] is True
     jackal = run_episode(("head-on", "jackal", 0, False, True))
     assert jackal["outcome"] == "collided" and jackal["way_out"] is True
