@@ -94,8 +94,8 @@ const ESCAPE_PUSH: [f64; 6] = [0.3, 0.6, 1.0, 1.5, 2.0, f64::INFINITY];
 /// [`plan_escape`]).
 pub const REST_SPEED: f64 = 0.05;
 
-/// Turns of the heading \[rad\] an escape may make with its push, tried when no manoeuvre with
-/// the heading held keeps the capped clearance (a footprint that fits beside a person only
+/// Turns of the heading \[rad\] an escape may make with its push, tried when every manoeuvre
+/// with the heading held would touch a mover (a footprint that fits beside a person only
 /// turned: the arm robot in a corridor), the smallest first.
 const ESCAPE_TURNS: [f64; 4] = [
     std::f64::consts::FRAC_PI_4,
@@ -430,9 +430,10 @@ fn step_towards(v: [f64; 2], target: [f64; 2], dv: f64) -> [f64; 2] {
 /// accelerate in one of [`ESCAPE_DIRECTIONS`] directions for [`ESCAPE_PUSH`] and then brake
 /// ([`Escape`]), the one that keeps the most clearance, counted up to `2 d_s` (beyond that,
 /// the one that turns the least from `u`'s way), or `u` itself (`None`) when none keeps more.
-/// With `turning` (the base's turn rate and limits), when no manoeuvre with the heading held
-/// keeps `2 d_s`, the same manoeuvres turning the heading by one of [`ESCAPE_TURNS`] too (a
-/// footprint that fits beside a person only turned), kept only if they do better.
+/// With `turning` (the base's turn rate and limits), when every manoeuvre with the heading
+/// held would touch a mover, a coarser set of them turning the heading by one of
+/// [`ESCAPE_TURNS`] too (a footprint that fits beside a person only turned), kept only if
+/// they do better.
 /// Passive safety: when that motion would touch a mover while the robot still moves, and one
 /// cycle more of it would leave braking too late to be at rest by the touch, braking to rest
 /// now, if that is in time.
@@ -489,6 +490,8 @@ pub(crate) fn plan_escape(
     };
     let cap = 2.0 * d_s;
     let mut best: Option<(f64, f64, Escape)> = None; // (capped clearance, tie score, escape)
+                                                     // the most clearance any manoeuvre keeps so far (capped)
+    let mut most = f64::NEG_INFINITY;
     let mut consider = |e: Escape, tie: f64| {
         let floor = best.map_or(f64::NEG_INFINITY, |(c, _, _)| c.min(cap));
         let c = e
@@ -502,12 +505,12 @@ pub(crate) fn plan_escape(
         if better {
             best = Some((c, tie, e));
         }
-        c >= cap
+        c
     };
     // the directions nearest `want` first (in order of the tie score: the first to keep the
     // capped clearance wins, and the search ends there), with the heading held, then (when
-    // the base may turn and none of those did) each turn, the smallest first, ranked below
-    // them on ties; braking to rest last
+    // the base may turn and each of those touches a mover) each turn, the smallest first,
+    // ranked below them on ties; braking to rest last
     let n = ESCAPE_DIRECTIONS as i64;
     let spacing = std::f64::consts::TAU / ESCAPE_DIRECTIONS as f64;
     let a0 = want[1].atan2(want[0]);
@@ -520,6 +523,9 @@ pub(crate) fn plan_escape(
     };
     let mut done = false;
     'search: for (r, &turn) in std::iter::once(&0.0).chain(turns).enumerate() {
+        if r == 1 && most >= 0.0 {
+            break; // a manoeuvre with the heading held keeps off every mover: no turn
+        }
         // held: 0; turns: -3 rank - 1 (below braking's -2), rank 1 for the smallest turn
         let below = if r == 0 {
             0.0
@@ -545,7 +551,9 @@ pub(crate) fn plan_escape(
                 let dir = [th.cos(), th.sin()];
                 let tie = dir[0] * want[0] + dir[1] * want[1] + below;
                 for &push in pushes {
-                    if consider(Escape { dir, push, turn }, tie) {
+                    let c = consider(Escape { dir, push, turn }, tie);
+                    most = most.max(c);
+                    if c >= cap {
                         done = true;
                         break 'search;
                     }
