@@ -114,11 +114,12 @@ def way_out(
     rot = np.array([[cs, -sn], [sn, cs]])
     radii = circles[:, 2]
     steps = int(round(HORIZON / STEP))
-    turns = TURNS if turning is not None else (0.0,)
-    # (T, steps): each turn's heading at each step
+    # the turns tried, and (T, steps) each one's heading at each step
     if turning is None:
+        turns: tuple[float, ...] = (0.0,)
         heading = np.full((1, steps), yaw)
     else:
+        turns = TURNS
         heading = yaw + np.stack([turn_profile(a, omega0, *turning, steps) for a in turns])
     th = np.arange(DIRECTIONS) * (2.0 * math.pi / DIRECTIONS)
     per = DIRECTIONS * len(PUSHES)

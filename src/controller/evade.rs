@@ -173,12 +173,13 @@ impl<'a> Sweep<'a> {
     /// turn rate, at its limits).
     fn new(circles: &'a [Circle], v0: [f64; 2], turn: Option<(f64, Turning)>) -> Self {
         let turn = turn.filter(|_| circles.len() <= TURNED_CIRCLES);
-        let n = circles.len().min(TURNED_CIRCLES);
         let mut turned = [Circle {
             center: [0.0; 2],
             radius: 0.0,
         }; TURNED_CIRCLES];
-        turned[..n].copy_from_slice(&circles[..n]);
+        if turn.is_some() {
+            turned[..circles.len()].copy_from_slice(circles);
+        }
         Sweep {
             circles,
             turned,
@@ -340,15 +341,11 @@ impl Escape {
         [v0[0] + s * d[0], v0[1] + s * d[1]]
     }
 
-    /// The turn rate to command \[rad/s\] for the base `turning` ([`Turning`]): 0 with the
-    /// heading held; else the fastest that can still stop at the turn (the dynamic window
-    /// steps towards it).
+    /// The turn rate to command \[rad/s\] for the base `turning` ([`Turning`]): the fastest
+    /// that can still stop at the turn (0 with the heading held; the dynamic window steps
+    /// towards it).
     pub(crate) fn turn_rate(&self, turning: &Turning) -> f64 {
-        if self.turn == 0.0 {
-            0.0
-        } else {
-            turning.rate(self.turn)
-        }
+        turning.rate(self.turn)
     }
 
     /// The same manoeuvre one cycle of `dt` \[s\] on, turned into the frame of a base that
@@ -490,22 +487,21 @@ pub(crate) fn plan_escape(
     };
     let cap = 2.0 * d_s;
     let mut best: Option<(f64, f64, Escape)> = None; // (capped clearance, tie score, escape)
-                                                     // the most clearance any manoeuvre keeps so far (capped)
-    let mut most = f64::NEG_INFINITY;
-    let mut consider = |e: Escape, tie: f64| {
+                                                     // `e` made the best when it beats it; whether it keeps the capped clearance
+    let consider = |best: &mut Option<(f64, f64, Escape)>, e: Escape, tie: f64| {
         let floor = best.map_or(f64::NEG_INFINITY, |(c, _, _)| c.min(cap));
         let c = e
             .outlook(circles, movers, v0, limits, (floor, all.1), turning)
             .least
             .min(cap);
-        let better = match best {
+        let better = match *best {
             None => true,
             Some((bc, bt, _)) => c > bc || (c == bc && tie > bt),
         };
         if better {
-            best = Some((c, tie, e));
+            *best = Some((c, tie, e));
         }
-        c
+        c >= cap
     };
     // the directions nearest `want` first (in order of the tie score: the first to keep the
     // capped clearance wins, and the search ends there), with the heading held, then (when
@@ -523,7 +519,7 @@ pub(crate) fn plan_escape(
     };
     let mut done = false;
     'search: for (r, &turn) in std::iter::once(&0.0).chain(turns).enumerate() {
-        if r == 1 && most >= 0.0 {
+        if r == 1 && best.is_some_and(|(c, _, _)| c >= 0.0) {
             break; // a manoeuvre with the heading held keeps off every mover: no turn
         }
         // held: 0; turns: -3 rank - 1 (below braking's -2), rank 1 for the smallest turn
@@ -551,9 +547,7 @@ pub(crate) fn plan_escape(
                 let dir = [th.cos(), th.sin()];
                 let tie = dir[0] * want[0] + dir[1] * want[1] + below;
                 for &push in pushes {
-                    let c = consider(Escape { dir, push, turn }, tie);
-                    most = most.max(c);
-                    if c >= cap {
+                    if consider(&mut best, Escape { dir, push, turn }, tie) {
                         done = true;
                         break 'search;
                     }
@@ -567,7 +561,7 @@ pub(crate) fn plan_escape(
         turn: 0.0,
     };
     if !done {
-        consider(rest, -2.0);
+        consider(&mut best, rest, -2.0);
     }
     let choice = best.and_then(|(c, _, e)| (c > held).then_some(e));
     if choice == Some(rest) {
