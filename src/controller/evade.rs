@@ -111,6 +111,147 @@ const TURN_DIRECTION_STRIDE: usize = 2;
 /// A turn with less than this \[rad\] still to make is done.
 const TURN_DONE: f64 = 0.01;
 
+/// At most about this many of the scan's points make the walls ([`Walls`]; every few).
+pub(crate) const WALL_POINTS: usize = 360;
+/// Directions of the walls' table ([`Walls`]), evenly spaced.
+const WALL_DIRECTIONS: usize = 72;
+
+/// How far the footprint, heading held or turned by one of [`ESCAPE_TURNS`], may translate
+/// along each of [`WALL_DIRECTIONS`] directions before it comes within `d_s` of a still point
+/// of the scan (one that no mover holds): where the braking bound and the governor stop an
+/// escape that runs at a wall. The manoeuvres are followed against it ([`Sweep`]): a swerve
+/// that a wall cuts short ends beside the wall.
+pub(crate) struct Walls {
+    /// Per heading (held, then [`ESCAPE_TURNS`]): the free distances less `d_s` (at least 0)
+    /// and their least, once made.
+    tables: [Option<([f64; WALL_DIRECTIONS], f64)>; 1 + ESCAPE_TURNS.len()],
+    /// The braking bound the controller puts on each command, `(a_max, latency)` \[m/s^2, s\]
+    /// (`None`: off): the speed along a command's direction at most what stops within the
+    /// free distance there ([`Walls::bounded`]).
+    braking: Option<(f64, f64)>,
+}
+
+impl Walls {
+    /// No still point: nothing stops a manoeuvre.
+    pub(crate) fn none() -> Self {
+        Walls {
+            tables: [None; 1 + ESCAPE_TURNS.len()],
+            braking: None,
+        }
+    }
+
+    /// The index of the table's direction at or before `p`'s (`p` not zero).
+    fn bin(p: [f64; 2]) -> (usize, usize) {
+        let spacing = std::f64::consts::TAU / WALL_DIRECTIONS as f64;
+        let i = (p[1].atan2(p[0]) / spacing).floor() as i64;
+        let n = WALL_DIRECTIONS as i64;
+        (i.rem_euclid(n) as usize, (i + 1).rem_euclid(n) as usize)
+    }
+
+    /// `u` \[m/s\] as the braking bound leaves it with the footprint translated by `p` \[m\]
+    /// and turned by `phi` \[rad\]: scaled down to the speed that stops within the free
+    /// distance along it (the table's, less how far `p` has gone that way), as
+    /// [`crate::safety::MotionLimits::braking_speed`].
+    fn bounded(&self, phi: f64, p: [f64; 2], u: [f64; 2]) -> [f64; 2] {
+        let (Some((a, latency)), Some((free, _))) = (self.braking, self.nearest(phi)) else {
+            return u;
+        };
+        // (finite and small: a plain square root)
+        let speed = (u[0] * u[0] + u[1] * u[1]).sqrt();
+        if speed <= 0.0 {
+            return u;
+        }
+        let (i, j) = Walls::bin(u);
+        let f = free[i].min(free[j]) - (p[0] * u[0] + p[1] * u[1]) / speed;
+        if f == f64::INFINITY {
+            return u;
+        }
+        let al = a * latency;
+        let limit = (-al + (al * al + 2.0 * a * f.max(0.0)).sqrt()).max(0.0);
+        if speed > limit {
+            [u[0] * limit / speed, u[1] * limit / speed]
+        } else {
+            u
+        }
+    }
+
+    /// The table for the heading held (`turned: false`) or for each turn too, of `circles`
+    /// against `points`, out to `reach` \[m\] of translation (farther counts as free).
+    fn make(
+        &mut self,
+        circles: &[Circle],
+        points: &[[f64; 2]],
+        (d_s, reach): (f64, f64),
+        turned: bool,
+    ) {
+        if points.is_empty() {
+            return;
+        }
+        let spacing = std::f64::consts::TAU / WALL_DIRECTIONS as f64;
+        let mut shape = Vec::with_capacity(circles.len());
+        for (k, slot) in self.tables.iter_mut().enumerate() {
+            if slot.is_some() || (k > 0 && !turned) || (k == 0 && turned) {
+                continue;
+            }
+            let angle = if k == 0 { 0.0 } else { ESCAPE_TURNS[k - 1] };
+            let (sn, cs) = angle.sin_cos();
+            shape.clear();
+            shape.extend(circles.iter().map(|c| Circle {
+                center: [
+                    cs * c.center[0] - sn * c.center[1],
+                    sn * c.center[0] + cs * c.center[1],
+                ],
+                radius: c.radius,
+            }));
+            let mut free = [0.0; WALL_DIRECTIONS];
+            for (i, f) in free.iter_mut().enumerate() {
+                let th = i as f64 * spacing;
+                *f = (crate::safety::free_distance(&shape, points, [th.cos(), th.sin()], reach)
+                    - d_s)
+                    .max(0.0);
+            }
+            let least = free.iter().copied().fold(f64::INFINITY, f64::min);
+            *slot = Some((free, least));
+        }
+    }
+
+    /// The table nearest the heading turned by `phi` \[rad\], of those made.
+    fn nearest(&self, phi: f64) -> Option<&([f64; WALL_DIRECTIONS], f64)> {
+        let angle = |k: usize| if k == 0 { 0.0 } else { ESCAPE_TURNS[k - 1] };
+        self.tables
+            .iter()
+            .enumerate()
+            .filter_map(|(k, t)| t.as_ref().map(|t| ((angle(k) - phi).abs(), t)))
+            .min_by(|a, b| a.0.total_cmp(&b.0))
+            .map(|(_, t)| t)
+    }
+
+    /// `p` (a translation \[m\]) brought back along its direction to where the table nearest
+    /// `phi` stops it, and `v` \[m/s\] without its part out along it there (sliding along the
+    /// wall).
+    fn stop(&self, phi: f64, p: &mut [f64; 2], v: &mut [f64; 2]) {
+        let Some((free, least)) = self.nearest(phi) else {
+            return;
+        };
+        let r2 = p[0] * p[0] + p[1] * p[1];
+        if r2 <= least * least {
+            return;
+        }
+        let r = r2.sqrt();
+        let (i, j) = Walls::bin(*p);
+        let limit = free[i].min(free[j]);
+        if r <= limit {
+            return;
+        }
+        let u = [p[0] / r, p[1] / r];
+        *p = [u[0] * limit, u[1] * limit];
+        let out = v[0] * u[0] + v[1] * u[1];
+        if out > 0.0 {
+            *v = [v[0] - out * u[0], v[1] - out * u[1]];
+        }
+    }
+}
+
 /// How the base turns (D12's escape may turn the heading): its turn rate now \[rad/s\] and its
 /// limits.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -160,6 +301,7 @@ const TURNED_CIRCLES: usize = 16;
 /// frame of the plan), its velocity, and the circles turned with the heading.
 struct Sweep<'a> {
     circles: &'a [Circle],
+    walls: &'a Walls,
     turned: [Circle; TURNED_CIRCLES],
     turn: Option<(f64, Turning)>,
     p: [f64; 2],
@@ -171,7 +313,12 @@ struct Sweep<'a> {
 impl<'a> Sweep<'a> {
     /// At the origin with velocity `v0`, the heading held or turned by `turn` (from the base's
     /// turn rate, at its limits).
-    fn new(circles: &'a [Circle], v0: [f64; 2], turn: Option<(f64, Turning)>) -> Self {
+    fn new(
+        circles: &'a [Circle],
+        walls: &'a Walls,
+        v0: [f64; 2],
+        turn: Option<(f64, Turning)>,
+    ) -> Self {
         let turn = turn.filter(|_| circles.len() <= TURNED_CIRCLES);
         let mut turned = [Circle {
             center: [0.0; 2],
@@ -182,6 +329,7 @@ impl<'a> Sweep<'a> {
         }
         Sweep {
             circles,
+            walls,
             turned,
             turn,
             p: [0.0; 2],
@@ -191,9 +339,9 @@ impl<'a> Sweep<'a> {
         }
     }
 
-    /// One step on, the velocity becoming `v1` (the origin moves at the mean of the two); the
-    /// turn rate moves by at most `alpha_max` a second towards the fastest that still stops at
-    /// the turn.
+    /// One step on, the velocity becoming `v1` (the origin moves at the mean of the two), both
+    /// stopped where a wall stops the footprint ([`Walls`]); the turn rate moves by at most
+    /// `alpha_max` a second towards the fastest that still stops at the turn.
     fn advance(&mut self, v1: [f64; 2]) {
         let v = self.v;
         self.p = [
@@ -214,6 +362,12 @@ impl<'a> Sweep<'a> {
                 ];
             }
         }
+        self.walls.stop(self.phi, &mut self.p, &mut self.v);
+    }
+
+    /// `u` \[m/s\] as the braking bound leaves it here ([`Walls::bounded`]).
+    fn bounded(&self, u: [f64; 2]) -> [f64; 2] {
+        self.walls.bounded(self.phi, self.p, u)
     }
 
     /// The footprint's circles now, about the origin (turned with the heading).
@@ -231,20 +385,22 @@ impl<'a> Sweep<'a> {
 /// motion whose velocity starts at `v0` and becomes `next(t, v)` at the step that ends at `t`:
 /// the least clearance, and where it first falls below `touch`; it stops there, or once it
 /// falls below `floor`.
+#[allow(clippy::too_many_arguments)]
 fn least_clearance(
     circles: &[Circle],
+    walls: &Walls,
     movers: &[Mover],
     v0: [f64; 2],
-    mut next: impl FnMut(f64, [f64; 2]) -> [f64; 2],
+    mut next: impl FnMut(f64, &Sweep) -> [f64; 2],
     (floor, touch): (f64, f64),
     turn: Option<(f64, Turning)>,
 ) -> Outlook {
-    let mut sweep = Sweep::new(circles, v0, turn);
+    let mut sweep = Sweep::new(circles, walls, v0, turn);
     let mut least = f64::INFINITY;
     let steps = (ESCAPE_HORIZON / ESCAPE_STEP).round() as usize;
     for k in 1..=steps {
         let t = k as f64 * ESCAPE_STEP;
-        let v1 = next(t, sweep.v);
+        let v1 = next(t, &sweep);
         sweep.advance(v1);
         let (p, v) = (sweep.p, sweep.v);
         for m in movers {
@@ -318,27 +474,16 @@ pub struct Escape {
 
 impl Escape {
     /// The velocity to command \[m/s\] from the base's `v0`, `dv` \[m/s\] the most the
-    /// velocity may change in one cycle (`a_max * dt`): while pushing, the point at `v_max`
-    /// along `dir` from `v0` (the dynamic window steps along `dir` towards it); where the step
-    /// `v0 + dv dir` would pass `v_max` (a push across a velocity at or near `v_max`), that
-    /// step brought back to `v_max`, as [`least_clearance`] follows it: the velocity turns
-    /// towards `dir`. Then rest.
+    /// velocity may change in one cycle (`a_max * dt`): while pushing, the window's step
+    /// `v0 + dv dir`, brought back to `v_max` where it would pass it (a push across a velocity
+    /// at or near `v_max` turns the velocity towards `dir`), as [`least_clearance`] follows
+    /// it; then rest. (The step itself, not a target beyond it: the braking bound then bounds
+    /// the velocity the base will have, along its own direction.)
     pub fn command(&self, v0: [f64; 2], v_max: f64, dv: f64) -> [f64; 2] {
         if self.push <= 0.0 {
             return [0.0, 0.0];
         }
-        let d = self.dir;
-        let w = [v0[0] + dv * d[0], v0[1] + dv * d[1]];
-        let n2 = w[0] * w[0] + w[1] * w[1];
-        if n2 > v_max * v_max {
-            let k = v_max / n2.sqrt();
-            return [w[0] * k, w[1] * k];
-        }
-        // |v0 + s d| = v_max, s >= 0
-        let b = v0[0] * d[0] + v0[1] * d[1];
-        let c = v0[0] * v0[0] + v0[1] * v0[1] - v_max * v_max;
-        let s = (-b + (b * b - c).max(0.0).sqrt()).max(0.0);
-        [v0[0] + s * d[0], v0[1] + s * d[1]]
+        toward(v0, self.dir, v_max, dv)
     }
 
     /// The turn rate to command \[rad/s\] for the base `turning` ([`Turning`]): the fastest
@@ -370,9 +515,11 @@ impl Escape {
 
     /// What it meets of the movers, starting from `v0` (and, turning, from the base's turn
     /// rate: [`least_clearance`]).
+    #[allow(clippy::too_many_arguments)]
     fn outlook(
         &self,
         circles: &[Circle],
+        walls: &Walls,
         movers: &[Mover],
         v0: [f64; 2],
         (a_max, v_max): (f64, f64),
@@ -385,18 +532,14 @@ impl Escape {
         let turn = turning.filter(|_| self.turn != 0.0).map(|t| (self.turn, t));
         least_clearance(
             circles,
+            walls,
             movers,
             v0,
-            |t, v| {
+            |t, s| {
+                // the command, under the braking bound, and the window's step towards it
+                let v = s.v;
                 if t <= push + 1e-9 {
-                    let w = [v[0] + dir[0] * dv, v[1] + dir[1] * dv];
-                    let n2 = w[0] * w[0] + w[1] * w[1];
-                    if n2 > v_max * v_max {
-                        let k = v_max / n2.sqrt();
-                        [w[0] * k, w[1] * k]
-                    } else {
-                        w
-                    }
+                    step_towards(v, s.bounded(toward(v, dir, v_max, dv)), dv)
                 } else {
                     step_towards(v, [0.0, 0.0], dv)
                 }
@@ -404,6 +547,19 @@ impl Escape {
             bounds,
             turn,
         )
+    }
+}
+
+/// A push's step from `v0` along `d`: `v0 + dv d`, brought back to `v_max`
+/// ([`Escape::command`]).
+fn toward(v0: [f64; 2], d: [f64; 2], v_max: f64, dv: f64) -> [f64; 2] {
+    let w = [v0[0] + dv * d[0], v0[1] + dv * d[1]];
+    let n2 = w[0] * w[0] + w[1] * w[1];
+    if n2 > v_max * v_max {
+        let k = v_max / n2.sqrt();
+        [w[0] * k, w[1] * k]
+    } else {
+        w
     }
 }
 
@@ -431,6 +587,10 @@ fn step_towards(v: [f64; 2], target: [f64; 2], dv: f64) -> [f64; 2] {
 /// held would touch a mover, a coarser set of them turning the heading by one of
 /// [`ESCAPE_TURNS`] too (a footprint that fits beside a person only turned), kept only if
 /// they do better.
+/// Every manoeuvre is followed against the walls of `still` (the scan's points that no mover
+/// holds, robot frame \[m\]): it stops where they stop the footprint and slides along them
+/// ([`Walls`]), its speed under the braking bound there when `braking` = `(a_max, latency)`
+/// says the controller bounds it.
 /// Passive safety: when that motion would touch a mover while the robot still moves, and one
 /// cycle more of it would leave braking too late to be at rest by the touch, braking to rest
 /// now, if that is in time.
@@ -438,6 +598,7 @@ fn step_towards(v: [f64; 2], target: [f64; 2], dv: f64) -> [f64; 2] {
 pub(crate) fn plan_escape(
     circles: &[Circle],
     movers: &[Mover],
+    (still, braking): (&[[f64; 2]], Option<(f64, f64)>),
     d_s: f64,
     v0: [f64; 2],
     u: [f64; 2],
@@ -449,26 +610,42 @@ pub(crate) fn plan_escape(
     let dv = a_max * ESCAPE_STEP;
     let all = (f64::NEG_INFINITY, f64::NEG_INFINITY);
     // `u` for `hold` seconds, then braking to rest
-    let held_for = |hold: f64, floor: f64, touch: f64| {
+    let held_for = |walls: &Walls, hold: f64, floor: f64, touch: f64| {
         least_clearance(
             circles,
+            walls,
             movers,
             v0,
-            |t, v| {
-                let target = if t <= hold + 1e-9 { u } else { [0.0, 0.0] };
-                step_towards(v, target, dv)
+            |t, s| {
+                let target = if t <= hold + 1e-9 {
+                    s.bounded(u)
+                } else {
+                    [0.0, 0.0]
+                };
+                step_towards(s.v, target, dv)
             },
             (floor, touch),
             None,
         )
     };
-    let held = held_for(f64::INFINITY, all.0, all.1).least;
+    // (the walls only once a mover is in the way)
+    let mut walls = Walls::none();
+    if held_for(&walls, f64::INFINITY, all.0, all.1).least >= d_s {
+        return None;
+    }
+    let reach = v_max.max(hypot(v0[0], v0[1])) * ESCAPE_HORIZON + d_s;
+    walls.braking = braking;
+    walls.make(circles, still, (d_s, reach), false);
+    let held = held_for(&walls, f64::INFINITY, all.0, all.1).least;
     if held >= d_s {
         return None;
     }
     let limits = (a_max, v_max);
     if let Some(e) = current {
-        if e.outlook(circles, movers, v0, limits, (d_s, all.1), turning)
+        if e.turn != 0.0 {
+            walls.make(circles, still, (d_s, reach), true);
+        }
+        if e.outlook(circles, &walls, movers, v0, limits, (d_s, all.1), turning)
             .least
             >= d_s
         {
@@ -488,10 +665,10 @@ pub(crate) fn plan_escape(
     let cap = 2.0 * d_s;
     let mut best: Option<(f64, f64, Escape)> = None; // (capped clearance, tie score, escape)
                                                      // `e` made the best when it beats it; whether it keeps the capped clearance
-    let consider = |best: &mut Option<(f64, f64, Escape)>, e: Escape, tie: f64| {
+    let consider = |walls: &Walls, best: &mut Option<(f64, f64, Escape)>, e: Escape, tie: f64| {
         let floor = best.map_or(f64::NEG_INFINITY, |(c, _, _)| c.min(cap));
         let c = e
-            .outlook(circles, movers, v0, limits, (floor, all.1), turning)
+            .outlook(circles, walls, movers, v0, limits, (floor, all.1), turning)
             .least
             .min(cap);
         let better = match *best {
@@ -522,6 +699,9 @@ pub(crate) fn plan_escape(
         if r == 1 && best.is_some_and(|(c, _, _)| c >= 0.0) {
             break; // a manoeuvre with the heading held keeps off every mover: no turn
         }
+        if r == 1 {
+            walls.make(circles, still, (d_s, reach), true);
+        }
         // held: 0; turns: -3 rank - 1 (below braking's -2), rank 1 for the smallest turn
         let below = if r == 0 {
             0.0
@@ -547,7 +727,7 @@ pub(crate) fn plan_escape(
                 let dir = [th.cos(), th.sin()];
                 let tie = dir[0] * want[0] + dir[1] * want[1] + below;
                 for &push in pushes {
-                    if consider(&mut best, Escape { dir, push, turn }, tie) {
+                    if consider(&walls, &mut best, Escape { dir, push, turn }, tie) {
                         done = true;
                         break 'search;
                     }
@@ -561,7 +741,7 @@ pub(crate) fn plan_escape(
         turn: 0.0,
     };
     if !done {
-        consider(&mut best, rest, -2.0);
+        consider(&walls, &mut best, rest, -2.0);
     }
     let choice = best.and_then(|(c, _, e)| (c > held).then_some(e));
     if choice == Some(rest) {
@@ -569,7 +749,7 @@ pub(crate) fn plan_escape(
     }
     // passive safety: the choice stands while braking after one cycle more of it is still in
     // time (or it touches no mover while moving)
-    let look = |e: Escape| e.outlook(circles, movers, v0, limits, (all.0, 0.0), turning);
+    let look = |e: Escape| e.outlook(circles, &walls, movers, v0, limits, (all.0, 0.0), turning);
     let in_time = match choice {
         Some(e) => {
             look(e).passive()
@@ -580,8 +760,8 @@ pub(crate) fn plan_escape(
                 .passive()
         }
         None => {
-            held_for(f64::INFINITY, all.0, 0.0).passive()
-                || held_for(ESCAPE_STEP, all.0, 0.0).passive()
+            held_for(&walls, f64::INFINITY, all.0, 0.0).passive()
+                || held_for(&walls, ESCAPE_STEP, all.0, 0.0).passive()
         }
     };
     if !in_time && look(rest).passive() {
@@ -611,7 +791,18 @@ mod tests {
         u: [f64; 2],
         current: Option<Escape>,
     ) -> Option<Escape> {
-        plan_escape(circles, movers, 0.1, v0, u, 0.5, 1.0, None, current)
+        plan_escape(
+            circles,
+            movers,
+            (&[], None),
+            0.1,
+            v0,
+            u,
+            0.5,
+            1.0,
+            None,
+            current,
+        )
     }
 
     fn person(center: [f64; 2], velocity: [f64; 2]) -> Mover {
@@ -702,19 +893,22 @@ mod tests {
         let limits = (0.5, 1.0);
         let e = plan(&circles, &m, v0, u, None).expect("an escape");
         let all = (f64::NEG_INFINITY, f64::NEG_INFINITY);
-        let kept = e.outlook(&circles, &m, v0, limits, all, None).least;
+        let kept = e
+            .outlook(&circles, &Walls::none(), &m, v0, limits, all, None)
+            .least;
         let brake = Escape {
             dir: [1.0, 0.0],
             push: 0.0,
             turn: 0.0,
         }
-        .outlook(&circles, &m, v0, limits, all, None)
+        .outlook(&circles, &Walls::none(), &m, v0, limits, all, None)
         .least;
         let held = least_clearance(
             &circles,
+            &Walls::none(),
             &m,
             v0,
-            |_, v| step_towards(v, u, 0.5 * ESCAPE_STEP),
+            |_, s| step_towards(s.v, u, 0.5 * ESCAPE_STEP),
             all,
             None,
         )
@@ -747,10 +941,10 @@ mod tests {
             (w[0] - k).abs() < 1e-12 && (w[1] - 0.05 * k).abs() < 1e-12,
             "{w:?}"
         );
-        // below v_max: the point at v_max along the direction
+        // below v_max: the step along the direction
         let w = side.command([0.5, 0.0], 1.0, 0.05);
         assert!(
-            (w[0] - 0.5).abs() < 1e-12 && (w[1] - 0.75f64.sqrt()).abs() < 1e-12,
+            (w[0] - 0.5).abs() < 1e-12 && (w[1] - 0.05).abs() < 1e-12,
             "{w:?}"
         );
         // braking to rest
@@ -842,6 +1036,7 @@ mod tests {
         let look = |e: Escape, m: &[Mover]| {
             e.outlook(
                 &circles,
+                &Walls::none(),
                 m,
                 [1.0, 0.0],
                 (0.5, 1.0),
@@ -894,10 +1089,30 @@ mod tests {
         };
         let all = (f64::NEG_INFINITY, f64::NEG_INFINITY);
         let held = plan(&circles, &m, v0, u, None).unwrap();
-        let turned = plan_escape(&circles, &m, 0.1, v0, u, 0.5, 1.0, Some(turning), None).unwrap();
+        let turned = plan_escape(
+            &circles,
+            &m,
+            (&[], None),
+            0.1,
+            v0,
+            u,
+            0.5,
+            1.0,
+            Some(turning),
+            None,
+        )
+        .unwrap();
         let least = |e: Escape| {
-            e.outlook(&circles, &m, v0, (0.5, 1.0), all, Some(turning))
-                .least
+            e.outlook(
+                &circles,
+                &Walls::none(),
+                &m,
+                v0,
+                (0.5, 1.0),
+                all,
+                Some(turning),
+            )
+            .least
         };
         assert_eq!(held.turn, 0.0);
         assert!(least(held) < 0.2, "{held:?}: {}", least(held));
@@ -915,5 +1130,75 @@ mod tests {
         let a = turned.advanced(0.1, 0.1 * turned.turn.signum());
         assert!((a.turn - (turned.turn - 0.1 * turned.turn.signum())).abs() < 1e-12);
         assert_eq!(turned.advanced(0.1, 2.0 * turned.turn).turn, 0.0);
+    }
+
+    #[test]
+    fn a_wall_stops_a_swerve_so_the_escape_takes_the_open_side() {
+        // a Jackal-like robot at 1 m/s, a wall 0.7 m to its right, a person 4 m ahead and
+        // 0.1 m to the left walking at it: the nearer way out of the person's lane is to the
+        // right, where the wall stops the robot still in the lane; followed against the wall,
+        // the escape goes left
+        let circles = jackal();
+        let wall: Vec<[f64; 2]> = (0..=90).map(|i| [-3.0 + 0.1 * i as f64, -0.7]).collect();
+        let m = [person([4.0, 0.1], [-1.0, 0.0])];
+        let (v0, u) = ([1.0, 0.0], [1.0, 0.0]);
+        let blind = plan(&circles, &m, v0, u, None).expect("an escape");
+        let braking = Some((0.5, 0.2));
+        let seen = plan_escape(
+            &circles,
+            &m,
+            (&wall, braking),
+            0.1,
+            v0,
+            u,
+            0.5,
+            1.0,
+            None,
+            None,
+        )
+        .expect("an escape");
+        assert!(blind.dir[1] < 0.0, "{blind:?}");
+        assert!(seen.dir[1] > 0.0, "{seen:?}");
+        // followed against the wall, the blind one comes nearer the person
+        let mut walls = Walls::none();
+        walls.braking = braking;
+        walls.make(&circles, &wall, (0.1, 3.1), false);
+        let all = (f64::NEG_INFINITY, f64::NEG_INFINITY);
+        let least = |e: Escape| {
+            e.outlook(&circles, &walls, &m, v0, (0.5, 1.0), all, None)
+                .least
+        };
+        assert!(
+            least(seen) > least(blind),
+            "{} {}",
+            least(seen),
+            least(blind)
+        );
+        assert!(least(seen) >= 0.0, "{}", least(seen));
+    }
+
+    #[test]
+    fn the_walls_stop_a_translation_and_bound_its_speed() {
+        // one circle r 0.25, a wall 1 m to its right: free 0.75 m, less d_s 0.65 m
+        let c = [Circle::new([0.0, 0.0], 0.25).unwrap()];
+        let wall: Vec<[f64; 2]> = (0..=40).map(|i| [-2.0 + 0.1 * i as f64, -1.0]).collect();
+        let mut walls = Walls::none();
+        walls.make(&c, &wall, (0.1, 3.0), false);
+        let (mut p, mut v) = ([0.0, -0.9], [0.3, -0.5]);
+        walls.stop(0.0, &mut p, &mut v);
+        assert!((p[1] + 0.65).abs() < 0.01 && p[0] == 0.0, "{p:?}");
+        // the part of the velocity into the wall is gone: it slides along
+        assert!((v[0] - 0.3).abs() < 1e-12 && v[1].abs() < 1e-12, "{v:?}");
+        // along the wall nothing stops it
+        let (mut p, mut v) = ([1.5, 0.0], [1.0, 0.0]);
+        walls.stop(0.0, &mut p, &mut v);
+        assert_eq!((p, v), ([1.5, 0.0], [1.0, 0.0]));
+        // the braking bound: off, the speed stands; on, 0.65 m at 0.5 m/s^2 and no latency
+        // stop from sqrt(2 * 0.5 * 0.65) m/s, less 0.25 m gone that way
+        assert_eq!(walls.bounded(0.0, [0.0; 2], [0.0, -1.0]), [0.0, -1.0]);
+        walls.braking = Some((0.5, 0.0));
+        let b = walls.bounded(0.0, [0.0, -0.25], [0.0, -1.0]);
+        assert!((b[1] + (2.0f64 * 0.5 * 0.4).sqrt()).abs() < 0.02, "{b:?}");
+        assert_eq!(walls.bounded(0.0, [0.0; 2], [1.0, 0.0]), [1.0, 0.0]);
     }
 }

@@ -181,6 +181,9 @@ pub struct Controller {
     escape: Option<evade::Escape>,
     /// Scratch: the safety points without the movers' returns (D12).
     unmoved: Vec<[f64; 2]>,
+    /// Every few of the scan's points that no mover holds: the walls D12's escape is followed
+    /// against.
+    still: Vec<[f64; 2]>,
     /// D11: the raw scan's points (the safety layer's) while `pts` holds the median-filtered
     /// ones (the fuzzy part's); `raw_pts_in_use` says whether this cycle filtered.
     raw_pts: Vec<[f64; 2]>,
@@ -241,6 +244,7 @@ impl Controller {
             last_cmd: [0.0; 3],
             escape: None,
             unmoved: Vec::new(),
+            still: Vec::new(),
         })
     }
 
@@ -508,9 +512,24 @@ impl Controller {
                 alpha_max: lim.alpha_max,
                 omega_max: self.params.omega_max,
             };
+            let movers = self.governor.movers();
+            let points = safety_points(&self.pts, &self.raw_pts, self.raw_pts_in_use);
+            let mut still = std::mem::take(&mut self.still);
+            still.clear();
+            let stride = points.len().div_ceil(evade::WALL_POINTS).max(1);
+            still.extend(points.iter().step_by(stride).copied().filter(|&p| {
+                !movers
+                    .iter()
+                    .any(|m| m.holds(p, crate::nav::MOVER_MAP_MARGIN))
+            }));
             let plan = evade::plan_escape(
                 self.footprint.circles(),
-                self.governor.movers(),
+                movers,
+                (
+                    &still,
+                    sf.braking
+                        .then_some((lim.a_max, lim.dt + sf.settings.latency)),
+                ),
                 self.params.safe_distance,
                 [v0[0], v0[1]],
                 [u[0], u[1]],
@@ -519,6 +538,7 @@ impl Controller {
                 Some(turning),
                 self.escape,
             );
+            self.still = still;
             self.escape = plan;
             if let Some(e) = plan {
                 let w = e.command([v0[0], v0[1]], self.params.v_max, lim.a_max * lim.dt);
