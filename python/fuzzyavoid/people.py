@@ -15,8 +15,9 @@ The robot drives from (0, 0) to (8, 0) (goal tolerance 0.3 m, 30 s) in the defau
   robot's line at x = 4 m, timed to arrive within 1 s of the robot (uniform);
 - ``head-on``: a 2.5 m corridor, the person walking at 1.0 m/s towards the robot from x = 9 m,
   offset up to 0.4 m across it;
-- ``overtaken``: the same corridor, a person at 1.5 m/s coming from behind (x = -1.5 m),
-  offset up to 0.6 m;
+- ``overtaken``: the same corridor, a person at 1.5 m/s coming from behind (x = -4.5 m,
+  :data:`OVERTAKER_START`), offset up to 0.6 m: they catch the robot up at about x = 4.6 m,
+  5.6 s on, with the robot at its speed;
 - ``head-on-social`` / ``overtaken-social``: the same two with a person who sees the robot and
   steps aside as people do (a social walker, ``behavior = "social"``);
 - ``crowd-5`` / ``crowd-10``: a 10 m x 10 m room crossed corner to corner, (1.2, 1.2) to
@@ -105,6 +106,9 @@ SAFE_DISTANCE = 0.1
 STANDING_SPEED = 0.05
 #: When the robot gets to x = 4 m, accelerating at 0.5 m/s^2 to 1 m/s [s].
 ROBOT_AT_CROSSING = 5.0
+#: Where the overtaking person starts [m] (x; the robot starts at 0, at rest). From 1.5 m
+#: behind, they touched the robot 0.6 s on, before it could move out of their way at a_max.
+OVERTAKER_START = -4.5
 
 
 def _corridor() -> list[dict[str, Any]]:
@@ -203,13 +207,14 @@ def people_scenario_dict(
     elif family == "head-on":
         obstacles = [*_corridor(), _person([9.0, rng.uniform(-0.4, 0.4)], [-1.0, 0.0])]
     elif family == "overtaken":
-        obstacles = [*_corridor(), _person([-1.5, rng.uniform(-0.6, 0.6)], [1.5, 0.0])]
+        y = rng.uniform(-0.6, 0.6)
+        obstacles = [*_corridor(), _person([OVERTAKER_START, y], [1.5, 0.0])]
     elif family == "head-on-social":
         y = rng.uniform(-0.4, 0.4)
         obstacles = [*_corridor(), _social([[9.0, y], [-3.5, y]], 1.0)]
     elif family == "overtaken-social":
         y = rng.uniform(-0.6, 0.6)
-        obstacles = [*_corridor(), _social([[-1.5, y], [13.5, y]], 1.5)]
+        obstacles = [*_corridor(), _social([[OVERTAKER_START, y], [13.5, y]], 1.5)]
     else:
         return _crowd(int(family.split("-")[1]), footprint, seed, predict)
     return {

@@ -597,14 +597,17 @@ impl Controller {
                             hypot(p[0] - c.center[0], p[1] - c.center[1]) - c.radius < keep
                         })
                 }));
+                // the escape followed its walls sliding along them: should the governor cut
+                // it, the same without its part towards the nearest still point too
+                let slide = slide_along(circles, &self.still, u);
                 let g = self
                     .governor
-                    .govern_prepared(scan, &kept, u, Some(v0), true);
+                    .govern_prepared(scan, &kept, u, Some(v0), (true, slide));
                 self.unmoved = kept;
                 g?
             } else {
                 self.governor
-                    .govern_prepared(scan, points, u, Some(v0), false)?
+                    .govern_prepared(scan, points, u, Some(v0), (false, None))?
             };
             u = [g.vx, g.vy, g.omega];
             report.scale = g.scale;
@@ -818,6 +821,24 @@ fn safety_points<'a>(pts: &'a [[f64; 2]], raw: &'a [[f64; 2]], raw_in_use: bool)
     } else {
         pts
     }
+}
+
+/// D12: `u` without its translation's part towards the still point nearest the footprint
+/// (robot frame), or `None` when it moves none towards it.
+fn slide_along(circles: &[Circle], still: &[[f64; 2]], u: [f64; 3]) -> Option<[f64; 3]> {
+    let mut nearest = (f64::INFINITY, [0.0; 2]);
+    for p in still {
+        for c in circles {
+            let d = [p[0] - c.center[0], p[1] - c.center[1]];
+            let n = hypot(d[0], d[1]);
+            if n > 0.0 && n - c.radius < nearest.0 {
+                nearest = (n - c.radius, [d[0] / n, d[1] / n]);
+            }
+        }
+    }
+    let n = nearest.1;
+    let into = u[0] * n[0] + u[1] * n[1];
+    (into > 0.0).then(|| [u[0] - into * n[0], u[1] - into * n[1], u[2]])
 }
 
 fn check_velocity(velocity: Option<[f64; 3]>) -> Result<()> {

@@ -405,7 +405,7 @@ impl Governor {
         scan.validate()?;
         let mut points = std::mem::take(&mut self.points);
         self.trig.points(scan, &mut points);
-        let g = self.govern_checked(Source::Scan(scan), &points, command, velocity);
+        let g = self.govern_checked(Source::Scan(scan), &points, command, velocity, None);
         self.points = points;
         g
     }
@@ -420,7 +420,7 @@ impl Governor {
         velocity: Option<[f64; 3]>,
     ) -> Result<Governed> {
         validate_points(points)?;
-        self.govern_checked(Source::Points, points, command, velocity)
+        self.govern_checked(Source::Points, points, command, velocity, None)
     }
 
     /// Bodies that move, checked from the next command on as the points are but where each will
@@ -442,21 +442,24 @@ impl Governor {
     /// The controller's entry: `points` are `scan`'s returns (or the user's points when `scan`
     /// is `None`), already checked. `movers_trusted`: the caller has already kept `command`'s
     /// motion clear of the movers (D12's escape) and taken their returns out of `points`; the
-    /// stopping trajectory is checked against `points` alone.
+    /// stopping trajectory is checked against `points` alone. `slide`: a command to check too
+    /// when `command` would be cut (D12: the escape's without its part towards the nearest
+    /// still point), sent instead if it keeps more of its translation; the result's `scale`
+    /// is then the speed sent over the speed of `command`.
     pub(crate) fn govern_prepared(
         &mut self,
         scan: Option<&LaserScan>,
         points: &[[f64; 2]],
         command: [f64; 3],
         velocity: Option<[f64; 3]>,
-        movers_trusted: bool,
+        (movers_trusted, slide): (bool, Option<[f64; 3]>),
     ) -> Result<Governed> {
         let src = match scan {
             Some(s) => Source::Scan(s),
             None => Source::Points,
         };
         self.movers_trusted = movers_trusted;
-        let g = self.govern_checked(src, points, command, velocity);
+        let g = self.govern_checked(src, points, command, velocity, slide);
         self.movers_trusted = false;
         g
     }
@@ -467,17 +470,33 @@ impl Governor {
         points: &[[f64; 2]],
         command: [f64; 3],
         velocity: Option<[f64; 3]>,
+        slide: Option<[f64; 3]>,
     ) -> Result<Governed> {
         check_velocity("command", command)?;
         if let Some(v) = velocity {
             check_velocity("velocity", v)?;
+        }
+        if let Some(v) = slide {
+            check_velocity("slide", v)?;
         }
         match src {
             Source::Scan(s) => self.blind.observe(s, self.config.limits.dt),
             Source::Points => self.blind.all_seen(),
         }
         let v0 = velocity.unwrap_or(self.last);
-        let g = self.decide(points, command, v0);
+        let mut g = self.decide(points, command, v0);
+        if let Some(alt) = slide.filter(|_| g.scale < 1.0) {
+            let g2 = self.decide(points, alt, v0);
+            let asked = hypot(command[0], command[1]);
+            let sent = hypot(g2.vx, g2.vy);
+            if asked > 0.0 && sent > hypot(g.vx, g.vy) {
+                g = Governed {
+                    scale: (sent / asked).min(1.0),
+                    intervention: Intervention::Scaled,
+                    ..g2
+                };
+            }
+        }
         self.last = [g.vx, g.vy, g.omega];
         self.stats.record(&g);
         Ok(g)
@@ -1030,4 +1049,48 @@ fn near_to(mask: u64, i: usize) -> bool {
 enum Source<'a> {
     Scan(&'a LaserScan<'a>),
     Points,
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::footprint::Footprint;
+
+    #[test]
+    fn a_cut_command_gives_way_to_its_slide_when_that_keeps_more() {
+        // a disc r 0.3 beside a wall 0.45 m to its left, moving at (0.8, 0.15) m/s and told to
+        // go on: its stopping trajectory comes within 0.055 m of the wall; along the wall, not
+        let fp = Footprint::from_circles(vec![Circle::new([0.0, 0.0], 0.3).unwrap()]).unwrap();
+        let cfg = GovernorConfig {
+            safe_distance: 0.1,
+            ..GovernorConfig::default()
+        };
+        let mut gov = Governor::new(&fp, cfg).unwrap();
+        let wall: Vec<[f64; 2]> = (0..81).map(|i| [-2.0 + 0.1 * i as f64, 0.45]).collect();
+        let (u, v0) = ([0.8, 0.15, 0.0], Some([0.8, 0.15, 0.0]));
+        let cut = gov
+            .govern_prepared(None, &wall, u, v0, (false, None))
+            .unwrap();
+        assert!(cut.scale < 1.0, "{cut:?}");
+        let slide = Some([0.8, 0.0, 0.0]);
+        let g = gov
+            .govern_prepared(None, &wall, u, v0, (false, slide))
+            .unwrap();
+        assert_eq!(
+            (g.vx, g.vy, g.intervention),
+            (0.8, 0.0, Intervention::Scaled)
+        );
+        assert!((g.scale - 0.8 / 0.8f64.hypot(0.15)).abs() < 1e-12, "{g:?}");
+        // a command the governor leaves alone is sent as it is (away from the wall)
+        let away = [0.5, -0.2, 0.0];
+        let g = gov
+            .govern_prepared(None, &wall, away, Some(away), (false, slide))
+            .unwrap();
+        assert_eq!(
+            (g.vx, g.vy, g.intervention),
+            (0.5, -0.2, Intervention::None)
+        );
+        // each call counted once
+        assert_eq!(gov.stats().cycles, 3);
+    }
 }
