@@ -143,7 +143,8 @@ impl Walls {
     /// The index of the table's direction at or before `p`'s (`p` not zero).
     fn bin(p: [f64; 2]) -> (usize, usize) {
         let spacing = std::f64::consts::TAU / WALL_DIRECTIONS as f64;
-        let i = (p[1].atan2(p[0]) / spacing).floor() as i64;
+        // (a bin's estimate: the two neighbours' least is taken)
+        let i = (crate::angle::atan2_fast(p[1], p[0]) / spacing).floor() as i64;
         let n = WALL_DIRECTIONS as i64;
         (i.rem_euclid(n) as usize, (i + 1).rem_euclid(n) as usize)
     }
@@ -153,7 +154,7 @@ impl Walls {
     /// distance along it (the table's, less how far `p` has gone that way), as
     /// [`crate::safety::MotionLimits::braking_speed`].
     fn bounded(&self, phi: f64, p: [f64; 2], u: [f64; 2]) -> [f64; 2] {
-        let (Some((a, latency)), Some((free, _))) = (self.braking, self.nearest(phi)) else {
+        let (Some((a, latency)), Some((free, least))) = (self.braking, self.nearest(phi)) else {
             return u;
         };
         // (finite and small: a plain square root)
@@ -161,8 +162,12 @@ impl Walls {
         if speed <= 0.0 {
             return u;
         }
+        let gone = (p[0] * u[0] + p[1] * u[1]) / speed;
+        if least - gone >= speed * latency + speed * speed / (2.0 * a) {
+            return u; // it stops within the least free distance of any direction
+        }
         let (i, j) = Walls::bin(u);
-        let f = free[i].min(free[j]) - (p[0] * u[0] + p[1] * u[1]) / speed;
+        let f = free[i].min(free[j]) - gone;
         if f == f64::INFINITY {
             return u;
         }
@@ -215,15 +220,19 @@ impl Walls {
         }
     }
 
-    /// The table nearest the heading turned by `phi` \[rad\], of those made.
+    /// The table nearest the heading turned by `phi` \[rad\], of those made (those of
+    /// [`ESCAPE_TURNS`]: +-45 and +-90 deg; a turn's tables are made together).
     fn nearest(&self, phi: f64) -> Option<&([f64; WALL_DIRECTIONS], f64)> {
-        let angle = |k: usize| if k == 0 { 0.0 } else { ESCAPE_TURNS[k - 1] };
-        self.tables
-            .iter()
-            .enumerate()
-            .filter_map(|(k, t)| t.as_ref().map(|t| ((angle(k) - phi).abs(), t)))
-            .min_by(|a, b| a.0.total_cmp(&b.0))
-            .map(|(_, t)| t)
+        // the nearest multiple of 45 deg, from -90 to 90, as an index of `tables`
+        let k = (phi / std::f64::consts::FRAC_PI_4).round().clamp(-2.0, 2.0) as i64;
+        let index = match k {
+            1 => 1,
+            -1 => 2,
+            2 => 3,
+            -2 => 4,
+            _ => 0,
+        };
+        self.tables[index].as_ref().or(self.tables[0].as_ref())
     }
 
     /// `p` (a translation \[m\]) brought back along its direction to where the table nearest
