@@ -14,6 +14,8 @@ from fuzzyavoid._way_out import way_out
 from fuzzyavoid.people import (
     FAMILIES,
     FOOTPRINTS,
+    OVERTAKER_START,
+    V_MAX,
     people_scenario_dict,
     run_episode,
     run_people,
@@ -54,6 +56,20 @@ def test_rows_and_table() -> None:
     assert "crossing-0.5-left | jackal" in t and "(n 1)" in t
 
 
+def test_the_overtaking_person_is_still_behind_when_the_robot_is_up_to_speed() -> None:
+    # the robot accelerating at a_max from rest along its way reaches v_max before the
+    # person, walking at 1.5 m/s from their start, comes within 1 m of its centre
+    for family in ("overtaken", "overtaken-social"):
+        d = people_scenario_dict(family, "arm", 3)
+        (p,) = [o for o in d["obstacles"] if o["name"] == "person"]
+        start = p["waypoints"][0][0] if "waypoints" in p else p["center"][0]
+        assert start == OVERTAKER_START
+        a_max = Scenario.from_dict(d).motion.a_max
+        t = V_MAX / a_max
+        robot, person = 0.5 * a_max * t * t, start + 1.5 * t
+        assert robot - person > 1.0, (family, robot, person)
+
+
 def test_social_families_walk_social_people() -> None:
     for family in ("head-on-social", "overtaken-social"):
         (p,) = [o for o in people_scenario_dict(family, "arm", 0)["obstacles"] if "behavior" in o]
@@ -81,6 +97,10 @@ def test_cli_writes_rows_and_exits_2_on_bad_input(tmp_path: Path) -> None:
     assert r.returncode == 0, r.stderr
     rows = [json.loads(line) for line in out.read_text().splitlines()]
     assert len(rows) == 2 and {r["family"] for r in rows} == {"overtaken"}
+    # the person comes from 4.5 m behind: with prediction the arm robot, under way by then,
+    # lets them by (from 1.5 m behind they touched it at rest 0.6 s after the start)
+    (on,) = [r for r in rows if r["predict"]]
+    assert on["outcome"] == "reached" and on["hit"] is None, on
     assert "| overtaken | arm |" in r.stderr
     for bad, msg in (
         (["--families", "nope"], "family: unknown"),
