@@ -1,5 +1,7 @@
 //! Departure D12 `evade`: out of the way of a body that moves (`docs/ALGORITHM.md`, "D12").
 
+use std::cell::Cell;
+
 use crate::distance::hypot;
 use crate::footprint::Circle;
 use crate::safety::Mover;
@@ -120,33 +122,83 @@ const WALL_DIRECTIONS: usize = 72;
 /// along each of [`WALL_DIRECTIONS`] directions before it comes within `d_s` of a still point
 /// of the scan (one that no mover holds): where the braking bound and the governor stop an
 /// escape that runs at a wall. The manoeuvres are followed against it ([`Sweep`]): a swerve
-/// that a wall cuts short ends beside the wall.
-pub(crate) struct Walls {
-    /// Per heading (held, then [`ESCAPE_TURNS`]): the free distances less `d_s` (at least 0)
-    /// and their least, once made.
-    tables: [Option<([f64; WALL_DIRECTIONS], f64)>; 1 + ESCAPE_TURNS.len()],
+/// that a wall cuts short ends beside the wall. Each direction's distance is found the first
+/// time it is asked for.
+pub(crate) struct Walls<'a> {
+    circles: &'a [Circle],
+    points: &'a [[f64; 2]],
+    /// `d_s` \[m\], and how far \[m\] a translation is followed (farther counts as free).
+    d_s: f64,
+    reach: f64,
+    /// Per heading (held, then [`ESCAPE_TURNS`]), once made.
+    tables: [Option<WallTable>; 1 + ESCAPE_TURNS.len()],
     /// The braking bound the controller puts on each command, `(a_max, latency)` \[m/s^2, s\]
     /// (`None`: off): the speed along a command's direction at most what stops within the
     /// free distance there ([`Walls::bounded`]).
     braking: Option<(f64, f64)>,
 }
 
-impl Walls {
+/// [`Walls`] for one heading.
+struct WallTable {
+    /// The footprint turned to the heading (the first `n`; unused for the heading held).
+    shape: [Circle; TURNED_CIRCLES],
+    n: usize,
+    /// The free distance less `d_s` (at least 0) along each direction; NaN until asked for.
+    free: [Cell<f64>; WALL_DIRECTIONS],
+    /// At most the least of them: the footprint's clearance to the nearest point, less `d_s`
+    /// (at least 0).
+    least: f64,
+}
+
+impl<'a> Walls<'a> {
     /// No still point: nothing stops a manoeuvre.
     pub(crate) fn none() -> Self {
+        Walls::new(&[], &[], (0.0, 0.0))
+    }
+
+    /// The walls of `points` for `circles`, `d_s` and `reach` \[m\]; no table made yet.
+    fn new(circles: &'a [Circle], points: &'a [[f64; 2]], (d_s, reach): (f64, f64)) -> Self {
         Walls {
-            tables: [None; 1 + ESCAPE_TURNS.len()],
+            circles,
+            points,
+            d_s,
+            reach,
+            tables: [const { None }; 1 + ESCAPE_TURNS.len()],
             braking: None,
         }
     }
 
-    /// The index of the table's direction at or before `p`'s (`p` not zero).
-    fn bin(p: [f64; 2]) -> (usize, usize) {
+    /// The direction's distance in table `k` (made), found now if not yet.
+    fn free(&self, k: usize, i: usize) -> f64 {
+        let t = self.tables[k].as_ref().expect("a table made");
+        let cell = &t.free[i];
+        let known = cell.get();
+        if !known.is_nan() {
+            return known;
+        }
+        let shape = if k == 0 {
+            self.circles
+        } else {
+            &t.shape[..t.n]
+        };
+        let th = i as f64 * std::f64::consts::TAU / WALL_DIRECTIONS as f64;
+        let f =
+            (crate::safety::free_distance(shape, self.points, [th.cos(), th.sin()], self.reach)
+                - self.d_s)
+                .max(0.0);
+        cell.set(f);
+        f
+    }
+
+    /// The free distance of table `k` along `p`'s direction (`p` not zero): the least of the
+    /// two table directions either side of it.
+    fn along(&self, k: usize, p: [f64; 2]) -> f64 {
         let spacing = std::f64::consts::TAU / WALL_DIRECTIONS as f64;
         // (a bin's estimate: the two neighbours' least is taken)
         let i = (crate::angle::atan2_fast(p[1], p[0]) / spacing).floor() as i64;
         let n = WALL_DIRECTIONS as i64;
-        (i.rem_euclid(n) as usize, (i + 1).rem_euclid(n) as usize)
+        self.free(k, i.rem_euclid(n) as usize)
+            .min(self.free(k, (i + 1).rem_euclid(n) as usize))
     }
 
     /// `u` \[m/s\] as the braking bound leaves it with the footprint translated by `p` \[m\]
@@ -154,7 +206,7 @@ impl Walls {
     /// distance along it (the table's, less how far `p` has gone that way), as
     /// [`crate::safety::MotionLimits::braking_speed`].
     fn bounded(&self, phi: f64, p: [f64; 2], u: [f64; 2]) -> [f64; 2] {
-        let (Some((a, latency)), Some((free, least))) = (self.braking, self.nearest(phi)) else {
+        let (Some((a, latency)), Some(k)) = (self.braking, self.nearest(phi)) else {
             return u;
         };
         // (finite and small: a plain square root)
@@ -163,11 +215,11 @@ impl Walls {
             return u;
         }
         let gone = (p[0] * u[0] + p[1] * u[1]) / speed;
+        let least = self.tables[k].as_ref().map_or(0.0, |t| t.least);
         if least - gone >= speed * latency + speed * speed / (2.0 * a) {
             return u; // it stops within the least free distance of any direction
         }
-        let (i, j) = Walls::bin(u);
-        let f = free[i].min(free[j]) - gone;
+        let f = self.along(k, u) - gone;
         if f == f64::INFINITY {
             return u;
         }
@@ -180,49 +232,52 @@ impl Walls {
         }
     }
 
-    /// The table for the heading held (`turned: false`) or for each turn too, of `circles`
-    /// against `points`, out to `reach` \[m\] of translation (farther counts as free).
-    fn make(
-        &mut self,
-        circles: &[Circle],
-        points: &[[f64; 2]],
-        (d_s, reach): (f64, f64),
-        turned: bool,
-    ) {
-        if points.is_empty() {
+    /// The table for the heading held (`turned: false`) or for each turn too (a footprint of
+    /// at most [`TURNED_CIRCLES`] circles).
+    fn make(&mut self, turned: bool) {
+        if self.points.is_empty() || (turned && self.circles.len() > TURNED_CIRCLES) {
             return;
         }
-        let spacing = std::f64::consts::TAU / WALL_DIRECTIONS as f64;
-        let mut shape = Vec::with_capacity(circles.len());
-        for (k, slot) in self.tables.iter_mut().enumerate() {
-            if slot.is_some() || (k > 0 && !turned) || (k == 0 && turned) {
+        for k in 0..self.tables.len() {
+            if self.tables[k].is_some() || (k > 0 && !turned) || (k == 0 && turned) {
                 continue;
             }
             let angle = if k == 0 { 0.0 } else { ESCAPE_TURNS[k - 1] };
             let (sn, cs) = angle.sin_cos();
-            shape.clear();
-            shape.extend(circles.iter().map(|c| Circle {
-                center: [
-                    cs * c.center[0] - sn * c.center[1],
-                    sn * c.center[0] + cs * c.center[1],
-                ],
-                radius: c.radius,
-            }));
-            let mut free = [0.0; WALL_DIRECTIONS];
-            for (i, f) in free.iter_mut().enumerate() {
-                let th = i as f64 * spacing;
-                *f = (crate::safety::free_distance(&shape, points, [th.cos(), th.sin()], reach)
-                    - d_s)
-                    .max(0.0);
+            let mut shape = [Circle {
+                center: [0.0; 2],
+                radius: 0.0,
+            }; TURNED_CIRCLES];
+            let n = if k == 0 { 0 } else { self.circles.len() };
+            for (r, c) in shape.iter_mut().zip(self.circles).take(n) {
+                *r = Circle {
+                    center: [
+                        cs * c.center[0] - sn * c.center[1],
+                        sn * c.center[0] + cs * c.center[1],
+                    ],
+                    radius: c.radius,
+                };
             }
-            let least = free.iter().copied().fold(f64::INFINITY, f64::min);
-            *slot = Some((free, least));
+            let turned_shape: &[Circle] = if k == 0 { self.circles } else { &shape[..n] };
+            let mut clear = f64::INFINITY;
+            for q in self.points {
+                for c in turned_shape {
+                    let (dx, dy) = (q[0] - c.center[0], q[1] - c.center[1]);
+                    clear = clear.min((dx * dx + dy * dy).sqrt() - c.radius);
+                }
+            }
+            self.tables[k] = Some(WallTable {
+                shape,
+                n,
+                free: std::array::from_fn(|_| Cell::new(f64::NAN)),
+                least: (clear - self.d_s).max(0.0),
+            });
         }
     }
 
     /// The table nearest the heading turned by `phi` \[rad\], of those made (those of
     /// [`ESCAPE_TURNS`]: +-45 and +-90 deg; a turn's tables are made together).
-    fn nearest(&self, phi: f64) -> Option<&([f64; WALL_DIRECTIONS], f64)> {
+    fn nearest(&self, phi: f64) -> Option<usize> {
         // the nearest multiple of 45 deg, from -90 to 90, as an index of `tables`
         let k = (phi / std::f64::consts::FRAC_PI_4).round().clamp(-2.0, 2.0) as i64;
         let index = match k {
@@ -232,23 +287,27 @@ impl Walls {
             -2 => 4,
             _ => 0,
         };
-        self.tables[index].as_ref().or(self.tables[0].as_ref())
+        if self.tables[index].is_some() {
+            Some(index)
+        } else {
+            self.tables[0].is_some().then_some(0)
+        }
     }
 
     /// `p` (a translation \[m\]) brought back along its direction to where the table nearest
     /// `phi` stops it, and `v` \[m/s\] without its part out along it there (sliding along the
     /// wall).
     fn stop(&self, phi: f64, p: &mut [f64; 2], v: &mut [f64; 2]) {
-        let Some((free, least)) = self.nearest(phi) else {
+        let Some(k) = self.nearest(phi) else {
             return;
         };
+        let least = self.tables[k].as_ref().map_or(0.0, |t| t.least);
         let r2 = p[0] * p[0] + p[1] * p[1];
         if r2 <= least * least {
             return;
         }
         let r = r2.sqrt();
-        let (i, j) = Walls::bin(*p);
-        let limit = free[i].min(free[j]);
+        let limit = self.along(k, *p);
         if r <= limit {
             return;
         }
@@ -310,7 +369,7 @@ const TURNED_CIRCLES: usize = 16;
 /// frame of the plan), its velocity, and the circles turned with the heading.
 struct Sweep<'a> {
     circles: &'a [Circle],
-    walls: &'a Walls,
+    walls: &'a Walls<'a>,
     turned: [Circle; TURNED_CIRCLES],
     turn: Option<(f64, Turning)>,
     p: [f64; 2],
@@ -324,7 +383,7 @@ impl<'a> Sweep<'a> {
     /// turn rate, at its limits).
     fn new(
         circles: &'a [Circle],
-        walls: &'a Walls,
+        walls: &'a Walls<'a>,
         v0: [f64; 2],
         turn: Option<(f64, Turning)>,
     ) -> Self {
@@ -638,13 +697,13 @@ pub(crate) fn plan_escape(
         )
     };
     // (the walls only once a mover is in the way)
-    let mut walls = Walls::none();
-    if held_for(&walls, f64::INFINITY, all.0, all.1).least >= d_s {
+    if held_for(&Walls::none(), f64::INFINITY, all.0, all.1).least >= d_s {
         return None;
     }
     let reach = v_max.max(hypot(v0[0], v0[1])) * ESCAPE_HORIZON + d_s;
+    let mut walls = Walls::new(circles, still, (d_s, reach));
     walls.braking = braking;
-    walls.make(circles, still, (d_s, reach), false);
+    walls.make(false);
     let held = held_for(&walls, f64::INFINITY, all.0, all.1).least;
     if held >= d_s {
         return None;
@@ -652,7 +711,7 @@ pub(crate) fn plan_escape(
     let limits = (a_max, v_max);
     if let Some(e) = current {
         if e.turn != 0.0 {
-            walls.make(circles, still, (d_s, reach), true);
+            walls.make(true);
         }
         if e.outlook(circles, &walls, movers, v0, limits, (d_s, all.1), turning)
             .least
@@ -709,7 +768,7 @@ pub(crate) fn plan_escape(
             break; // a manoeuvre with the heading held keeps off every mover: no turn
         }
         if r == 1 {
-            walls.make(circles, still, (d_s, reach), true);
+            walls.make(true);
         }
         // held: 0; turns: -3 rank - 1 (below braking's -2), rank 1 for the smallest turn
         let below = if r == 0 {
@@ -1169,9 +1228,9 @@ mod tests {
         assert!(blind.dir[1] < 0.0, "{blind:?}");
         assert!(seen.dir[1] > 0.0, "{seen:?}");
         // followed against the wall, the blind one comes nearer the person
-        let mut walls = Walls::none();
+        let mut walls = Walls::new(&circles, &wall, (0.1, 3.1));
         walls.braking = braking;
-        walls.make(&circles, &wall, (0.1, 3.1), false);
+        walls.make(false);
         let all = (f64::NEG_INFINITY, f64::NEG_INFINITY);
         let least = |e: Escape| {
             e.outlook(&circles, &walls, &m, v0, (0.5, 1.0), all, None)
@@ -1191,8 +1250,8 @@ mod tests {
         // one circle r 0.25, a wall 1 m to its right: free 0.75 m, less d_s 0.65 m
         let c = [Circle::new([0.0, 0.0], 0.25).unwrap()];
         let wall: Vec<[f64; 2]> = (0..=40).map(|i| [-2.0 + 0.1 * i as f64, -1.0]).collect();
-        let mut walls = Walls::none();
-        walls.make(&c, &wall, (0.1, 3.0), false);
+        let mut walls = Walls::new(&c, &wall, (0.1, 3.0));
+        walls.make(false);
         let (mut p, mut v) = ([0.0, -0.9], [0.3, -0.5]);
         walls.stop(0.0, &mut p, &mut v);
         assert!((p[1] + 0.65).abs() < 0.01 && p[0] == 0.0, "{p:?}");
