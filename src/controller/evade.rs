@@ -168,19 +168,13 @@ impl<'a> Walls<'a> {
         }
     }
 
-    /// The direction's distance in table `k` (made), found now if not yet.
-    fn free(&self, k: usize, i: usize) -> f64 {
-        let t = self.tables[k].as_ref().expect("a table made");
+    /// Direction `i`'s distance in table `t` of the footprint `shape`, found now if not yet.
+    fn free(&self, (t, shape): (&WallTable, &[Circle]), i: usize) -> f64 {
         let cell = &t.free[i];
         let known = cell.get();
         if !known.is_nan() {
             return known;
         }
-        let shape = if k == 0 {
-            self.circles
-        } else {
-            &t.shape[..t.n]
-        };
         let th = i as f64 * std::f64::consts::TAU / WALL_DIRECTIONS as f64;
         let f =
             (crate::safety::free_distance(shape, self.points, [th.cos(), th.sin()], self.reach)
@@ -190,15 +184,15 @@ impl<'a> Walls<'a> {
         f
     }
 
-    /// The free distance of table `k` along `p`'s direction (`p` not zero): the least of the
+    /// The free distance of a table along `p`'s direction (`p` not zero): the least of the
     /// two table directions either side of it.
-    fn along(&self, k: usize, p: [f64; 2]) -> f64 {
+    fn along(&self, table: (&WallTable, &[Circle]), p: [f64; 2]) -> f64 {
         let spacing = std::f64::consts::TAU / WALL_DIRECTIONS as f64;
         // (a bin's estimate: the two neighbours' least is taken)
         let i = (crate::angle::atan2_fast(p[1], p[0]) / spacing).floor() as i64;
         let n = WALL_DIRECTIONS as i64;
-        self.free(k, i.rem_euclid(n) as usize)
-            .min(self.free(k, (i + 1).rem_euclid(n) as usize))
+        self.free(table, i.rem_euclid(n) as usize)
+            .min(self.free(table, (i + 1).rem_euclid(n) as usize))
     }
 
     /// `u` \[m/s\] as the braking bound leaves it with the footprint translated by `p` \[m\]
@@ -206,7 +200,7 @@ impl<'a> Walls<'a> {
     /// distance along it (the table's, less how far `p` has gone that way), as
     /// [`crate::safety::MotionLimits::braking_speed`].
     fn bounded(&self, phi: f64, p: [f64; 2], u: [f64; 2]) -> [f64; 2] {
-        let (Some((a, latency)), Some(k)) = (self.braking, self.nearest(phi)) else {
+        let (Some((a, latency)), Some(table)) = (self.braking, self.nearest(phi)) else {
             return u;
         };
         // (finite and small: a plain square root)
@@ -215,11 +209,10 @@ impl<'a> Walls<'a> {
             return u;
         }
         let gone = (p[0] * u[0] + p[1] * u[1]) / speed;
-        let least = self.tables[k].as_ref().map_or(0.0, |t| t.least);
-        if least - gone >= speed * latency + speed * speed / (2.0 * a) {
+        if table.0.least - gone >= speed * latency + speed * speed / (2.0 * a) {
             return u; // it stops within the least free distance of any direction
         }
-        let f = self.along(k, u) - gone;
+        let f = self.along(table, u) - gone;
         if f == f64::INFINITY {
             return u;
         }
@@ -276,8 +269,9 @@ impl<'a> Walls<'a> {
     }
 
     /// The table nearest the heading turned by `phi` \[rad\], of those made (those of
-    /// [`ESCAPE_TURNS`]: +-45 and +-90 deg; a turn's tables are made together).
-    fn nearest(&self, phi: f64) -> Option<usize> {
+    /// [`ESCAPE_TURNS`]: +-45 and +-90 deg; a turn's tables are made together), with its
+    /// footprint.
+    fn nearest(&self, phi: f64) -> Option<(&WallTable, &[Circle])> {
         // the nearest multiple of 45 deg, from -90 to 90, as an index of `tables`
         let k = (phi / std::f64::consts::FRAC_PI_4).round().clamp(-2.0, 2.0) as i64;
         let index = match k {
@@ -287,10 +281,10 @@ impl<'a> Walls<'a> {
             -2 => 4,
             _ => 0,
         };
-        if self.tables[index].is_some() {
-            Some(index)
-        } else {
-            self.tables[0].is_some().then_some(0)
+        match (&self.tables[index], &self.tables[0]) {
+            (Some(t), _) if index > 0 => Some((t, &t.shape[..t.n])),
+            (_, Some(t)) => Some((t, self.circles)),
+            _ => None,
         }
     }
 
@@ -298,16 +292,16 @@ impl<'a> Walls<'a> {
     /// `phi` stops it, and `v` \[m/s\] without its part out along it there (sliding along the
     /// wall).
     fn stop(&self, phi: f64, p: &mut [f64; 2], v: &mut [f64; 2]) {
-        let Some(k) = self.nearest(phi) else {
+        let Some(table) = self.nearest(phi) else {
             return;
         };
-        let least = self.tables[k].as_ref().map_or(0.0, |t| t.least);
+        let least = table.0.least;
         let r2 = p[0] * p[0] + p[1] * p[1];
         if r2 <= least * least {
             return;
         }
         let r = r2.sqrt();
-        let limit = self.along(k, *p);
+        let limit = self.along(table, *p);
         if r <= limit {
             return;
         }
