@@ -4,7 +4,7 @@ use std::cell::Cell;
 
 use crate::distance::hypot;
 use crate::footprint::Circle;
-use crate::safety::Mover;
+use crate::safety::{MotionLimits, Mover};
 
 /// A mover that would touch the robot within this \[s\] (both keeping their velocities) makes
 /// the robot step out of its lane.
@@ -114,7 +114,7 @@ const TURN_DIRECTION_STRIDE: usize = 2;
 const TURN_DONE: f64 = 0.01;
 
 /// At most about this many of the scan's points make the walls ([`Walls`]; every few).
-pub(crate) const WALL_POINTS: usize = 360;
+const WALL_POINTS: usize = 360;
 /// Directions of the walls' table ([`Walls`]), evenly spaced.
 const WALL_DIRECTIONS: usize = 72;
 
@@ -132,11 +132,14 @@ pub(crate) struct Walls<'a> {
     reach: f64,
     /// Per heading (held, then [`ESCAPE_TURNS`]), once made.
     tables: [Option<WallTable>; 1 + ESCAPE_TURNS.len()],
-    /// The braking bound the controller puts on each command, `(a_max, latency)` \[m/s^2, s\]
-    /// (`None`: off): the speed along a command's direction at most what stops within the
-    /// free distance there ([`Walls::bounded`]).
-    braking: Option<(f64, f64)>,
+    /// The braking bound the controller puts on each command, the base's limits and the
+    /// latency \[s\] (`None`: off): the speed along a command's direction at most what stops
+    /// within the free distance there ([`Walls::bounded`]).
+    braking: Braking,
 }
+
+/// The braking bound on each command: the base's limits and the latency \[s\] (`None`: off).
+pub(crate) type Braking = Option<(MotionLimits, f64)>;
 
 /// [`Walls`] for one heading.
 struct WallTable {
@@ -198,9 +201,9 @@ impl<'a> Walls<'a> {
     /// `u` \[m/s\] as the braking bound leaves it with the footprint translated by `p` \[m\]
     /// and turned by `phi` \[rad\]: scaled down to the speed that stops within the free
     /// distance along it (the table's, less how far `p` has gone that way), as
-    /// [`crate::safety::MotionLimits::braking_speed`].
+    /// [`MotionLimits::braking_speed`].
     fn bounded(&self, phi: f64, p: [f64; 2], u: [f64; 2]) -> [f64; 2] {
-        let (Some((a, latency)), Some(table)) = (self.braking, self.nearest(phi)) else {
+        let (Some((lim, latency)), Some(table)) = (self.braking, self.nearest(phi)) else {
             return u;
         };
         // (finite and small: a plain square root)
@@ -209,15 +212,10 @@ impl<'a> Walls<'a> {
             return u;
         }
         let gone = (p[0] * u[0] + p[1] * u[1]) / speed;
-        if table.0.least - gone >= speed * latency + speed * speed / (2.0 * a) {
+        if table.0.least - gone >= lim.stopping_distance(speed, latency) {
             return u; // it stops within the least free distance of any direction
         }
-        let f = self.along(table, u) - gone;
-        if f == f64::INFINITY {
-            return u;
-        }
-        let al = a * latency;
-        let limit = (-al + (al * al + 2.0 * a * f.max(0.0)).sqrt()).max(0.0);
+        let limit = lim.braking_speed(self.along(table, u) - gone, latency);
         if speed > limit {
             [u[0] * limit / speed, u[1] * limit / speed]
         } else {
@@ -231,34 +229,21 @@ impl<'a> Walls<'a> {
         if self.points.is_empty() || (turned && self.circles.len() > TURNED_CIRCLES) {
             return;
         }
-        for k in 0..self.tables.len() {
-            if self.tables[k].is_some() || (k > 0 && !turned) || (k == 0 && turned) {
+        let headings = if turned { 1..self.tables.len() } else { 0..1 };
+        for k in headings {
+            if self.tables[k].is_some() {
                 continue;
             }
-            let angle = if k == 0 { 0.0 } else { ESCAPE_TURNS[k - 1] };
-            let (sn, cs) = angle.sin_cos();
             let mut shape = [Circle {
                 center: [0.0; 2],
                 radius: 0.0,
             }; TURNED_CIRCLES];
             let n = if k == 0 { 0 } else { self.circles.len() };
-            for (r, c) in shape.iter_mut().zip(self.circles).take(n) {
-                *r = Circle {
-                    center: [
-                        cs * c.center[0] - sn * c.center[1],
-                        sn * c.center[0] + cs * c.center[1],
-                    ],
-                    radius: c.radius,
-                };
+            if k > 0 {
+                turn_circles(&mut shape[..n], self.circles, ESCAPE_TURNS[k - 1]);
             }
-            let turned_shape: &[Circle] = if k == 0 { self.circles } else { &shape[..n] };
-            let mut clear = f64::INFINITY;
-            for q in self.points {
-                for c in turned_shape {
-                    let (dx, dy) = (q[0] - c.center[0], q[1] - c.center[1]);
-                    clear = clear.min((dx * dx + dy * dy).sqrt() - c.radius);
-                }
-            }
+            let footprint = if k == 0 { self.circles } else { &shape[..n] };
+            let (clear, _) = nearest_point(footprint, self.points);
             self.tables[k] = Some(WallTable {
                 shape,
                 n,
@@ -312,6 +297,48 @@ impl<'a> Walls<'a> {
             *v = [v[0] - out * u[0], v[1] - out * u[1]];
         }
     }
+}
+
+/// `out` becomes `circles` turned by `angle` \[rad\] about the origin (as many as `out` holds).
+fn turn_circles(out: &mut [Circle], circles: &[Circle], angle: f64) {
+    let (sn, cs) = angle.sin_cos();
+    for (r, c) in out.iter_mut().zip(circles) {
+        *r = Circle {
+            center: [
+                cs * c.center[0] - sn * c.center[1],
+                sn * c.center[0] + cs * c.center[1],
+            ],
+            radius: c.radius,
+        };
+    }
+}
+
+/// The footprint's clearance \[m\] to the nearest of `points`, and the unit direction from the
+/// circle's centre to it (`+inf` and zero with no point).
+pub(crate) fn nearest_point(circles: &[Circle], points: &[[f64; 2]]) -> (f64, [f64; 2]) {
+    let mut nearest = (f64::INFINITY, [0.0; 2]);
+    for p in points {
+        for c in circles {
+            let d = [p[0] - c.center[0], p[1] - c.center[1]];
+            let n = hypot(d[0], d[1]);
+            if n > 0.0 && n - c.radius < nearest.0 {
+                nearest = (n - c.radius, [d[0] / n, d[1] / n]);
+            }
+        }
+    }
+    nearest
+}
+
+/// The scan's points that no mover holds (its radius + [`crate::nav::MOVER_MAP_MARGIN`]),
+/// every few of them, about [`WALL_POINTS`], into `still`: D12's walls.
+fn still_points(points: &[[f64; 2]], movers: &[Mover], still: &mut Vec<[f64; 2]>) {
+    still.clear();
+    let stride = points.len().div_ceil(WALL_POINTS).max(1);
+    still.extend(points.iter().step_by(stride).copied().filter(|&p| {
+        !movers
+            .iter()
+            .any(|m| m.holds(p, crate::nav::MOVER_MAP_MARGIN))
+    }));
 }
 
 /// How the base turns (D12's escape may turn the heading): its turn rate now \[rad/s\] and its
@@ -416,13 +443,8 @@ impl<'a> Sweep<'a> {
             let w1 = self.w + (tu.rate(target - self.phi) - self.w).clamp(-dw, dw);
             self.phi += 0.5 * (self.w + w1) * ESCAPE_STEP;
             self.w = w1;
-            let (sn, cs) = self.phi.sin_cos();
-            for (r, c) in self.turned.iter_mut().zip(self.circles) {
-                r.center = [
-                    cs * c.center[0] - sn * c.center[1],
-                    sn * c.center[0] + cs * c.center[1],
-                ];
-            }
+            let n = self.circles.len();
+            turn_circles(&mut self.turned[..n], self.circles, self.phi);
         }
         self.walls.stop(self.phi, &mut self.p, &mut self.v);
     }
@@ -649,10 +671,10 @@ fn step_towards(v: [f64; 2], target: [f64; 2], dv: f64) -> [f64; 2] {
 /// held would touch a mover, a coarser set of them turning the heading by one of
 /// [`ESCAPE_TURNS`] too (a footprint that fits beside a person only turned), kept only if
 /// they do better.
-/// Every manoeuvre is followed against the walls of `still` (the scan's points that no mover
-/// holds, robot frame \[m\]): it stops where they stop the footprint and slides along them
-/// ([`Walls`]), its speed under the braking bound there when `braking` = `(a_max, latency)`
-/// says the controller bounds it.
+/// Every manoeuvre is followed against the walls of `points` (the scan's, robot frame \[m\]:
+/// every few that no mover holds, made into `still` once a mover is in the way): it stops
+/// where they stop the footprint and slides along them ([`Walls`]), its speed under the
+/// braking bound there when `braking` = `(limits, latency)` says the controller bounds it.
 /// Passive safety: when that motion would touch a mover while the robot still moves, and one
 /// cycle more of it would leave braking too late to be at rest by the touch, braking to rest
 /// now, if that is in time.
@@ -660,7 +682,7 @@ fn step_towards(v: [f64; 2], target: [f64; 2], dv: f64) -> [f64; 2] {
 pub(crate) fn plan_escape(
     circles: &[Circle],
     movers: &[Mover],
-    (still, braking): (&[[f64; 2]], Option<(f64, f64)>),
+    (points, still, braking): (&[[f64; 2]], &mut Vec<[f64; 2]>, Braking),
     d_s: f64,
     v0: [f64; 2],
     u: [f64; 2],
@@ -695,6 +717,7 @@ pub(crate) fn plan_escape(
         return None;
     }
     let reach = v_max.max(hypot(v0[0], v0[1])) * ESCAPE_HORIZON + d_s;
+    still_points(points, movers, still);
     let mut walls = Walls::new(circles, still, (d_s, reach));
     walls.braking = braking;
     walls.make(false);
@@ -856,7 +879,7 @@ mod tests {
         plan_escape(
             circles,
             movers,
-            (&[], None),
+            (&[], &mut Vec::new(), None),
             0.1,
             v0,
             u,
@@ -1154,7 +1177,7 @@ mod tests {
         let turned = plan_escape(
             &circles,
             &m,
-            (&[], None),
+            (&[], &mut Vec::new(), None),
             0.1,
             v0,
             u,
@@ -1205,11 +1228,15 @@ mod tests {
         let m = [person([4.0, 0.1], [-1.0, 0.0])];
         let (v0, u) = ([1.0, 0.0], [1.0, 0.0]);
         let blind = plan(&circles, &m, v0, u, None).expect("an escape");
-        let braking = Some((0.5, 0.2));
+        let lim = MotionLimits {
+            a_max: 0.5,
+            ..MotionLimits::default()
+        };
+        let braking = Some((lim, 0.2));
         let seen = plan_escape(
             &circles,
             &m,
-            (&wall, braking),
+            (&wall, &mut Vec::new(), braking),
             0.1,
             v0,
             u,
@@ -1258,7 +1285,13 @@ mod tests {
         // the braking bound: off, the speed stands; on, 0.65 m at 0.5 m/s^2 and no latency
         // stop from sqrt(2 * 0.5 * 0.65) m/s, less 0.25 m gone that way
         assert_eq!(walls.bounded(0.0, [0.0; 2], [0.0, -1.0]), [0.0, -1.0]);
-        walls.braking = Some((0.5, 0.0));
+        walls.braking = Some((
+            MotionLimits {
+                a_max: 0.5,
+                ..MotionLimits::default()
+            },
+            0.0,
+        ));
         let b = walls.bounded(0.0, [0.0, -0.25], [0.0, -1.0]);
         assert!((b[1] + (2.0f64 * 0.5 * 0.4).sqrt()).abs() < 0.02, "{b:?}");
         assert_eq!(walls.bounded(0.0, [0.0; 2], [1.0, 0.0]), [1.0, 0.0]);

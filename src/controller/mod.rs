@@ -182,7 +182,7 @@ pub struct Controller {
     /// Scratch: the safety points without the movers' returns (D12).
     unmoved: Vec<[f64; 2]>,
     /// Every few of the scan's points that no mover holds: the walls D12's escape is followed
-    /// against.
+    /// against, made once a mover is in the command's way (an escape under way reads them).
     still: Vec<[f64; 2]>,
     /// D11: the raw scan's points (the safety layer's) while `pts` holds the median-filtered
     /// ones (the fuzzy part's); `raw_pts_in_use` says whether this cycle filtered.
@@ -512,23 +512,14 @@ impl Controller {
                 alpha_max: lim.alpha_max,
                 omega_max: self.params.omega_max,
             };
-            let movers = self.governor.movers();
-            let points = safety_points(&self.pts, &self.raw_pts, self.raw_pts_in_use);
             let mut still = std::mem::take(&mut self.still);
-            still.clear();
-            let stride = points.len().div_ceil(evade::WALL_POINTS).max(1);
-            still.extend(points.iter().step_by(stride).copied().filter(|&p| {
-                !movers
-                    .iter()
-                    .any(|m| m.holds(p, crate::nav::MOVER_MAP_MARGIN))
-            }));
             let plan = evade::plan_escape(
                 self.footprint.circles(),
-                movers,
+                self.governor.movers(),
                 (
-                    &still,
-                    sf.braking
-                        .then_some((lim.a_max, lim.dt + sf.settings.latency)),
+                    safety_points(&self.pts, &self.raw_pts, self.raw_pts_in_use),
+                    &mut still,
+                    sf.braking.then_some((lim, lim.dt + sf.settings.latency)),
                 ),
                 self.params.safe_distance,
                 [v0[0], v0[1]],
@@ -826,17 +817,7 @@ fn safety_points<'a>(pts: &'a [[f64; 2]], raw: &'a [[f64; 2]], raw_in_use: bool)
 /// D12: `u` without its translation's part towards the still point nearest the footprint
 /// (robot frame), or `None` when it moves none towards it.
 fn slide_along(circles: &[Circle], still: &[[f64; 2]], u: [f64; 3]) -> Option<[f64; 3]> {
-    let mut nearest = (f64::INFINITY, [0.0; 2]);
-    for p in still {
-        for c in circles {
-            let d = [p[0] - c.center[0], p[1] - c.center[1]];
-            let n = hypot(d[0], d[1]);
-            if n > 0.0 && n - c.radius < nearest.0 {
-                nearest = (n - c.radius, [d[0] / n, d[1] / n]);
-            }
-        }
-    }
-    let n = nearest.1;
+    let (_, n) = evade::nearest_point(circles, still);
     let into = u[0] * n[0] + u[1] * n[1];
     (into > 0.0).then(|| [u[0] - into * n[0], u[1] - into * n[1], u[2]])
 }
